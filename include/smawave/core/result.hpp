@@ -1,0 +1,57 @@
+#pragma once
+// What a rod solver (MPM, MOL, reference) returns. The io layer writes it (profiles.csv,
+// gauges.csv, summary.json); the analysis layer measures the wave table from it.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "smawave/core/waves.hpp"
+
+namespace smawave {
+
+struct Profile {
+  double t = 0.0;                 // s (requested output time)
+  std::vector<double> x;          // m (reference coordinates, from the fixed end)
+  std::vector<double> stress;     // Pa
+  std::vector<double> velocity;   // m/s
+  std::vector<double> strain;     // -
+};
+
+struct GaugeSeries {
+  double x = 0.0;                 // m
+  std::vector<double> t;          // s
+  std::vector<double> stress;     // Pa
+  std::vector<double> velocity;   // m/s
+};
+
+// Stress on a fixed x grid at regular times: the input of the front analysis and x-t plots.
+struct XTField {
+  std::vector<double> x;          // m
+  std::vector<double> t;          // s
+  std::vector<double> stress;     // Pa, row-major: stress[it * x.size() + ix]
+  double at(std::size_t it, std::size_t ix) const { return stress[it * x.size() + ix]; }
+};
+
+struct EnergyRecord {
+  double t = 0.0;                 // s
+  double external_work = 0.0;     // J (per unit area times area)
+  double kinetic = 0.0;
+  double stored = 0.0;
+  double dissipated = 0.0;
+  double balance_error = 0.0;     // (W - K - U - D) / max(W, tiny)
+};
+
+struct RodResult {
+  std::string solver;                     // "mpm" | "mol" | "reference"
+  std::string method;                     // e.g. "musl/linear/return-map", "imex/muscl"
+  std::vector<Profile> profiles;
+  std::vector<GaugeSeries> gauges;
+  XTField xt;
+  std::vector<EnergyRecord> energy;
+  std::vector<Wave> waves;                // exact (reference) or measured (analysis fills)
+  Reflection reflection;
+  std::map<std::string, double> stats;    // integrator statistics, steps, dt, cpu_s, ...
+  std::vector<std::string> notes;         // validity remarks (e.g. reference unloading)
+};
+
+}  // namespace smawave

@@ -1,0 +1,79 @@
+#pragma once
+// The 1D uniaxial-stress form of the NiTi model as a rate system (the model gives rates and
+// never steps). State y = (sigma, eps_tr, a, eps_p, b, R), all SI (Pa or -).
+//
+//   sigma_dot  = E(n) (eps_dot - eps_tr_dot - eps_p_dot)           eqs. (10), (40b)
+//   eps_tr_dot = rate_ref <F_tr/Z1>^n1 sign(sigma - a)             eqs. (18), (19), (23a)
+//   a_dot      = (3/2) k1 eps_tr_dot - k2 |eps_tr_dot| a           eq. (23b), axial component
+//   eps_p_dot  = rate_ref <F_p/Z2>^n2 sign(sigma - b)              eqs. (31), (32), (34a)
+//   b_dot      = (3/2) k3 eps_p_dot - k4 |eps_p_dot| b             eq. (34b)
+//   R_dot      = m (R1 - R) |eps_p_dot|                            eq. (33)
+// with F_tr = |sigma - a| - sigma_s(n), n = |eps_tr| / eps_m in [0, 1], and
+//      F_p  = |sigma - b| - sigma_y - R. See docs/model.md for every reading of the paper.
+#include <array>
+#include <string_view>
+
+#include "smawave/material/params.hpp"
+
+namespace smawave {
+
+struct State1D {
+  double stress = 0.0;  // Pa
+  double eps_tr = 0.0;  // transformation strain (axial)
+  double a = 0.0;       // Pa, axial back stress of transformation (stress units)
+  double eps_p = 0.0;   // plastic strain (axial)
+  double b = 0.0;       // Pa, axial back stress of plasticity
+  double R = 0.0;       // Pa, isotropic hardening
+  static constexpr int size = 6;
+  std::array<double, 6> pack() const noexcept { return {stress, eps_tr, a, eps_p, b, R}; }
+  static State1D unpack(const double* v) noexcept { return {v[0], v[1], v[2], v[3], v[4], v[5]}; }
+  void store(double* v) const noexcept {
+    v[0] = stress; v[1] = eps_tr; v[2] = a; v[3] = eps_p; v[4] = b; v[5] = R;
+  }
+};
+
+enum class Stage { austenite_elastic, transformation, martensite_elastic, plastic, mixed };
+std::string_view stage_name(Stage s) noexcept;
+
+using Jacobian6 = std::array<std::array<double, 6>, 6>;  // J[i][j] = d f_i / d y_j
+
+// Thresholds at a given strain rate (eqs. 22a,b, C3) and the scene's temperature.
+struct Thresholds {
+  double sigma_s = 0.0;  // Pa
+  double sigma_f = 0.0;  // Pa
+  double sigma_y = 0.0;  // Pa
+};
+
+class Model1D {
+ public:
+  Model1D(const MaterialParams& p, const Physics& phys);
+  const MaterialParams& params() const noexcept { return p_; }
+  const Physics& physics() const noexcept { return phys_; }
+
+  double n(const State1D& y) const noexcept;          // martensite fraction in [0, 1]
+  double modulus(const State1D& y) const noexcept;    // E(n), eq. (10)
+  Thresholds thresholds(double strain_rate) const noexcept;
+  // Overstresses F_tr and F_p (Pa) at the given thresholds; positive means flowing.
+  double F_tr(const State1D& y, const Thresholds& th) const noexcept;
+  double F_p(const State1D& y, const Thresholds& th) const noexcept;
+  // True when neither active flow is on (F <= 0 or flow switched off, n at its limit):
+  // the point is elastic and no ODE solver needs to be called.
+  bool elastic(const State1D& y, double eps_dot) const noexcept;
+
+  // dy/dt for a prescribed total strain rate eps_dot (1/s).
+  void rates(const State1D& y, double eps_dot, State1D& dydt) const noexcept;
+  // Analytic Jacobian d(dy/dt)/dy at fixed eps_dot.
+  void jacobian(const State1D& y, double eps_dot, Jacobian6& J) const noexcept;
+  Stage stage(const State1D& y, double eps_dot) const noexcept;
+  // Rate of dissipation sigma eps_in_dot - (back-stress and hardening power) (W/m^3), eqs. (12), (25).
+  double dissipation_rate(const State1D& y, double eps_dot) const noexcept;
+  // Stored (free) energy density (J/m^3): elastic plus back-stress and hardening parts.
+  double stored_energy(const State1D& y) const noexcept;
+
+ private:
+  MaterialParams p_;
+  Physics phys_;
+  Thresholds nominal_;  // thresholds at the nominal strain rate
+};
+
+}  // namespace smawave

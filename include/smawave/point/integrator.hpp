@@ -1,0 +1,78 @@
+#pragma once
+// Point integrators: advance one material point over an interval dt with a constant total
+// strain rate. One small interface, implementations chosen by name from a registry.
+//
+// Contract of advance():
+//  - y is the state at t, overwritten with the state at t + dt; on throw, y is unchanged.
+//  - If the elastic trial stays inside both thresholds, no ODE solver is called
+//    (stats().elastic_skips counts these).
+//  - SUNDIALS memory is created once per integrator object and re-initialised per call;
+//    nothing is allocated per call. `hint` (optional, per point) carries the last accepted
+//    internal step size so that the next call can start from it.
+//  - A failure throws SolverError with the solver's own diagnosis.
+// An integrator object is not thread-safe: use one per thread.
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "smawave/material/model.hpp"
+
+namespace smawave {
+
+struct PointStats {
+  long calls = 0;          // advance() calls
+  long elastic_skips = 0;  // calls that never entered an ODE solver
+  long steps = 0;          // internal steps
+  long rhs_evals = 0;
+  long jac_evals = 0;
+  long nonlin_iters = 0;
+  long lin_setups = 0;
+  long error_test_fails = 0;
+  long conv_fails = 0;
+  long not_converged = 0;  // semi-implicit / return-map: iterations that did not converge
+  PointStats& operator+=(const PointStats& o) noexcept;
+};
+
+struct PointIntegratorOptions {
+  double rtol = 1e-6;
+  // Absolute tolerances per component (stress Pa, eps_tr, a Pa, eps_p, b Pa, R Pa).
+  std::array<double, 6> atol = {1e-2, 1e-10, 1e-2, 1e-10, 1e-2, 1e-2};
+  std::string butcher_table;  // arkode-dirk / arkode-erk: ARKODE table name; empty = default
+  int order = 0;              // ARKODE method order (2..5) when no table is given; 0 = default
+  double fixed_step = 0.0;    // s; > 0 forces a fixed internal step (fixed-step studies)
+  int max_steps = 100000;     // per call
+  int max_iters = 50;         // semi-implicit / return-map iteration limit
+  double iter_tol = 1e-10;    // semi-implicit eq. (46) err / return-map Newton tolerance
+  bool rootfinding = true;    // locate flow switching and n = 1 instead of grinding through
+};
+
+struct PointHint {
+  double h_last = 0.0;  // last accepted internal step (s); 0: unknown
+};
+
+class PointIntegrator {
+ public:
+  virtual ~PointIntegrator() = default;
+  virtual std::string_view name() const noexcept = 0;
+  virtual void advance(State1D& y, double eps_dot, double dt, PointHint* hint = nullptr) = 0;
+  // Algorithmic tangent d sigma(t+dt) / d eps(t+dt) of the last advance() (Pa); return-map gives
+  // the consistent tangent, others may return E(n) or a finite-difference estimate.
+  virtual double tangent() const noexcept = 0;
+  const PointStats& stats() const noexcept { return stats_; }
+  void reset_stats() noexcept { stats_ = {}; }
+  const Model1D& model() const noexcept { return model_; }
+
+ protected:
+  explicit PointIntegrator(const Model1D& model) : model_(model) {}
+  const Model1D& model_;  // outlives the integrator
+  PointStats stats_;
+};
+
+// Registry. Names: arkode-dirk, arkode-erk, cvode-bdf, semi-implicit, return-map.
+// Throws InputError (key "solver.point_integrator", with the nearest name) for unknown names.
+std::unique_ptr<PointIntegrator> make_point_integrator(std::string_view name, const Model1D& model,
+                                                       const PointIntegratorOptions& opts);
+const std::vector<std::string>& point_integrator_names();
+
+}  // namespace smawave

@@ -1,0 +1,81 @@
+#pragma once
+// A scene: everything a case file says, as typed SI values. The io layer reads TOML into it
+// (and keeps the fully resolved TOML for the manifest); solvers read only this struct.
+#include <string>
+#include <vector>
+
+#include "smawave/core/history.hpp"
+#include "smawave/material/params.hpp"
+#include "smawave/point/integrator.hpp"
+
+namespace smawave {
+
+struct RodGeometry {
+  double length = 1.0;        // m
+  double density = 6450.0;    // kg/m^3 (not given by the paper; MODEL_NOTES)
+  int cells = 400;            // MOL cells, and MPM background cells
+  int particles_per_cell = 2; // MPM
+  double cfl = 0.5;           // safety factor on the stable time step
+  double area = 1.0;          // m^2 (1D: results are per unit area)
+};
+
+enum class LoadKind { traction, velocity };
+
+struct Loading {
+  LoadKind kind = LoadKind::traction;
+  History history;  // Pa (traction) or m/s (velocity), applied at x = L
+};
+
+struct SolverOptions {
+  std::string rod = "mpm";                    // "mpm" | "mol" | "reference"
+  std::string point_integrator = "return-map";
+  std::string mol_integrator = "imex";
+  PointIntegratorOptions point;               // rtol/atol also used by the point integrator
+  double rtol = 1e-6;                         // rod-level (MOL) tolerances
+  double atol = 1e-9;                         // rod-level scalar absolute tolerance (scaled)
+  // MPM variants
+  std::string mpm_update = "musl";            // "usl" | "usf" | "musl"
+  std::string mpm_shape = "linear";           // "linear" | "gimp" | "bspline2"
+  std::string mpm_traction = "boundary_node"; // "boundary_node" | "layers" (eq. 48)
+  int mpm_traction_layers = 1;                // h of eq. (48)
+  bool force_dt = false;                      // allow a step above the stable limit (studies)
+  double dt = 0.0;                            // s; 0 = from CFL
+  // MOL variants
+  std::string mol_scheme = "muscl";           // "godunov" (1st order) | "muscl" (2nd order)
+  std::string mol_limiter = "mc";             // "minmod" | "mc" | "vanleer"
+  // Reference
+  std::string backbone = "driven";            // "driven" | "rate_independent"
+  int reference_segments = 400;               // polygon segments of the front-tracking curve
+};
+
+struct PointControl {
+  std::string control = "strain";  // "strain" | "stress"
+  double strain_rate = 1000.0;     // 1/s (signed by strain_max for compression)
+  double strain_max = 0.12;        // peak strain (negative: compression)
+  double stress_max = 0.0;         // Pa, peak stress for stress control
+  bool unload = false;             // unload back to zero stress after the peak
+  int samples = 2000;              // output rows
+};
+
+struct OutputOptions {
+  double end_time = 0.3e-3;                // s
+  std::vector<double> profile_times;       // s
+  std::vector<double> gauges;              // m
+  int profile_points = 0;                  // samples per profile; 0 = one per cell
+  double xt_interval = 0.0;                // s between x-t snapshots for front analysis; 0 = auto
+  bool plots = true;                       // write PNG figures (needs python3-matplotlib)
+};
+
+struct Scene {
+  std::string name;    // case-file stem
+  std::string source;  // case-file path ("" when built in code)
+  MaterialParams material;
+  Physics physics;
+  RodGeometry rod;
+  Loading loading;
+  SolverOptions solver;
+  PointControl point;
+  OutputOptions output;
+};
+
+}  // namespace smawave

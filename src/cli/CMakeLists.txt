@@ -1,0 +1,3 @@
+add_executable(smawave main.cpp)
+target_link_libraries(smawave PRIVATE smawave_io CLI11::CLI11 Threads::Threads)
+target_compile_options(smawave PRIVATE ${SMAWAVE_WARNINGS})

@@ -1,0 +1,3 @@
+smawave_layer(core
+  SOURCES error.cpp history.cpp
+  LIBS fmt::fmt)

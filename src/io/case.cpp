@@ -1,0 +1,1 @@
+// io layer: case files, outputs

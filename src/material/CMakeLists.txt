@@ -1,0 +1,4 @@
+smawave_layer(material
+  SOURCES model.cpp presets.cpp
+  DEPENDS core
+  LIBS Eigen3::Eigen)

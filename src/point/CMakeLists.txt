@@ -1,0 +1,6 @@
+smawave_layer(point
+  SOURCES registry.cpp
+  DEPENDS material
+  LIBS SUNDIALS::arkode_shared SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+       SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+       SUNDIALS::sunmatrixband_shared SUNDIALS::sunlinsolband_shared)

@@ -1,0 +1,4 @@
+smawave_layer(reference
+  SOURCES reference.cpp
+  DEPENDS scene
+  LIBS GSL::gsl)

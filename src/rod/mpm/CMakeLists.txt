@@ -1,0 +1,1 @@
+target_sources(smawave_rod PRIVATE mpm.cpp)

@@ -1,0 +1,18 @@
+#include "smawave/rod/run.hpp"
+
+#include "smawave/core/error.hpp"
+#include "smawave/reference/reference.hpp"
+#include "smawave/rod/mol.hpp"
+#include "smawave/rod/mpm.hpp"
+
+namespace smawave {
+
+RodResult run_rod(const Scene& scene) {
+  if (scene.solver.rod == "mpm") return run_mpm(scene);
+  if (scene.solver.rod == "mol") return run_mol(scene);
+  if (scene.solver.rod == "reference") return run_reference(scene);
+  throw InputError(scene.source, "solver.rod", scene.solver.rod,
+                   "unknown rod solver (known: mpm, mol, reference)");
+}
+
+}  // namespace smawave

@@ -1,0 +1,3 @@
+smawave_layer(scene
+  SOURCES scene.cpp
+  DEPENDS point)

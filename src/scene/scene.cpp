@@ -1,0 +1,1 @@
+#include "smawave/scene/scene.hpp"
