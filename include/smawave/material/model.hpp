@@ -44,6 +44,16 @@ struct Thresholds {
   double sigma_y = 0.0;  // Pa
 };
 
+// One overstress flow at a state: lambda_dot = rate_ref <F/Z>^n (eqs. 18, 31), its derivative
+// with respect to F, and the flow direction sign(sigma - back stress). lambda = 0 when the flow
+// is switched off, F <= 0, or (transformation) n = 1 and the flow would increase |eps_tr|.
+struct Flow {
+  double F = 0.0;          // Pa, overstress
+  double lambda = 0.0;     // 1/s
+  double dlambda_dF = 0.0; // 1/(Pa s)
+  double dir = 1.0;        // +-1
+};
+
 class Model1D {
  public:
   Model1D(const MaterialParams& p, const Physics& phys);
@@ -65,6 +75,19 @@ class Model1D {
   // Analytic Jacobian d(dy/dt)/dy at fixed eps_dot.
   void jacobian(const State1D& y, double eps_dot, Jacobian6& J) const noexcept;
   Stage stage(const State1D& y, double eps_dot) const noexcept;
+
+  // Thresholds that rates() uses at the total strain rate eps_dot: the cached nominal ones
+  // (RateSource::nominal) or those at |eps_dot| (RateSource::local).
+  Thresholds thresholds_for(double eps_dot) const noexcept;
+  Flow flow_tr(const State1D& y, const Thresholds& th) const noexcept;
+  Flow flow_p(const State1D& y, const Thresholds& th) const noexcept;
+  // Overstress law rate_ref <F/Z>^n and its derivative (exact integer powers when n is 1..4).
+  static void overstress(double F, double Z, double nexp, double rate_ref, double& lambda,
+                         double& dlambda_dF) noexcept;
+  // Power lost by the hypoelastic law when E changes with n: sigma eps_dot = d(stored)/dt +
+  // dissipation_rate + hypoelastic_power, hypoelastic_power = sigma^2 E'(n) n_dot / (2 E^2)
+  // (<= 0 during forward transformation since E_M < E_A). See docs/model.md.
+  double hypoelastic_power(const State1D& y, double eps_dot) const noexcept;
   // Rate of dissipation sigma eps_in_dot - (back-stress and hardening power) (W/m^3), eqs. (12), (25).
   double dissipation_rate(const State1D& y, double eps_dot) const noexcept;
   // Stored (free) energy density (J/m^3): elastic plus back-stress and hardening parts.

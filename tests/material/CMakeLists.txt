@@ -1,0 +1,3 @@
+smawave_add_test(test_material
+  SOURCES test_model.cpp
+  LABELS unit LIBS smawave_material)
