@@ -1,3 +1,3 @@
 smawave_add_test(test_material
-  SOURCES test_model.cpp
+  SOURCES test_model.cpp test_tensor.cpp
   LABELS unit LIBS smawave_material)
