@@ -1,5 +1,259 @@
 #include "smawave/analysis/fronts.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <gsl/gsl_fit.h>
+
 #include "smawave/core/error.hpp"
+#include "smawave/core/units.hpp"
+#include "smawave/material/model.hpp"
+
 namespace smawave {
-std::vector<Wave> measure_waves(const XTField&, const Scene&, const FrontOptions&) { return {}; }
+
+LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
+  LineFit f;
+  const std::size_t n = std::min(x.size(), y.size());
+  if (n < 2) return f;
+  double cov00 = 0, cov01 = 0, cov11 = 0, sumsq = 0;
+  gsl_fit_linear(x.data(), 1, y.data(), 1, n, &f.c0, &f.c1, &cov00, &cov01, &cov11, &sumsq);
+  // gsl's cov11 is scaled by the residual variance sumsq / (n - 2).
+  f.c1_stderr = n > 2 ? std::sqrt(std::max(cov11, 0.0)) : 0.0;
+  return f;
 }
+
+namespace {
+
+struct Plateau {
+  std::size_t i0, i1;  // inclusive index range
+  double level;
+};
+
+// Greedy split of a profile into plateaus: a run is extended while max - min stays within tol.
+std::vector<Plateau> plateaus(const std::vector<double>& x, const std::vector<double>& s, double tol,
+                              double min_len) {
+  std::vector<Plateau> out;
+  const std::size_t n = s.size();
+  std::size_t i = 0;
+  while (i < n) {
+    double lo = s[i], hi = s[i];
+    std::size_t j = i;
+    while (j + 1 < n) {
+      const double nlo = std::min(lo, s[j + 1]), nhi = std::max(hi, s[j + 1]);
+      if (nhi - nlo > tol) break;
+      lo = nlo;
+      hi = nhi;
+      ++j;
+    }
+    if (x[j] - x[i] >= min_len) {
+      double sum = 0;
+      for (std::size_t k = i; k <= j; ++k) sum += s[k];
+      out.push_back({i, j, sum / static_cast<double>(j - i + 1)});
+      i = j + 1;
+    } else {
+      ++i;
+    }
+  }
+  // Merge neighbours whose levels agree (a plateau split by noise).
+  std::vector<Plateau> merged;
+  for (const auto& p : out) {
+    if (!merged.empty() && std::abs(merged.back().level - p.level) <= tol) {
+      auto& m = merged.back();
+      const double w0 = static_cast<double>(m.i1 - m.i0 + 1), w1 = static_cast<double>(p.i1 - p.i0 + 1);
+      m.level = (m.level * w0 + p.level * w1) / (w0 + w1);
+      m.i1 = p.i1;
+    } else {
+      merged.push_back(p);
+    }
+  }
+  return merged;
+}
+
+}  // namespace
+
+std::vector<FrontSample> find_fronts(const std::vector<double>& x, const std::vector<double>& s, double peak,
+                                     const FrontOptions& opt) {
+  std::vector<FrontSample> out;
+  if (x.size() < 3 || peak <= 0) return out;
+  const double L = x.back() - x.front();
+  const auto pl = plateaus(x, s, opt.plateau_rel_tol * peak, opt.min_plateau_frac * L);
+  for (std::size_t k = 0; k + 1 < pl.size(); ++k) {
+    const Plateau& a = pl[k];
+    const Plateau& b = pl[k + 1];
+    if (std::abs(b.level - a.level) < opt.min_jump_rel * peak) continue;
+    const double mid = 0.5 * (a.level + b.level);
+    // Crossing of the mid level between the end of plateau a and the start of plateau b.
+    double xc = 0.5 * (x[a.i1] + x[b.i0]);
+    for (std::size_t i = a.i1; i < b.i0; ++i) {
+      const double s0 = s[i] - mid, s1 = s[i + 1] - mid;
+      if (s0 == 0.0) { xc = x[i]; break; }
+      if ((s0 < 0) != (s1 < 0)) {
+        xc = x[i] + (x[i + 1] - x[i]) * s0 / (s0 - s1);
+        break;
+      }
+    }
+    out.push_back({xc, a.level, b.level});
+  }
+  return out;
+}
+
+std::string stage_of_level(double stress, const Scene& scene) {
+  Model1D model(scene.material, scene.physics);
+  const Thresholds th = model.thresholds(scene.material.nominal_strain_rate);
+  const double s = std::abs(stress);
+  const double margin = 1.0 + 1e-3;
+  if (!scene.physics.transformation && !scene.physics.plasticity) return "austenite_elastic";
+  if (scene.physics.transformation && s <= th.sigma_s * margin) return "austenite_elastic";
+  if (scene.physics.transformation && s <= th.sigma_f * margin &&
+      (!scene.physics.plasticity || s <= th.sigma_y * margin))
+    return "transformation";
+  if (scene.physics.plasticity && s > th.sigma_y * margin) return "plastic";
+  return scene.physics.transformation ? "martensite_elastic" : "austenite_elastic";
+}
+
+namespace {
+
+struct Track {
+  std::vector<double> t, x;
+  double ahead = 0, behind = 0;
+  int dir = 0;  // -1 toward the fixed end, +1 toward the loaded end, 0 unknown
+  std::size_t last = 0;  // snapshot index of the last sample
+  bool open = true;
+};
+
+}  // namespace
+
+std::vector<Wave> measure_waves(const XTField& xt, const Scene& scene, const FrontOptions& opt) {
+  std::vector<Wave> waves;
+  const std::size_t nt = xt.t.size(), nx = xt.x.size();
+  if (nt < 2 || nx < 3) return waves;
+  double peak = 0;
+  for (double v : xt.stress) peak = std::max(peak, std::abs(v));
+  if (peak <= 0) return waves;
+  const double cmax = 1.5 * units::bar_speed(std::max(scene.material.E_A, scene.material.E_M), scene.rod.density);
+  const double level_tol = std::max(6.0 * opt.plateau_rel_tol, 0.08) * peak;
+
+  std::vector<Track> tracks;
+  std::vector<double> prof(nx);
+  for (std::size_t it = 0; it < nt; ++it) {
+    for (std::size_t ix = 0; ix < nx; ++ix) prof[ix] = xt.at(it, ix);
+    const auto fronts = find_fronts(xt.x, prof, peak, opt);
+    std::vector<bool> used(tracks.size(), false);
+    for (const auto& f : fronts) {
+      // Best open track: levels match and the position is reachable from the last sample.
+      int best = -1;
+      double best_cost = std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < tracks.size(); ++k) {
+        Track& tr = tracks[k];
+        if (!tr.open || used[k]) continue;
+        const double dt = xt.t[it] - tr.t.back();
+        if (dt <= 0) continue;
+        double pred = tr.x.back();
+        if (tr.x.size() >= 2) {
+          const double v = (tr.x.back() - tr.x.front()) / (tr.t.back() - tr.t.front());
+          pred += v * dt;
+        }
+        const double dx = std::abs(f.x - pred);
+        if (dx > cmax * dt + 0.02 * scene.rod.length) continue;
+        const double dlev = std::abs(f.ahead - tr.ahead) + std::abs(f.behind - tr.behind);
+        if (dlev > 2 * level_tol) continue;
+        const double cost = dx / (cmax * dt + 1e-12) + dlev / level_tol;
+        if (cost < best_cost) { best_cost = cost; best = static_cast<int>(k); }
+      }
+      if (best >= 0) {
+        Track& tr = tracks[static_cast<std::size_t>(best)];
+        used[static_cast<std::size_t>(best)] = true;
+        tr.t.push_back(xt.t[it]);
+        tr.x.push_back(f.x);
+        const double w = 1.0 / static_cast<double>(tr.t.size());
+        tr.ahead = (1 - w) * tr.ahead + w * f.ahead;
+        tr.behind = (1 - w) * tr.behind + w * f.behind;
+        tr.last = it;
+      } else {
+        Track tr;
+        tr.t = {xt.t[it]};
+        tr.x = {f.x};
+        tr.ahead = f.ahead;
+        tr.behind = f.behind;
+        tr.last = it;
+        tracks.push_back(tr);
+        used.push_back(true);
+      }
+    }
+    for (auto& tr : tracks)
+      if (tr.open && it > tr.last + 2) tr.open = false;
+  }
+
+  const double t_end = xt.t.back();
+  for (const auto& tr : tracks) {
+    if (static_cast<int>(tr.t.size()) < opt.min_samples) continue;
+    const LineFit fit = fit_line(tr.t, tr.x);
+    Wave w;
+    w.speed = std::abs(fit.c1);
+    w.speed_stderr = fit.c1_stderr;
+    const bool reflected = fit.c1 > 0;
+    // The stress ahead is the side the wave runs into.
+    w.stress_ahead = reflected ? tr.behind : tr.ahead;
+    w.stress_behind = reflected ? tr.ahead : tr.behind;
+    const std::string kind = stage_of_level(w.stress_behind, scene);
+    // A front that brings the material from below sigma_s to above sigma_f in one jump is composite.
+    std::string k = kind;
+    const std::string kind_ahead = stage_of_level(w.stress_ahead, scene);
+    if (kind_ahead == "austenite_elastic" && (kind == "martensite_elastic" || kind == "plastic") &&
+        std::abs(w.stress_ahead) > 0.05 * peak)
+      k = "composite";
+    w.kind = reflected ? "reflected_" + k : k;
+    w.born_t = tr.t.front();
+    w.born_x = tr.x.front();
+    if (tr.last + 2 < nt && tr.t.back() < t_end) {
+      w.died_t = tr.t.back();
+      w.died_x = tr.x.back();
+    }
+    w.samples = static_cast<int>(tr.t.size());
+    waves.push_back(w);
+  }
+  std::sort(waves.begin(), waves.end(), [](const Wave& a, const Wave& b) { return a.born_t < b.born_t; });
+  return waves;
+}
+
+Reflection measure_reflection(const XTField& xt, const std::vector<Wave>& waves, const Scene& scene) {
+  Reflection r;
+  const std::size_t nt = xt.t.size(), nx = xt.x.size();
+  if (nt < 3 || nx < 3) return r;
+  // The first incident wave to reach the wall.
+  const Wave* first = nullptr;
+  double t_hit = std::numeric_limits<double>::infinity();
+  for (const auto& w : waves) {
+    if (w.kind.rfind("reflected_", 0) == 0 || w.speed <= 0) continue;
+    const double th = w.born_t + w.born_x / w.speed;
+    if (th < t_hit) { t_hit = th; first = &w; }
+  }
+  if (!first || t_hit >= xt.t.back()) return r;
+  // Wall index: the x sample nearest the fixed end.
+  const std::size_t iw = xt.x.front() <= xt.x.back() ? 0 : nx - 1;
+  const double c1 = units::bar_speed(scene.material.E_A, scene.rod.density);
+  // Read the wall stress a little after the hit, before anything else can arrive: the next
+  // incident wave's arrival bounds the window.
+  double t_next = xt.t.back();
+  for (const auto& w : waves) {
+    if (&w == first || w.kind.rfind("reflected_", 0) == 0 || w.speed <= 0) continue;
+    const double th = w.born_t + w.born_x / w.speed;
+    if (th > t_hit) t_next = std::min(t_next, th);
+  }
+  const double t_read = std::min(t_hit + 0.05 * scene.rod.length / c1, 0.5 * (t_hit + t_next));
+  std::size_t it = 0;
+  while (it + 1 < nt && xt.t[it] < t_read) ++it;
+  r.present = true;
+  r.incident = first->stress_behind;
+  r.reflected_increment = xt.at(it, iw) - r.incident;
+  r.t = xt.t[it];
+  r.eq72b = r.incident;
+  double c2 = 0;
+  for (const auto& w : waves)
+    if (w.kind == "transformation" || w.kind == "reflected_transformation") { c2 = w.speed; break; }
+  r.eq74 = c2 > 0 ? c2 / c1 * r.incident : 0.0;
+  return r;
+}
+
+}  // namespace smawave

@@ -1,2 +1,177 @@
+// smawave: stress waves in a NiTi shape-memory-alloy rod.
+//
+//   smawave point    CASE [--out DIR] [--set KEY=VALUE]...   one material point (Fig. 8, 14, 16)
+//   smawave run      CASE [--out DIR] [--set ...] [--solver mpm|mol|reference]
+//   smawave validate [SUITE] [--out DIR] [--jobs N] [--full]
+//   smawave study    work-precision|stability CASE [--out DIR] [--jobs N] [--full]
+//   smawave keys     every case-file key with its unit
+//
+// Exit status: 0 success; 2 bad input (one line: file: key = value: reason); 3 a solver failed
+// (with the solver's own diagnosis); 4 a subcommand that is not implemented yet; 1 anything else.
+// Nothing is written to --out unless the command succeeds.
+#include <chrono>
 #include <cstdio>
-int main() { std::puts("smawave"); return 0; }
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "smawave/core/error.hpp"
+#include "smawave/io/case.hpp"
+#include "smawave/io/commands.hpp"
+#include "smawave/io/output.hpp"
+#include "smawave/point/integrator.hpp"
+#include "smawave/rod/mol.hpp"
+
+namespace {
+
+struct Common {
+  std::string input;
+  std::string out;
+  std::vector<std::string> sets;
+};
+
+void add_common(CLI::App* app, Common& c, const std::string& what, bool input_required) {
+  auto* opt = app->add_option(what == "SUITE" ? "suite" : "case", c.input,
+                              what == "SUITE" ? "suite file (default: validation/suite.toml)"
+                                              : "case file (TOML), e.g. cases/fig10_three_wave.toml");
+  if (input_required) opt->required();
+  app->add_option("-o,--out", c.out, "output directory (default: out/<command>/<scene>)");
+  app->add_option("-s,--set", c.sets,
+                  "override a case key by its dotted path, e.g. --set material.E_A_MPa=60000 (repeatable)")
+      ->take_all()
+      ->allow_extra_args(false);
+}
+
+std::string default_out(const std::string& command, const std::string& input) {
+  std::string stem = input;
+  if (auto slash = stem.find_last_of('/'); slash != std::string::npos) stem = stem.substr(slash + 1);
+  if (auto dot = stem.rfind('.'); dot != std::string::npos) stem = stem.substr(0, dot);
+  return "out/" + command + "/" + (stem.empty() ? command : stem);
+}
+
+int not_yet(const std::string& what, const std::string& issue) {
+  std::fprintf(stderr, "smawave: %s is not implemented yet (issue %s); nothing was run or written\n",
+               what.c_str(), issue.c_str());
+  return 4;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace smawave;
+  CLI::App app{"smawave: stress waves in a NiTi shape-memory-alloy rod (Cui et al., Materials 2018)\n"
+               "with an exact reference, an MPM rod and a method-of-lines rod on SUNDIALS."};
+  app.require_subcommand(1);
+  app.set_version_flag("-V,--version", "smawave " + io::version_string());
+  app.footer(fmt::format("Point integrators ([solver] point_integrator): {}\nMOL integrators ([solver] mol_integrator): {}\n"
+                         "Exit status: 0 ok, 2 bad input, 3 solver failure, 4 not implemented yet.",
+                         fmt::join(point_integrator_names(), ", "), fmt::join(mol_integrator_names(), ", ")));
+
+  Common point_c, run_c, val_c, study_c;
+  auto* point = app.add_subcommand("point", "drive one material point through a strain or stress path; writes point.csv");
+  add_common(point, point_c, "CASE", true);
+  std::string point_integrator;
+  point->add_option("--integrator", point_integrator, "point integrator (same as --set solver.point_integrator=...)");
+
+  auto* run = app.add_subcommand("run", "run a rod scene; writes profiles.csv, gauges.csv, summary.json, manifest.json");
+  add_common(run, run_c, "CASE", true);
+  std::string solver;
+  run->add_option("--solver", solver, "rod solver: mpm, mol or reference (same as --set solver.rod=...)");
+
+  auto* validate = app.add_subcommand("validate", "run the validation suite; writes errors.csv, report.md, figures");
+  add_common(validate, val_c, "SUITE", false);
+  int jobs = 0;
+  bool full = false;
+  validate->add_option("-j,--jobs", jobs, "scenes run in parallel (default: all cores)");
+  validate->add_flag("--full", full, "fine resolutions");
+
+  auto* study = app.add_subcommand("study", "work-precision and stability studies");
+  std::string study_kind;
+  study->add_option("kind", study_kind, "work-precision | stability")->required()->check(CLI::IsMember({"work-precision", "stability"}));
+  add_common(study, study_c, "CASE", true);
+  study->add_option("-j,--jobs", jobs, "runs in parallel (default: all cores)");
+  study->add_flag("--full", full, "the long study");
+
+  auto* keys = app.add_subcommand("keys", "list every case-file key");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // One line, like every other bad input.
+    std::string what = e.what();
+    for (auto& c : what)
+      if (c == '\n') c = ' ';
+    std::fprintf(stderr, "smawave: error: %s (see smawave --help)\n", what.c_str());
+    return 2;
+  }
+
+  io::RunInfo info;
+  info.start = std::chrono::system_clock::now();
+  for (int i = 0; i < argc; ++i) info.argv.emplace_back(argv[i]);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto finish = [&](const io::LoadedCase& lc, io::OutputStage& stage, const std::vector<std::string>& notes) {
+    info.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    io::write_manifest(stage.file("manifest.json"), lc, info);
+    stage.commit();
+    for (const auto& n : notes) std::fprintf(stderr, "smawave: note: %s\n", n.c_str());
+    std::printf("wrote %s (%.2f s)\n", stage.final_dir().c_str(), info.wall_s);
+  };
+
+  try {
+    if (keys->parsed()) {
+      for (const auto& k : io::known_keys()) std::puts(k.c_str());
+      return 0;
+    }
+    if (point->parsed()) {
+      info.command = "point";
+      auto sets = point_c.sets;
+      if (!point_integrator.empty()) sets.push_back("solver.point_integrator=\"" + point_integrator + "\"");
+      const auto lc = io::load_case(point_c.input, sets);
+      io::OutputStage stage(point_c.out.empty() ? default_out("point", point_c.input) : point_c.out);
+      std::vector<std::string> notes;
+      io::run_point(lc, stage, notes);
+      finish(lc, stage, notes);
+      return 0;
+    }
+    if (run->parsed()) {
+      info.command = "run";
+      auto sets = run_c.sets;
+      if (!solver.empty()) sets.push_back("solver.rod=\"" + solver + "\"");
+      const auto lc = io::load_case(run_c.input, sets);
+      io::OutputStage stage(run_c.out.empty() ? default_out("run", run_c.input) + "/" + lc.scene.solver.rod : run_c.out);
+      std::vector<std::string> notes;
+      const auto r = io::run_scene(lc, stage, notes);
+      std::printf("%s: %s (%s)\n%s", lc.scene.name.c_str(), r.solver.c_str(), r.method.c_str(),
+                  io::wave_table_text(r).c_str());
+      finish(lc, stage, notes);
+      return 0;
+    }
+    if (validate->parsed()) return not_yet("smawave validate", "[validate]");
+    if (study->parsed()) return not_yet("smawave study " + study_kind, "[study]");
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "smawave: error: %s\n", e.what());
+    return 2;
+  } catch (const SolverError& e) {
+    std::fprintf(stderr, "smawave: solver failure: %s\n", e.what());
+    return 3;
+  } catch (const NotImplemented& e) {
+    std::fprintf(stderr, "smawave: %s\n", e.what());
+    return 4;
+  } catch (const InternalError& e) {
+    std::fprintf(stderr, "smawave: internal error (a bug, please report it): %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "smawave: error: %s\n", e.what());
+    return 1;
+  }
+  return 1;
+}

@@ -1,1 +1,697 @@
-// io layer: case files, outputs
+// Case files: the schema of every key, its type, unit, default and check, in one table.
+// Reading walks the schema (so that material.preset is applied before the material overrides);
+// unknown keys are found by walking the file. Writing the resolved scene walks the schema again.
+#include "smawave/io/case.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "smawave/core/error.hpp"
+#include "smawave/core/units.hpp"
+#include "smawave/point/integrator.hpp"
+
+namespace smawave::io {
+namespace {
+
+enum class Type { number, integer, boolean, string, number_array };
+
+// A check returns an empty string when the value is acceptable, else the reason.
+using NumCheck = std::function<std::string(double)>;
+
+struct Key {
+  std::string table, name;
+  Type type;
+  std::string doc;  // unit and meaning, for `smawave --help-keys` and docs
+  std::function<void(Scene&, const toml::node&)> set;
+  std::function<void(const Scene&, toml::table&)> get;  // writes the resolved value
+  std::string path() const { return table + "." + name; }
+};
+
+std::string positive(double v) { return v > 0.0 ? "" : "must be positive"; }
+std::string nonnegative(double v) { return v >= 0.0 ? "" : "must not be negative"; }
+std::string any_value(double) { return ""; }
+std::string poisson(double v) { return (v > -1.0 && v < 0.5) ? "" : "must be in (-1, 0.5)"; }
+
+std::string node_text(const toml::node& n) {
+  std::ostringstream os;
+  if (auto s = n.as_string()) os << '"' << s->get() << '"';
+  else if (n.is_array()) os << toml::toml_formatter{*n.as_array()};
+  else if (n.is_table()) os << "{table}";
+  else n.visit([&](auto&& v) { os << v; });
+  std::string out = os.str();
+  std::replace(out.begin(), out.end(), '\n', ' ');
+  return out;
+}
+
+struct Ctx {
+  std::string file;
+};
+
+// Builders ---------------------------------------------------------------------------------
+using RefD = std::function<double&(Scene&)>;
+
+double as_number(const toml::node& n, bool& ok) {
+  if (auto i = n.as_integer()) { ok = true; return static_cast<double>(i->get()); }
+  if (auto f = n.as_floating_point()) { ok = true; return f->get(); }
+  ok = false;
+  return 0.0;
+}
+
+}  // namespace
+
+// Thrown inside setters without the file name; load_case adds it.
+struct KeyError {
+  std::string key, value, reason;
+};
+
+namespace {
+
+Key number(std::string tab, std::string name, std::string doc, RefD ref, double scale,
+           NumCheck check = any_value) {
+  Key k{tab, name, Type::number, std::move(doc), {}, {}};
+  const std::string path = tab + "." + name;
+  k.set = [ref, scale, check, path](Scene& s, const toml::node& n) {
+    bool ok = false;
+    const double v = as_number(n, ok);
+    if (!ok) throw KeyError{path, node_text(n), "expected a number"};
+    if (!std::isfinite(v)) throw KeyError{path, node_text(n), "must be finite"};
+    if (auto why = check(v); !why.empty()) throw KeyError{path, node_text(n), why};
+    ref(s) = v * scale;
+  };
+  k.get = [ref, scale, name](const Scene& s, toml::table& t) {
+    t.insert_or_assign(name, ref(const_cast<Scene&>(s)) / scale);
+  };
+  return k;
+}
+
+Key integer(std::string tab, std::string name, std::string doc, std::function<int&(Scene&)> ref,
+            int min_value) {
+  Key k{tab, name, Type::integer, std::move(doc), {}, {}};
+  const std::string path = tab + "." + name;
+  k.set = [ref, min_value, path](Scene& s, const toml::node& n) {
+    auto i = n.as_integer();
+    if (!i) throw KeyError{path, node_text(n), "expected an integer"};
+    if (i->get() < min_value || i->get() > 100000000)
+      throw KeyError{path, node_text(n), fmt::format("must be an integer >= {}", min_value)};
+    ref(s) = static_cast<int>(i->get());
+  };
+  k.get = [ref, name](const Scene& s, toml::table& t) {
+    t.insert_or_assign(name, static_cast<int64_t>(ref(const_cast<Scene&>(s))));
+  };
+  return k;
+}
+
+Key boolean(std::string tab, std::string name, std::string doc, std::function<bool&(Scene&)> ref) {
+  Key k{tab, name, Type::boolean, std::move(doc), {}, {}};
+  const std::string path = tab + "." + name;
+  k.set = [ref, path](Scene& s, const toml::node& n) {
+    auto b = n.as_boolean();
+    if (!b) throw KeyError{path, node_text(n), "expected a boolean (true or false)"};
+    ref(s) = b->get();
+  };
+  k.get = [ref, name](const Scene& s, toml::table& t) {
+    t.insert_or_assign(name, ref(const_cast<Scene&>(s)));
+  };
+  return k;
+}
+
+Key choice(std::string tab, std::string name, std::string doc,
+           std::function<std::string&(Scene&)> ref, std::vector<std::string> allowed) {
+  Key k{tab, name, Type::string, std::move(doc), {}, {}};
+  const std::string path = tab + "." + name;
+  k.set = [ref, allowed, path](Scene& s, const toml::node& n) {
+    auto str = n.as_string();
+    if (!str) throw KeyError{path, node_text(n), "expected a string"};
+    const std::string v = str->get();
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      const std::string near = nearest(v, allowed);
+      throw KeyError{path, node_text(n),
+                     fmt::format("unknown value (known: {}){}", list,
+                                 near.empty() ? "" : fmt::format("; did you mean \"{}\"?", near))};
+    }
+    ref(s) = v;
+  };
+  k.get = [ref, name](const Scene& s, toml::table& t) {
+    t.insert_or_assign(name, ref(const_cast<Scene&>(s)));
+  };
+  return k;
+}
+
+Key number_array(std::string tab, std::string name, std::string doc,
+                 std::function<std::vector<double>&(Scene&)> ref, double scale,
+                 NumCheck check = any_value) {
+  Key k{tab, name, Type::number_array, std::move(doc), {}, {}};
+  const std::string path = tab + "." + name;
+  k.set = [ref, scale, check, path](Scene& s, const toml::node& n) {
+    std::vector<double> out;
+    if (auto arr = n.as_array()) {
+      for (const auto& el : *arr) {
+        bool ok = false;
+        const double v = as_number(el, ok);
+        if (!ok) throw KeyError{path, node_text(n), "expected an array of numbers"};
+        if (!std::isfinite(v)) throw KeyError{path, node_text(n), "values must be finite"};
+        if (auto why = check(v); !why.empty()) throw KeyError{path, node_text(n), "values " + why};
+        out.push_back(v * scale);
+      }
+    } else {
+      bool ok = false;  // a single number is accepted as a one-element array
+      const double v = as_number(n, ok);
+      if (!ok) throw KeyError{path, node_text(n), "expected an array of numbers"};
+      if (auto why = check(v); !why.empty()) throw KeyError{path, node_text(n), why};
+      out.push_back(v * scale);
+    }
+    ref(s) = std::move(out);
+  };
+  k.get = [ref, scale, name](const Scene& s, toml::table& t) {
+    toml::array a;
+    for (double v : ref(const_cast<Scene&>(s))) a.push_back(v / scale);
+    t.insert_or_assign(name, std::move(a));
+  };
+  return k;
+}
+
+// Loading values live in Scene.loading.history; they are collected here and assembled after
+// the whole file is read (times, values and ramp come from three keys).
+struct LoadingScratch {
+  std::vector<double> times, values;
+  bool ramp = false;
+  bool have_times = false, have_values = false;
+  std::string values_key;
+};
+thread_local LoadingScratch* g_loading = nullptr;
+
+const std::vector<Key>& schema() {
+  using S = Scene;
+  static const std::vector<Key> keys = [] {
+    const double MPa = 1e6;
+    std::vector<Key> k;
+    // [material] -- the preset first, so that the keys after it override it.
+    {
+      Key p{"material", "preset", Type::string,
+            "niti-tension (Table 2) | niti-compression (Table 3)", {}, {}};
+      p.set = [](Scene& s, const toml::node& n) {
+        auto str = n.as_string();
+        if (!str) throw KeyError{"material.preset", node_text(n), "expected a string"};
+        try {
+          s.material = preset(str->get());
+        } catch (const InputError& e) {
+          throw KeyError{"material.preset", node_text(n), e.reason()};
+        }
+      };
+      p.get = [](const Scene& s, toml::table& t) { t.insert_or_assign("preset", s.material.preset); };
+      k.push_back(std::move(p));
+    }
+    k.push_back(number("material", "E_A_MPa", "MPa, austenite Young's modulus",
+                       [](S& s) -> double& { return s.material.E_A; }, MPa, positive));
+    k.push_back(number("material", "E_M_MPa", "MPa, martensite Young's modulus",
+                       [](S& s) -> double& { return s.material.E_M; }, MPa, positive));
+    k.push_back(number("material", "nu_A", "-, austenite Poisson ratio",
+                       [](S& s) -> double& { return s.material.nu_A; }, 1.0, poisson));
+    k.push_back(number("material", "nu_M", "-, martensite Poisson ratio",
+                       [](S& s) -> double& { return s.material.nu_M; }, 1.0, poisson));
+    k.push_back(number("material", "sigma_s0_tr_MPa", "MPa, transformation start stress",
+                       [](S& s) -> double& { return s.material.sigma_s0_tr; }, MPa, positive));
+    k.push_back(number("material", "sigma_f0_tr_MPa", "MPa, transformation finish stress",
+                       [](S& s) -> double& { return s.material.sigma_f0_tr; }, MPa, positive));
+    k.push_back(number("material", "sigma_y0_p_MPa", "MPa, initial plastic yield stress",
+                       [](S& s) -> double& { return s.material.sigma_y0_p; }, MPa, positive));
+    k.push_back(number("material", "eps_m", "-, maximum transformation strain",
+                       [](S& s) -> double& { return s.material.eps_m; }, 1.0, positive));
+    k.push_back(number("material", "C_A_MPa_per_K", "MPa/K, temperature slope of sigma_s",
+                       [](S& s) -> double& { return s.material.C_A; }, MPa));
+    k.push_back(number("material", "C_M_MPa_per_K", "MPa/K, temperature slope of sigma_f",
+                       [](S& s) -> double& { return s.material.C_M; }, MPa));
+    k.push_back(number("material", "C1", "-, rate sensitivity of sigma_s (eq. 22a)",
+                       [](S& s) -> double& { return s.material.C1; }, 1.0));
+    k.push_back(number("material", "C2", "-, rate sensitivity of sigma_f (eq. 22b)",
+                       [](S& s) -> double& { return s.material.C2; }, 1.0));
+    k.push_back(number("material", "C3", "-, rate sensitivity of sigma_y",
+                       [](S& s) -> double& { return s.material.C3; }, 1.0));
+    k.push_back(number("material", "k1_MPa", "MPa, transformation back-stress modulus",
+                       [](S& s) -> double& { return s.material.k1; }, MPa, nonnegative));
+    k.push_back(number("material", "k2", "-, transformation back-stress recall",
+                       [](S& s) -> double& { return s.material.k2; }, 1.0, nonnegative));
+    k.push_back(number("material", "k3_MPa", "MPa, plastic back-stress modulus",
+                       [](S& s) -> double& { return s.material.k3; }, MPa, nonnegative));
+    k.push_back(number("material", "k4", "-, plastic back-stress recall",
+                       [](S& s) -> double& { return s.material.k4; }, 1.0, nonnegative));
+    k.push_back(number("material", "Z1_MPa", "MPa, transformation overstress scale (eq. 18)",
+                       [](S& s) -> double& { return s.material.Z1; }, MPa, positive));
+    k.push_back(number("material", "Z2_MPa", "MPa, plastic overstress scale (eq. 31)",
+                       [](S& s) -> double& { return s.material.Z2; }, MPa, positive));
+    k.push_back(number("material", "n1", "-, transformation overstress exponent",
+                       [](S& s) -> double& { return s.material.n1; }, 1.0, positive));
+    k.push_back(number("material", "n2", "-, plastic overstress exponent",
+                       [](S& s) -> double& { return s.material.n2; }, 1.0, positive));
+    k.push_back(number("material", "m", "-, isotropic hardening rate (eq. 33)",
+                       [](S& s) -> double& { return s.material.m; }, 1.0, nonnegative));
+    k.push_back(number("material", "R1_MPa", "MPa, isotropic hardening saturation (eq. 33)",
+                       [](S& s) -> double& { return s.material.R1; }, MPa, nonnegative));
+    k.push_back(number("material", "rate_ref_per_s", "1/s, lambda_dot = rate_ref <F/Z>^n",
+                       [](S& s) -> double& { return s.material.rate_ref; }, 1.0, positive));
+    k.push_back(number("material", "nominal_strain_rate_per_s",
+                       "1/s, strain rate of eqs. (22a,b) (rate_source = nominal)",
+                       [](S& s) -> double& { return s.material.nominal_strain_rate; }, 1.0, positive));
+    k.push_back(number("material", "ref_strain_rate_per_s", "1/s, eps_dot_0 of eqs. (22a,b)",
+                       [](S& s) -> double& { return s.material.ref_strain_rate; }, 1.0, positive));
+    {
+      Key r{"material", "rate_source", Type::string,
+            "nominal | local: strain rate used in the thresholds", {}, {}};
+      r.set = [](Scene& s, const toml::node& n) {
+        auto str = n.as_string();
+        const std::string v = str ? str->get() : "";
+        if (v == "nominal") s.material.rate_source = RateSource::nominal;
+        else if (v == "local") s.material.rate_source = RateSource::local;
+        else throw KeyError{"material.rate_source", node_text(n), "expected \"nominal\" or \"local\""};
+      };
+      r.get = [](const Scene& s, toml::table& t) {
+        t.insert_or_assign("rate_source", s.material.rate_source == RateSource::local ? "local" : "nominal");
+      };
+      k.push_back(std::move(r));
+    }
+    k.push_back(number("material", "temperature_K", "K, temperature of the scene",
+                       [](S& s) -> double& { return s.material.temperature; }, 1.0, positive));
+    k.push_back(number("material", "T0_K", "K, reference temperature of the tables",
+                       [](S& s) -> double& { return s.material.T0; }, 1.0, positive));
+    // [physics]
+    k.push_back(boolean("physics", "transformation", "phase transformation flow on/off",
+                        [](S& s) -> bool& { return s.physics.transformation; }));
+    k.push_back(boolean("physics", "plasticity", "plastic flow on/off",
+                        [](S& s) -> bool& { return s.physics.plasticity; }));
+    k.push_back(boolean("physics", "rate_dependence", "strain-rate dependent thresholds on/off",
+                        [](S& s) -> bool& { return s.physics.rate_dependence; }));
+    // [rod]
+    k.push_back(number("rod", "length_m", "m, rod length",
+                       [](S& s) -> double& { return s.rod.length; }, 1.0, positive));
+    k.push_back(number("rod", "density_kg_m3", "kg/m^3, density (not given by the paper)",
+                       [](S& s) -> double& { return s.rod.density; }, 1.0, positive));
+    k.push_back(integer("rod", "cells", "MOL cells and MPM background cells",
+                        [](S& s) -> int& { return s.rod.cells; }, 1));
+    k.push_back(integer("rod", "particles_per_cell", "MPM particles per cell",
+                        [](S& s) -> int& { return s.rod.particles_per_cell; }, 1));
+    k.push_back(number("rod", "cfl", "-, safety factor on the stable time step",
+                       [](S& s) -> double& { return s.rod.cfl; }, 1.0, positive));
+    // [loading]
+    {
+      Key kind{"loading", "kind", Type::string, "traction | velocity, applied at x = L", {}, {}};
+      kind.set = [](Scene& s, const toml::node& n) {
+        auto str = n.as_string();
+        const std::string v = str ? str->get() : "";
+        if (v == "traction") s.loading.kind = LoadKind::traction;
+        else if (v == "velocity") s.loading.kind = LoadKind::velocity;
+        else throw KeyError{"loading.kind", node_text(n), "expected \"traction\" or \"velocity\""};
+      };
+      kind.get = [](const Scene& s, toml::table& t) {
+        t.insert_or_assign("kind", s.loading.kind == LoadKind::velocity ? "velocity" : "traction");
+      };
+      k.push_back(std::move(kind));
+    }
+    {
+      Key times{"loading", "times_ms", Type::number_array, "ms, start time of each load value", {}, {}};
+      times.set = [](Scene&, const toml::node& n) {
+        auto arr = n.as_array();
+        if (!arr || arr->empty()) throw KeyError{"loading.times_ms", node_text(n), "expected a non-empty array of numbers"};
+        g_loading->times.clear();
+        for (const auto& el : *arr) {
+          bool ok = false;
+          const double v = as_number(el, ok);
+          if (!ok || !std::isfinite(v)) throw KeyError{"loading.times_ms", node_text(n), "expected an array of numbers"};
+          if (v < 0.0) throw KeyError{"loading.times_ms", node_text(n), "times must not be negative"};
+          g_loading->times.push_back(units::ms_to_s(v));
+        }
+        for (std::size_t i = 1; i < g_loading->times.size(); ++i)
+          if (!(g_loading->times[i] > g_loading->times[i - 1]))
+            throw KeyError{"loading.times_ms", node_text(n), "times must increase strictly"};
+        g_loading->have_times = true;
+      };
+      times.get = [](const Scene& s, toml::table& t) {
+        toml::array a;
+        for (double v : s.loading.history.breakpoints()) a.push_back(units::s_to_ms(v));
+        t.insert_or_assign("times_ms", std::move(a));
+      };
+      k.push_back(std::move(times));
+    }
+    for (const char* vname : {"values_MPa", "values_m_per_s"}) {
+      const std::string name = vname;
+      const bool is_stress = name == "values_MPa";
+      Key vals{"loading", name, Type::number_array,
+               is_stress ? "MPa, traction values (kind = traction)"
+                         : "m/s, velocity values (kind = velocity)", {}, {}};
+      vals.set = [name, is_stress](Scene& s, const toml::node& n) {
+        const std::string path = "loading." + name;
+        const bool traction = s.loading.kind == LoadKind::traction;
+        if (traction != is_stress)
+          throw KeyError{path, node_text(n),
+                         traction ? "not for kind = \"traction\" (use values_MPa)"
+                                  : "not for kind = \"velocity\" (use values_m_per_s)"};
+        auto arr = n.as_array();
+        if (!arr || arr->empty()) throw KeyError{path, node_text(n), "expected a non-empty array of numbers"};
+        g_loading->values.clear();
+        for (const auto& el : *arr) {
+          bool ok = false;
+          const double v = as_number(el, ok);
+          if (!ok || !std::isfinite(v)) throw KeyError{path, node_text(n), "expected an array of numbers"};
+          g_loading->values.push_back(is_stress ? units::MPa_to_Pa(v) : v);
+        }
+        g_loading->have_values = true;
+        g_loading->values_key = path;
+      };
+      vals.get = [name, is_stress](const Scene& s, toml::table& t) {
+        if ((s.loading.kind == LoadKind::traction) != is_stress) return;
+        toml::array a;
+        for (double v : s.loading.history.values()) a.push_back(is_stress ? units::Pa_to_MPa(v) : v);
+        t.insert_or_assign(name, std::move(a));
+      };
+      k.push_back(std::move(vals));
+    }
+    {
+      Key ramp{"loading", "ramp", Type::boolean, "piecewise-linear history (default: piecewise constant)", {}, {}};
+      ramp.set = [](Scene&, const toml::node& n) {
+        auto b = n.as_boolean();
+        if (!b) throw KeyError{"loading.ramp", node_text(n), "expected a boolean (true or false)"};
+        g_loading->ramp = b->get();
+      };
+      ramp.get = [](const Scene& s, toml::table& t) { t.insert_or_assign("ramp", s.loading.history.ramp()); };
+      k.push_back(std::move(ramp));
+    }
+    // [solver]
+    k.push_back(choice("solver", "rod", "mpm | mol | reference",
+                       [](S& s) -> std::string& { return s.solver.rod; }, {"mpm", "mol", "reference"}));
+    k.push_back(choice("solver", "point_integrator",
+                       "arkode-dirk | arkode-erk | cvode-bdf | semi-implicit | return-map",
+                       [](S& s) -> std::string& { return s.solver.point_integrator; },
+                       {"arkode-dirk", "arkode-erk", "cvode-bdf", "semi-implicit", "return-map"}));
+    k.push_back(choice("solver", "mol_integrator", "erk | imex | mri | bdf",
+                       [](S& s) -> std::string& { return s.solver.mol_integrator; },
+                       {"erk", "imex", "mri", "bdf"}));
+    k.push_back(number("solver", "rtol", "-, relative tolerance (rod integrator and point integrator)",
+                       [](S& s) -> double& { return s.solver.rtol; }, 1.0, positive));
+    k.push_back(number("solver", "atol", "-, absolute tolerance of the rod integrator (scaled unknowns)",
+                       [](S& s) -> double& { return s.solver.atol; }, 1.0, positive));
+    k.push_back(number("solver", "point_rtol", "-, relative tolerance of the point integrator",
+                       [](S& s) -> double& { return s.solver.point.rtol; }, 1.0, positive));
+    k.push_back(number("solver", "point_atol_stress_MPa", "MPa, point integrator absolute tolerance on stresses",
+                       [](S& s) -> double& { return s.solver.point.atol[0]; }, MPa, positive));
+    k.push_back(number("solver", "point_atol_strain", "-, point integrator absolute tolerance on strains",
+                       [](S& s) -> double& { return s.solver.point.atol[1]; }, 1.0, positive));
+    k.push_back(choice("solver", "butcher_table", "ARKODE table name for arkode-dirk / arkode-erk (empty: default)",
+                       [](S& s) -> std::string& { return s.solver.point.butcher_table; }, {}));
+    k.push_back(integer("solver", "order", "ARKODE method order 2..5 (0: default)",
+                        [](S& s) -> int& { return s.solver.point.order; }, 0));
+    k.push_back(number("solver", "fixed_step_us", "us, fixed internal step of the point integrator (0: adaptive)",
+                       [](S& s) -> double& { return s.solver.point.fixed_step; }, 1e-6, nonnegative));
+    k.push_back(integer("solver", "max_iters", "iteration limit of semi-implicit and return-map",
+                        [](S& s) -> int& { return s.solver.point.max_iters; }, 1));
+    k.push_back(number("solver", "iter_tol", "-, convergence tolerance (eq. 46 err; Newton)",
+                       [](S& s) -> double& { return s.solver.point.iter_tol; }, 1.0, positive));
+    k.push_back(boolean("solver", "rootfinding", "locate flow switching and n = 1 by rootfinding",
+                        [](S& s) -> bool& { return s.solver.point.rootfinding; }));
+    k.push_back(choice("solver", "mpm_update", "usl | usf | musl",
+                       [](S& s) -> std::string& { return s.solver.mpm_update; }, {"usl", "usf", "musl"}));
+    k.push_back(choice("solver", "mpm_shape", "linear | gimp | bspline2",
+                       [](S& s) -> std::string& { return s.solver.mpm_shape; }, {"linear", "gimp", "bspline2"}));
+    k.push_back(choice("solver", "mpm_traction", "boundary_node | layers (eq. 48)",
+                       [](S& s) -> std::string& { return s.solver.mpm_traction; }, {"boundary_node", "layers"}));
+    k.push_back(integer("solver", "mpm_traction_layers", "h of eq. (48)",
+                        [](S& s) -> int& { return s.solver.mpm_traction_layers; }, 1));
+    k.push_back(boolean("solver", "force_dt", "allow a time step above the stable limit (studies)",
+                        [](S& s) -> bool& { return s.solver.force_dt; }));
+    k.push_back(number("solver", "dt_us", "us, MPM time step (0: from the CFL condition)",
+                       [](S& s) -> double& { return s.solver.dt; }, 1e-6, nonnegative));
+    k.push_back(choice("solver", "mol_scheme", "godunov (1st order) | muscl (2nd order)",
+                       [](S& s) -> std::string& { return s.solver.mol_scheme; }, {"godunov", "muscl"}));
+    k.push_back(choice("solver", "mol_limiter", "minmod | mc | vanleer",
+                       [](S& s) -> std::string& { return s.solver.mol_limiter; }, {"minmod", "mc", "vanleer"}));
+    k.push_back(choice("solver", "backbone", "driven | rate_independent (reference)",
+                       [](S& s) -> std::string& { return s.solver.backbone; }, {"driven", "rate_independent"}));
+    k.push_back(integer("solver", "reference_segments", "polygon segments of the reference backbone",
+                        [](S& s) -> int& { return s.solver.reference_segments; }, 1));
+    // [point]
+    k.push_back(choice("point", "control", "strain | stress",
+                       [](S& s) -> std::string& { return s.point.control; }, {"strain", "stress"}));
+    k.push_back(number("point", "strain_rate_per_s", "1/s, strain rate of the point path",
+                       [](S& s) -> double& { return s.point.strain_rate; }, 1.0, positive));
+    k.push_back(number("point", "strain_max", "-, peak strain (negative: compression)",
+                       [](S& s) -> double& { return s.point.strain_max; }, 1.0));
+    k.push_back(number("point", "stress_max_MPa", "MPa, peak stress for control = stress",
+                       [](S& s) -> double& { return s.point.stress_max; }, MPa));
+    k.push_back(boolean("point", "unload", "unload to zero stress after the peak",
+                        [](S& s) -> bool& { return s.point.unload; }));
+    k.push_back(integer("point", "samples", "rows of point.csv",
+                        [](S& s) -> int& { return s.point.samples; }, 2));
+    // [output]
+    k.push_back(number("output", "end_time_ms", "ms, end of the run",
+                       [](S& s) -> double& { return s.output.end_time; }, 1e-3, positive));
+    k.push_back(number_array("output", "profile_times_ms", "ms, times of the stress profiles",
+                             [](S& s) -> std::vector<double>& { return s.output.profile_times; }, 1e-3,
+                             nonnegative));
+    k.push_back(number_array("output", "gauges_m", "m, gauge positions from the fixed end",
+                             [](S& s) -> std::vector<double>& { return s.output.gauges; }, 1.0, nonnegative));
+    k.push_back(integer("output", "profile_points", "samples per profile (0: one per cell)",
+                        [](S& s) -> int& { return s.output.profile_points; }, 0));
+    k.push_back(number("output", "xt_interval_ms", "ms between x-t snapshots (0: auto)",
+                       [](S& s) -> double& { return s.output.xt_interval; }, 1e-3, nonnegative));
+    k.push_back(boolean("output", "plots", "write PNG figures",
+                        [](S& s) -> bool& { return s.output.plots; }));
+    return k;
+  }();
+  return keys;
+}
+
+// Top-level keys that describe a scene without changing it.
+const std::vector<std::string>& meta_keys() {
+  static const std::vector<std::string> k{"title", "description", "figure"};
+  return k;
+}
+
+std::size_t levenshtein(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t sub = prev[j - 1] + (std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+const Key* find_key(const std::string& path) {
+  for (const auto& k : schema())
+    if (k.path() == path) return &k;
+  return nullptr;
+}
+
+// Apply one --set override to the parsed table.
+void apply_override(toml::table& root, const std::string& spec, const std::string& file) {
+  const auto eq = spec.find('=');
+  const std::string where = file + " (--set)";
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(where, spec, "", "expected --set KEY=VALUE with a dotted key, e.g. material.E_A_MPa=60000");
+  const std::string key = spec.substr(0, eq);
+  const std::string text = spec.substr(eq + 1);
+  std::vector<std::string> parts;
+  for (std::size_t start = 0;;) {
+    const auto dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  // The value is read as a TOML value; a bare word that is not TOML is read as a string.
+  toml::table holder;
+  try {
+    holder = toml::parse("v = " + text);
+  } catch (const toml::parse_error&) {
+    holder.insert_or_assign("v", text);
+  }
+  if (holder.get("v")->is_table()) throw InputError(where, key, text, "a table cannot be set with --set");
+  toml::table* tab = &root;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    if (parts[i].empty()) throw InputError(where, key, text, "empty component in dotted key");
+    toml::node* n = tab->get(parts[i]);
+    if (!n) {
+      tab->insert(parts[i], toml::table{});
+      n = tab->get(parts[i]);
+    }
+    if (!n->is_table()) throw InputError(where, key, text, fmt::format("{} is not a table", parts[i]));
+    tab = n->as_table();
+  }
+  if (parts.back().empty()) throw InputError(where, key, text, "empty component in dotted key");
+  tab->insert_or_assign(parts.back(), *holder.get("v"));
+}
+
+}  // namespace
+
+std::string nearest(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  for (const auto& c : candidates) {
+    const std::size_t d = levenshtein(word, c);
+    if (d < best_d) { best_d = d; best = c; }
+  }
+  const std::size_t limit = std::max<std::size_t>(2, word.size() / 3);
+  return best_d <= limit ? best : std::string{};
+}
+
+std::vector<std::string> known_keys() {
+  std::vector<std::string> out;
+  for (const auto& k : schema()) out.push_back(k.path());
+  return out;
+}
+
+namespace {
+
+void check_unknown_keys(const toml::table& root, const std::string& file) {
+  std::vector<std::string> tables, all = known_keys();
+  for (const auto& k : schema())
+    if (std::find(tables.begin(), tables.end(), k.table) == tables.end()) tables.push_back(k.table);
+  for (auto&& [k, v] : root) {
+    const std::string key(k.str());
+    if (std::find(meta_keys().begin(), meta_keys().end(), key) != meta_keys().end()) continue;
+    if (!v.is_table()) {
+      if (std::find(tables.begin(), tables.end(), key) != tables.end())
+        throw InputError(file, key, node_text(v), "expected a table [" + key + "]");
+      auto near = nearest(key, all);
+      if (near.empty()) near = nearest(key, meta_keys());
+      throw InputError(file, key, node_text(v),
+                       "unknown key" + (near.empty() ? std::string{} : "; did you mean " + near + "?"));
+    }
+    if (std::find(tables.begin(), tables.end(), key) == tables.end()) {
+      const auto near = nearest(key, tables);
+      throw InputError(file, key, "{table}",
+                       "unknown table" + (near.empty() ? std::string{} : "; did you mean [" + near + "]?"));
+    }
+    for (auto&& [sk, sv] : *v.as_table()) {
+      const std::string path = key + "." + std::string(sk.str());
+      if (find_key(path)) continue;
+      std::vector<std::string> same_table;
+      for (const auto& kk : schema())
+        if (kk.table == key) same_table.push_back(kk.path());
+      auto near = nearest(path, same_table);
+      if (near.empty()) near = nearest(path, all);
+      throw InputError(file, path, node_text(sv),
+                       "unknown key" + (near.empty() ? std::string{} : "; did you mean " + near + "?"));
+    }
+  }
+}
+
+void validate(const Scene& s, const std::string& file) {
+  auto fail = [&](const std::string& key, double v, const std::string& why) {
+    throw InputError(file, key, fmt::format("{:g}", v), why);
+  };
+  const auto& m = s.material;
+  if (m.sigma_f0_tr < m.sigma_s0_tr)
+    fail("material.sigma_f0_tr_MPa", units::Pa_to_MPa(m.sigma_f0_tr),
+         fmt::format("must not be below sigma_s0_tr_MPa = {:g}", units::Pa_to_MPa(m.sigma_s0_tr)));
+  if (s.rod.cfl > 1.0 && !s.solver.force_dt)
+    fail("rod.cfl", s.rod.cfl, "must be at most 1 (set solver.force_dt = true for stability studies)");
+  for (double t : s.output.profile_times)
+    if (t > s.output.end_time * (1 + 1e-12))
+      fail("output.profile_times_ms", units::s_to_ms(t),
+           fmt::format("output time is past end_time_ms = {:g}", units::s_to_ms(s.output.end_time)));
+  for (double g : s.output.gauges)
+    if (g > s.rod.length * (1 + 1e-12))
+      fail("output.gauges_m", g, fmt::format("gauge is outside the rod (length_m = {:g})", s.rod.length));
+  for (std::size_t i = 1; i < s.output.profile_times.size(); ++i)
+    if (!(s.output.profile_times[i] > s.output.profile_times[i - 1]))
+      fail("output.profile_times_ms", units::s_to_ms(s.output.profile_times[i]), "times must increase strictly");
+}
+
+LoadedCase load_table(toml::table root, const std::string& file, const std::vector<std::string>& overrides) {
+  for (const auto& o : overrides) apply_override(root, o, file);
+  check_unknown_keys(root, file);
+  if (!root.get("output") || !root["output"]["end_time_ms"])
+    throw InputError(file, "output.end_time_ms", "", "missing required key");
+  if (!root.get("material") || !root["material"]["preset"])
+    throw InputError(file, "material.preset", "", "missing required key (niti-tension or niti-compression)");
+
+  LoadedCase out;
+  Scene& s = out.scene;
+  s.source = file;
+  {
+    auto slash = file.find_last_of('/');
+    std::string stem = file.substr(slash == std::string::npos ? 0 : slash + 1);
+    if (auto dot = stem.rfind(".toml"); dot != std::string::npos) stem = stem.substr(0, dot);
+    s.name = stem;
+  }
+  LoadingScratch scratch;
+  g_loading = &scratch;
+  try {
+    for (const auto& k : schema()) {
+      const toml::node* n = root.at_path(k.path()).node();
+      if (n) k.set(s, *n);
+    }
+  } catch (const KeyError& e) {
+    g_loading = nullptr;
+    throw InputError(file, e.key, e.value, e.reason);
+  }
+  g_loading = nullptr;
+  if (root.get("loading")) {
+    if (!scratch.have_times) throw InputError(file, "loading.times_ms", "", "missing required key");
+    if (!scratch.have_values)
+      throw InputError(file, s.loading.kind == LoadKind::traction ? "loading.values_MPa" : "loading.values_m_per_s",
+                       "", "missing required key");
+    if (scratch.times.size() != scratch.values.size())
+      throw InputError(file, scratch.values_key, fmt::format("{} values", scratch.values.size()),
+                       fmt::format("must have as many values as loading.times_ms ({})", scratch.times.size()));
+    s.loading.history = History(scratch.times, scratch.values, scratch.ramp);
+  }
+  // The point path runs in the direction of strain_max.
+  if (s.output.profile_times.empty()) s.output.profile_times = {s.output.end_time};
+  if (s.output.gauges.empty())
+    s.output.gauges = {0.25 * s.rod.length, 0.5 * s.rod.length, 0.75 * s.rod.length};
+  // solver.rtol also sets the point integrator's, unless point_rtol is given.
+  if (!root.at_path("solver.point_rtol").node() && root.at_path("solver.rtol").node())
+    s.solver.point.rtol = s.solver.rtol;
+  validate(s, file);
+
+  // The resolved scene: every schema key with its value.
+  toml::table resolved;
+  for (const char* mk : {"title", "description", "figure"})
+    if (auto n = root.get(mk)) resolved.insert(mk, *n);
+  for (const auto& k : schema()) {
+    if (!resolved.get(k.table)) resolved.insert(k.table, toml::table{});
+    k.get(s, *resolved.get(k.table)->as_table());
+  }
+  std::ostringstream ts, js;
+  ts << toml::toml_formatter{resolved};
+  js << toml::json_formatter{resolved};
+  out.resolved_toml = ts.str();
+  out.resolved_json = js.str();
+  return out;
+}
+
+}  // namespace
+
+LoadedCase load_case(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "", "cannot read the file (does it exist?)");
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  if (in.bad()) throw InputError(path, "", "", "cannot read the file");
+  return load_case_text(buf.str(), path, overrides);
+}
+
+LoadedCase load_case_text(const std::string& text, const std::string& name,
+                          const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(name, fmt::format("line {}, column {}", e.source().begin.line, e.source().begin.column),
+                     "", fmt::format("TOML syntax error: {}", e.description()));
+  }
+  return load_table(std::move(root), name, overrides);
+}
+
+}  // namespace smawave::io

@@ -1,7 +1,13 @@
 #pragma once
-// Front analysis shared by the MPM and MOL rods (and applied to the reference's samples):
-// find the fronts between stress plateaus in an x-t field, fit position against time (GSL,
-// with standard error), and read the stress levels ahead and behind each front.
+// Front analysis shared by the MPM and MOL rods (and applicable to the reference's samples).
+//
+// Each x-t snapshot is split into stress plateaus (runs whose stress varies by less than
+// plateau_rel_tol of the peak stress over at least min_plateau_frac of the rod); between two
+// plateaus lies a front, placed where the profile crosses the mid level of the two plateaus.
+// Fronts are linked across snapshots into tracks (same direction, predicted position, matching
+// levels), and each track's position is fitted against time by least squares (GSL gsl_fit_linear)
+// with the standard error of the slope. A track's kind follows from the stress it brings the
+// material to, against the scene's thresholds.
 #include <vector>
 
 #include "smawave/core/result.hpp"
@@ -10,12 +16,37 @@
 namespace smawave {
 
 struct FrontOptions {
-  double plateau_rel_tol = 0.02;   // relative stress variation accepted inside a plateau
-  double min_jump_rel = 0.03;      // smallest jump (relative to the peak stress) that is a front
-  int min_samples = 4;             // fronts seen at fewer times are not fitted
+  double plateau_rel_tol = 0.01;   // stress variation inside a plateau, relative to the peak
+  double min_plateau_frac = 0.01;  // shortest plateau, as a fraction of the rod length
+  double min_jump_rel = 0.03;      // smallest jump between plateaus (relative to the peak)
+  int min_samples = 4;             // tracks seen at fewer snapshots are not reported
 };
+
+// A front found in one snapshot.
+struct FrontSample {
+  double x = 0.0;       // m, where the profile crosses the mid level
+  double ahead = 0.0;   // Pa, plateau on the x < front side (toward the fixed end)
+  double behind = 0.0;  // Pa, plateau on the x > front side (toward the loaded end)
+};
+
+// The fronts of one profile (x increasing), in order of x.
+std::vector<FrontSample> find_fronts(const std::vector<double>& x, const std::vector<double>& stress,
+                                     double peak, const FrontOptions& opt = {});
+
+// Stage name of the stress level `stress` (Pa) for the scene's material at its nominal rate.
+std::string stage_of_level(double stress, const Scene& scene);
 
 // Measure the wave table of a rod result from its x-t field.
 std::vector<Wave> measure_waves(const XTField& xt, const Scene& scene, const FrontOptions& opt = {});
+
+// Measure the reflection at the fixed end from the x-t field and the measured waves:
+// incident stress, the increment at the wall after the first reflection, eqs. (72b) and (74).
+Reflection measure_reflection(const XTField& xt, const std::vector<Wave>& waves, const Scene& scene);
+
+// Linear least-squares fit y = c0 + c1 x with the standard error of c1 (GSL).
+struct LineFit {
+  double c0 = 0.0, c1 = 0.0, c1_stderr = 0.0;
+};
+LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y);
 
 }  // namespace smawave

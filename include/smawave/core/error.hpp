@@ -45,3 +45,10 @@ class InternalError : public std::logic_error {
 };
 
 }  // namespace smawave
+
+namespace smawave {
+// A capability that a later issue fills in; the CLI exits 4 and writes nothing.
+class NotImplemented : public std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+}  // namespace smawave

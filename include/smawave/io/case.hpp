@@ -1,0 +1,29 @@
+#pragma once
+// Case files (TOML, toml++): read, apply --set overrides, type-check against the schema, convert
+// to SI and validate. Every failure is an InputError naming the file, the key, the value and the
+// reason. The resolved scene (every key, after overrides and defaults) is kept for the manifest.
+#include <string>
+#include <vector>
+
+#include "smawave/scene/scene.hpp"
+
+namespace smawave::io {
+
+struct LoadedCase {
+  Scene scene;
+  std::string resolved_toml;  // every schema key with its resolved value
+  std::string resolved_json;  // the same, as JSON (for manifest.json)
+};
+
+// overrides: "dotted.key=VALUE", VALUE read as a TOML value (a bare word is read as a string).
+LoadedCase load_case(const std::string& path, const std::vector<std::string>& overrides = {});
+// The same from TOML text (tests, built-in scenes); `name` stands in for the file name.
+LoadedCase load_case_text(const std::string& toml_text, const std::string& name,
+                          const std::vector<std::string>& overrides = {});
+
+// Every key the schema knows, as "table.key" (for help and for nearest-key suggestions).
+std::vector<std::string> known_keys();
+// Levenshtein-nearest of `candidates` to `word` (empty if nothing is reasonably close).
+std::string nearest(const std::string& word, const std::vector<std::string>& candidates);
+
+}  // namespace smawave::io

@@ -1,0 +1,24 @@
+#pragma once
+// The work behind each subcommand, callable from tests and from the validation suite.
+// The CLI only parses arguments, calls these, and reports.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "smawave/core/result.hpp"
+#include "smawave/io/case.hpp"
+#include "smawave/io/output.hpp"
+
+namespace smawave::io {
+
+// Run the scene's rod solver, measure the wave table (MPM, MOL) and write every output of a
+// run into the stage: profiles.csv, gauges.csv, xt.csv, summary.json, plots. Returns the result.
+RodResult run_scene(const LoadedCase& lc, const OutputStage& stage, std::vector<std::string>& notes);
+
+// Drive one material point through the scene's [point] path; writes point.csv and plots.
+void run_point(const LoadedCase& lc, const OutputStage& stage, std::vector<std::string>& notes);
+
+// One line per wave for the terminal.
+std::string wave_table_text(const RodResult& r);
+
+}  // namespace smawave::io

@@ -1,0 +1,98 @@
+#include "smawave/io/commands.hpp"
+
+#include <chrono>
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include "smawave/analysis/fronts.hpp"
+#include "smawave/core/error.hpp"
+#include "smawave/core/units.hpp"
+#include "smawave/rod/run.hpp"
+
+#if __has_include("smawave/point/driver.hpp")
+#include "smawave/point/driver.hpp"
+#define SMAWAVE_HAVE_POINT_DRIVER 1
+#endif
+
+namespace smawave::io {
+
+RodResult run_scene(const LoadedCase& lc, const OutputStage& stage, std::vector<std::string>& notes) {
+  const Scene& s = lc.scene;
+  if (s.loading.history.empty())
+    throw InputError(s.source, "loading.times_ms", "", "missing required key (a rod scene needs a [loading] history)");
+  const auto t0 = std::chrono::steady_clock::now();
+  RodResult r = run_rod(s);
+  const double cpu = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!r.stats.count("wall_s")) r.stats["wall_s"] = cpu;
+  if (r.solver != "reference" && r.waves.empty() && !r.xt.t.empty()) r.waves = measure_waves(r.xt, s);
+  if (!r.reflection.present && !r.xt.t.empty()) r.reflection = measure_reflection(r.xt, r.waves, s);
+  write_profiles_csv(stage.file("profiles.csv"), r);
+  write_gauges_csv(stage.file("gauges.csv"), r);
+  write_xt_csv(stage.file("xt.csv"), r);
+  write_summary_json(stage.file("summary.json"), r, s);
+  for (const auto& n : r.notes) notes.push_back(n);
+  if (s.output.plots) {
+    std::string note;
+    if (!run_plot_script("plot_run.py", {stage.dir().string(), s.name + " (" + r.solver + ")"}, note))
+      notes.push_back(note);
+  }
+  return r;
+}
+
+void run_point(const LoadedCase& lc, const OutputStage& stage, std::vector<std::string>& notes) {
+#ifdef SMAWAVE_HAVE_POINT_DRIVER
+  const Scene& s = lc.scene;
+  Model1D model(s.material, s.physics);
+  auto integ = make_point_integrator(s.solver.point_integrator, model, s.solver.point);
+  PointPath path;
+  path.control = s.point.control;
+  path.strain_rate = s.point.strain_rate;
+  path.strain_max = s.point.strain_max;
+  path.stress_max = s.point.stress_max;
+  path.unload = s.point.unload;
+  path.samples = s.point.samples;
+  const auto rows = drive_point(model, *integ, path, s.rod.density);
+  std::ofstream out(stage.file("point.csv"));
+  if (!out) throw InputError(stage.file("point.csv").string(), "--out", "", "cannot write the file");
+  out << "time_s,strain,stress_MPa,eps_tr,eps_p,n,R_MPa,stage,speed_m_per_s\n";
+  for (const auto& r : rows)
+    out << fmt::format("{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.6g},{:.6g},{},{:.6g}\n", r.t, r.strain,
+                       units::Pa_to_MPa(r.stress), r.eps_tr, r.eps_p, r.n, units::Pa_to_MPa(r.R),
+                       stage_name(r.stage), r.speed);
+  out.close();
+  const auto& st = integ->stats();
+  std::ofstream js(stage.file("point_stats.json"));
+  js << fmt::format(
+      "{{\"integrator\": \"{}\", \"calls\": {}, \"elastic_skips\": {}, \"steps\": {}, \"rhs_evals\": {}, "
+      "\"jac_evals\": {}, \"nonlin_iters\": {}, \"error_test_fails\": {}, \"conv_fails\": {}, "
+      "\"not_converged\": {}}}\n",
+      integ->name(), st.calls, st.elastic_skips, st.steps, st.rhs_evals, st.jac_evals, st.nonlin_iters,
+      st.error_test_fails, st.conv_fails, st.not_converged);
+  if (s.output.plots) {
+    std::string note;
+    if (!run_plot_script("plot_point.py", {stage.dir().string(), s.name}, note)) notes.push_back(note);
+  }
+#else
+  (void)lc;
+  (void)stage;
+  (void)notes;
+  throw NotImplemented("smawave point is not available yet: the point driver of issue [model] is not built");
+#endif
+}
+
+std::string wave_table_text(const RodResult& r) {
+  std::string out = fmt::format("{:<28} {:>10} {:>8} {:>11} {:>11} {:>9} {:>9}\n", "wave", "speed m/s", "+-",
+                                "ahead MPa", "behind MPa", "born ms", "died ms");
+  for (const auto& w : r.waves)
+    out += fmt::format("{:<28} {:>10.1f} {:>8.1f} {:>11.1f} {:>11.1f} {:>9.4f} {:>9}\n", w.kind, w.speed,
+                       w.speed_stderr, units::Pa_to_MPa(w.stress_ahead), units::Pa_to_MPa(w.stress_behind),
+                       units::s_to_ms(w.born_t), w.died_t ? fmt::format("{:.4f}", units::s_to_ms(*w.died_t)) : "-");
+  if (r.reflection.present)
+    out += fmt::format("reflection: incident {:.1f} MPa, increment {:.1f} MPa (eq. 72b: {:.1f}, eq. 74: {:.1f})\n",
+                       units::Pa_to_MPa(r.reflection.incident), units::Pa_to_MPa(r.reflection.reflected_increment),
+                       units::Pa_to_MPa(r.reflection.eq72b), units::Pa_to_MPa(r.reflection.eq74));
+  return out;
+}
+
+}  // namespace smawave::io

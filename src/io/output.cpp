@@ -1,0 +1,225 @@
+#include "smawave/io/output.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <ctime>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <unistd.h>
+
+#include <CLI/Version.hpp>
+#include <Eigen/Core>
+#include <boost/version.hpp>
+#include <fftw3.h>
+#include <fmt/format.h>
+#include <gsl/gsl_version.h>
+#include <nlohmann/json.hpp>
+#include <sundials/sundials_config.h>
+#include <toml++/toml.h>
+
+#include "smawave/core/error.hpp"
+#include "smawave/core/units.hpp"
+
+#ifndef SMAWAVE_GIT_COMMIT
+#define SMAWAVE_GIT_COMMIT "unknown"
+#endif
+
+namespace smawave::io {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+OutputStage::OutputStage(fs::path final_dir) : final_(std::move(final_dir)) {
+  const fs::path parent = final_.has_parent_path() ? final_.parent_path() : fs::path(".");
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  if (ec) throw InputError(final_.string(), "--out", final_.string(), "cannot create the parent directory: " + ec.message());
+  std::random_device rd;
+  staging_ = parent / fmt::format(".{}.staging-{}-{:x}", final_.filename().string(), ::getpid(), rd());
+  fs::create_directories(staging_, ec);
+  if (ec) throw InputError(final_.string(), "--out", final_.string(), "cannot create a directory there: " + ec.message());
+}
+
+OutputStage::~OutputStage() {
+  std::error_code ec;
+  if (!committed_) fs::remove_all(staging_, ec);
+}
+
+void OutputStage::commit() {
+  std::error_code ec;
+  fs::create_directories(final_, ec);
+  if (ec) throw InputError(final_.string(), "--out", final_.string(), "cannot create the directory: " + ec.message());
+  for (const auto& entry : fs::directory_iterator(staging_)) {
+    const fs::path target = final_ / entry.path().filename();
+    if (fs::is_directory(target) && !fs::is_directory(entry.path())) fs::remove_all(target);
+    if (fs::is_directory(entry.path())) fs::remove_all(target, ec);
+    fs::rename(entry.path(), target, ec);
+    if (ec) throw InputError(final_.string(), "--out", target.string(), "cannot move the output there: " + ec.message());
+  }
+  fs::remove_all(staging_, ec);
+  committed_ = true;
+}
+
+std::string version_string() {
+  return fmt::format("{} (git {})", SMAWAVE_VERSION, SMAWAVE_GIT_COMMIT);
+}
+
+fs::path source_dir() {
+  if (const char* home = std::getenv("SMAWAVE_HOME")) return home;
+  return SMAWAVE_SOURCE_DIR;
+}
+
+namespace {
+
+std::string iso_time(std::chrono::system_clock::time_point tp) {
+  const std::time_t t = std::chrono::system_clock::to_time_t(tp);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::ofstream open_out(const fs::path& file) {
+  std::ofstream out(file);
+  if (!out) throw InputError(file.string(), "--out", file.string(), "cannot write the file");
+  out.precision(10);
+  return out;
+}
+
+// Non-finite numbers never reach an output file: a solver that produced one has failed.
+double finite(double v, const char* what) {
+  if (!std::isfinite(v)) throw SolverError("output", what, 0, "NON_FINITE", 0.0, "a non-finite value reached the output");
+  return v;
+}
+
+}  // namespace
+
+void write_manifest(const fs::path& file, const LoadedCase& lc, const RunInfo& info, const std::string& extra_json) {
+  json m;
+  m["program"] = "smawave";
+  m["version"] = SMAWAVE_VERSION;
+  m["git_commit"] = SMAWAVE_GIT_COMMIT;
+  m["command"] = info.command;
+  m["argv"] = info.argv;
+  m["case_file"] = lc.scene.source;
+  m["scene"] = json::parse(lc.resolved_json);
+  m["scene_toml"] = lc.resolved_toml;
+  m["start_time_utc"] = iso_time(info.start);
+  m["wall_time_s"] = info.wall_s;
+  m["dependencies"] = {
+      {"sundials", SUNDIALS_VERSION},
+      {"eigen", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
+      {"gsl", GSL_VERSION},
+      {"fftw", std::string(fftw_version)},
+      {"boost", BOOST_LIB_VERSION},
+      {"tomlplusplus", fmt::format("{}.{}.{}", TOML_LIB_MAJOR, TOML_LIB_MINOR, TOML_LIB_PATCH)},
+      {"cli11", CLI11_VERSION},
+      {"fmt", fmt::format("{}.{}.{}", FMT_VERSION / 10000, FMT_VERSION / 100 % 100, FMT_VERSION % 100)},
+      {"nlohmann_json", fmt::format("{}.{}.{}", NLOHMANN_JSON_VERSION_MAJOR, NLOHMANN_JSON_VERSION_MINOR,
+                                    NLOHMANN_JSON_VERSION_PATCH)},
+      {"compiler", fmt::format("g++ {}.{}.{}", __GNUC__, __GNUC_MINOR__, __GNUC_PATCHLEVEL__)}};
+  m["extra"] = json::parse(extra_json);
+  auto out = open_out(file);
+  out << m.dump(2) << '\n';
+}
+
+void write_profiles_csv(const fs::path& file, const RodResult& r) {
+  auto out = open_out(file);
+  out << "time_ms,x_m,stress_MPa,velocity_m_per_s,strain\n";
+  for (const auto& p : r.profiles)
+    for (std::size_t i = 0; i < p.x.size(); ++i)
+      out << fmt::format("{:.6g},{:.8g},{:.8g},{:.8g},{:.8g}\n", units::s_to_ms(p.t), p.x[i],
+                         units::Pa_to_MPa(finite(p.stress[i], "profile stress")),
+                         finite(p.velocity[i], "profile velocity"),
+                         i < p.strain.size() ? finite(p.strain[i], "profile strain") : 0.0);
+}
+
+void write_gauges_csv(const fs::path& file, const RodResult& r) {
+  auto out = open_out(file);
+  out << "time_ms,gauge_m,stress_MPa,velocity_m_per_s\n";
+  for (const auto& g : r.gauges)
+    for (std::size_t i = 0; i < g.t.size(); ++i)
+      out << fmt::format("{:.8g},{:.6g},{:.8g},{:.8g}\n", units::s_to_ms(g.t[i]), g.x,
+                         units::Pa_to_MPa(finite(g.stress[i], "gauge stress")),
+                         i < g.velocity.size() ? finite(g.velocity[i], "gauge velocity") : 0.0);
+}
+
+void write_xt_csv(const fs::path& file, const RodResult& r) {
+  auto out = open_out(file);
+  out << "time_ms,x_m,stress_MPa\n";
+  const auto& xt = r.xt;
+  for (std::size_t it = 0; it < xt.t.size(); ++it)
+    for (std::size_t ix = 0; ix < xt.x.size(); ++ix)
+      out << fmt::format("{:.6g},{:.6g},{:.6g}\n", units::s_to_ms(xt.t[it]), xt.x[ix],
+                         units::Pa_to_MPa(finite(xt.at(it, ix), "x-t stress")));
+}
+
+void write_summary_json(const fs::path& file, const RodResult& r, const Scene& s) {
+  json j;
+  j["scene"] = s.name;
+  j["solver"] = r.solver;
+  j["method"] = r.method;
+  json waves = json::array();
+  for (const auto& w : r.waves) {
+    json o{{"kind", w.kind},
+           {"speed_m_per_s", finite(w.speed, "wave speed")},
+           {"speed_stderr_m_per_s", w.speed_stderr},
+           {"stress_ahead_MPa", units::Pa_to_MPa(w.stress_ahead)},
+           {"stress_behind_MPa", units::Pa_to_MPa(w.stress_behind)},
+           {"born_ms", units::s_to_ms(w.born_t)},
+           {"born_m", w.born_x},
+           {"samples", w.samples}};
+    o["died_ms"] = w.died_t ? json(units::s_to_ms(*w.died_t)) : json(nullptr);
+    o["died_m"] = w.died_x ? json(*w.died_x) : json(nullptr);
+    waves.push_back(o);
+  }
+  j["waves"] = waves;
+  if (r.reflection.present)
+    j["reflection"] = {{"incident_MPa", units::Pa_to_MPa(r.reflection.incident)},
+                       {"reflected_increment_MPa", units::Pa_to_MPa(r.reflection.reflected_increment)},
+                       {"eq72b_MPa", units::Pa_to_MPa(r.reflection.eq72b)},
+                       {"eq74_MPa", units::Pa_to_MPa(r.reflection.eq74)},
+                       {"time_ms", units::s_to_ms(r.reflection.t)}};
+  else
+    j["reflection"] = nullptr;
+  json energy = json::array();
+  for (const auto& e : r.energy)
+    energy.push_back({{"time_ms", units::s_to_ms(e.t)},
+                      {"external_work_J", e.external_work},
+                      {"kinetic_J", e.kinetic},
+                      {"stored_J", e.stored},
+                      {"dissipated_J", e.dissipated},
+                      {"balance_error", e.balance_error}});
+  j["energy"] = energy;
+  json stats = json::object();
+  for (const auto& [k, v] : r.stats) stats[k] = std::isfinite(v) ? json(v) : json(nullptr);
+  j["stats"] = stats;
+  j["notes"] = r.notes;
+  auto out = open_out(file);
+  out << j.dump(2) << '\n';
+}
+
+bool run_plot_script(const std::string& script, const std::vector<std::string>& args, std::string& note) {
+  const fs::path path = source_dir() / "scripts" / script;
+  if (!fs::exists(path)) {
+    note = "plot script not found: " + path.string();
+    return false;
+  }
+  std::string cmd = "python3 '" + path.string() + "'";
+  for (const auto& a : args) cmd += " '" + a + "'";
+  cmd += " 2>&1";
+  std::string output;
+  if (FILE* p = ::popen(cmd.c_str(), "r")) {
+    char buf[512];
+    while (std::fgets(buf, sizeof buf, p)) output += buf;
+    const int rc = ::pclose(p);
+    if (rc == 0) return true;
+    note = "plotting failed (" + script + "): " + output.substr(0, 300);
+    return false;
+  }
+  note = "cannot run python3 for " + script;
+  return false;
+}
+
+}  // namespace smawave::io

@@ -1,0 +1,151 @@
+#define BOOST_TEST_MODULE io
+// Case files: every kind of bad input gets an InputError naming file, key, value and reason.
+#include <boost/test/data/test_case.hpp>
+#include <boost/test/unit_test.hpp>
+
+#include "smawave/core/error.hpp"
+#include "smawave/io/case.hpp"
+
+using namespace smawave;
+namespace bdata = boost::unit_test::data;
+
+namespace {
+
+const std::string base = R"(
+[material]
+preset = "niti-tension"
+[rod]
+length_m = 1.0
+density_kg_m3 = 6450.0
+[loading]
+kind = "traction"
+times_ms = [0.0, 0.075]
+values_MPa = [500.0, 1000.0]
+[output]
+end_time_ms = 0.3
+profile_times_ms = [0.15, 0.3]
+)";
+
+// Expect load_case_text(text, overrides) to throw an InputError whose key is `key` and whose
+// message contains `needle`.
+void expect_error(const std::string& text, const std::vector<std::string>& sets, const std::string& key,
+                  const std::string& needle) {
+  try {
+    io::load_case_text(text, "case.toml", sets);
+    BOOST_ERROR("no error for key " << key);
+  } catch (const InputError& e) {
+    BOOST_TEST(e.key() == key);
+    BOOST_TEST(std::string(e.what()).find(needle) != std::string::npos, "message: " << e.what());
+    BOOST_TEST(std::string(e.what()).find('\n') == std::string::npos);
+    BOOST_TEST(std::string(e.what()).rfind("case.toml", 0) == 0);
+  }
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(reads_a_scene_in_si) {
+  const auto lc = io::load_case_text(base, "cases/fig10.toml");
+  BOOST_TEST(lc.scene.name == "fig10");
+  BOOST_TEST(lc.scene.material.E_A == 53453e6);
+  BOOST_TEST(lc.scene.loading.history.value(0.1e-3) == 1000e6);
+  BOOST_TEST(lc.scene.output.end_time == 0.3e-3, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(lc.scene.output.profile_times.size() == 2u);
+  BOOST_TEST(lc.resolved_toml.find("E_A_MPa = 53453") != std::string::npos);
+  BOOST_TEST(lc.resolved_json.find("\"sigma_y0_p_MPa\"") != std::string::npos);
+}
+
+BOOST_AUTO_TEST_CASE(compression_preset) {
+  auto text = base;
+  text.replace(text.find("niti-tension"), 12, "niti-compression");
+  const auto lc = io::load_case_text(text, "c.toml");
+  BOOST_TEST(lc.scene.material.E_A == 37130e6);
+  BOOST_TEST(lc.scene.material.E_M == 19280e6);
+  BOOST_TEST(lc.scene.material.sigma_y0_p == 1550e6);
+}
+
+BOOST_AUTO_TEST_CASE(overrides_by_dotted_path) {
+  const auto lc = io::load_case_text(base, "c.toml",
+                                     {"material.E_A_MPa=60000", "physics.plasticity=false", "solver.rod=mol",
+                                      "solver.point_integrator=\"cvode-bdf\"", "output.gauges_m=[0.1, 0.2]",
+                                      "rod.cells=64"});
+  BOOST_TEST(lc.scene.material.E_A == 60000e6);
+  BOOST_TEST(!lc.scene.physics.plasticity);
+  BOOST_TEST(lc.scene.solver.rod == "mol");
+  BOOST_TEST(lc.scene.solver.point_integrator == "cvode-bdf");
+  BOOST_TEST(lc.scene.output.gauges.size() == 2u);
+  BOOST_TEST(lc.scene.rod.cells == 64);
+  BOOST_TEST(lc.resolved_toml.find("E_A_MPa = 60000") != std::string::npos);
+}
+
+BOOST_AUTO_TEST_CASE(syntax_error) {
+  try {
+    io::load_case_text("[material\npreset = 1", "case.toml");
+    BOOST_ERROR("no error");
+  } catch (const InputError& e) {
+    BOOST_TEST(e.key().find("line 1") != std::string::npos);
+    BOOST_TEST(std::string(e.what()).find("TOML syntax error") != std::string::npos);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(unreadable_file) {
+  try {
+    io::load_case("/nonexistent/dir/case.toml");
+    BOOST_ERROR("no error");
+  } catch (const InputError& e) {
+    BOOST_TEST(e.file() == "/nonexistent/dir/case.toml");
+    BOOST_TEST(e.reason().find("cannot read") != std::string::npos);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(unknown_key_names_the_nearest) {
+  auto text = base;
+  text.insert(text.find("[rod]"), "E_A_Mpa = 5\n");
+  expect_error(text, {}, "material.E_A_Mpa", "did you mean material.E_A_MPa?");
+  expect_error(base, {"rod.lenght_m=2"}, "rod.lenght_m", "did you mean rod.length_m?");
+  expect_error(base + "[solvr]\nrod = \"mpm\"\n", {}, "solvr", "did you mean [solver]?");
+}
+
+BOOST_AUTO_TEST_CASE(wrong_types) {
+  expect_error(base, {"material.E_A_MPa=\"big\""}, "material.E_A_MPa", "expected a number");
+  expect_error(base, {"rod.cells=10.5"}, "rod.cells", "expected an integer");
+  expect_error(base, {"physics.plasticity=1"}, "physics.plasticity", "expected a boolean");
+  expect_error(base, {"solver.rod=3"}, "solver.rod", "expected a string");
+  expect_error(base, {"solver.rod=mmp"}, "solver.rod", "did you mean \"mpm\"?");
+  expect_error(base, {"loading.values_m_per_s=[1.0, 2.0]"}, "loading.values_m_per_s", "use values_MPa");
+}
+
+BOOST_AUTO_TEST_CASE(missing_required_keys) {
+  auto no_end = base;
+  no_end.erase(no_end.find("end_time_ms = 0.3\n"), 18);
+  expect_error(no_end, {}, "output.end_time_ms", "missing required key");
+  auto no_preset = base;
+  no_preset.erase(no_preset.find("preset = \"niti-tension\"\n"), 24);
+  expect_error(no_preset, {}, "material.preset", "missing required key");
+  auto no_values = base;
+  no_values.erase(no_values.find("values_MPa = [500.0, 1000.0]\n"), 29);
+  expect_error(no_values, {}, "loading.values_MPa", "missing required key");
+}
+
+BOOST_DATA_TEST_CASE(non_physical_values,
+                     bdata::make(std::vector<std::string>{"material.E_A_MPa=-5", "material.E_M_MPa=0",
+                                                          "rod.density_kg_m3=0", "rod.length_m=-1",
+                                                          "material.eps_m=0", "material.n1=0", "material.n2=-3",
+                                                          "material.Z1_MPa=0"}),
+                     set) {
+  const std::string key = set.substr(0, set.find('='));
+  expect_error(base, {set}, key, "must be positive");
+}
+
+BOOST_AUTO_TEST_CASE(inconsistent_values) {
+  expect_error(base, {"material.sigma_f0_tr_MPa=300"}, "material.sigma_f0_tr_MPa", "must not be below sigma_s0_tr_MPa");
+  expect_error(base, {"loading.times_ms=[0.1, 0.05]"}, "loading.times_ms", "increase strictly");
+  expect_error(base, {"output.profile_times_ms=[0.15, 0.5]"}, "output.profile_times_ms", "past end_time_ms");
+  expect_error(base, {"loading.times_ms=[0.0]"}, "loading.values_MPa", "as many values");
+  expect_error(base, {"output.gauges_m=[2.0]"}, "output.gauges_m", "outside the rod");
+  expect_error(base, {"material.preset=niti-steel"}, "material.preset", "niti-tension");
+}
+
+BOOST_AUTO_TEST_CASE(nearest_key) {
+  BOOST_TEST(io::nearest("cels", {"cells", "cfl", "length_m"}) == "cells");
+  BOOST_TEST(io::nearest("zzzzzzzz", {"cells", "cfl"}).empty());
+}
