@@ -145,30 +145,36 @@ Key choice(std::string tab, std::string name, std::string doc,
   return k;
 }
 
+// An array of finite numbers (a single number counts as a one-element array), each checked and scaled.
+std::vector<double> read_numbers(const toml::node& n, const std::string& path, double scale, const NumCheck& check,
+                                 bool allow_scalar = true) {
+  std::vector<double> out;
+  auto take = [&](const toml::node& el) {
+    bool ok = false;
+    const double v = as_number(el, ok);
+    if (!ok) throw KeyError{path, node_text(n), "expected an array of numbers"};
+    if (!std::isfinite(v)) throw KeyError{path, node_text(n), "values must be finite"};
+    if (auto why = check(v); !why.empty()) throw KeyError{path, node_text(n), "values " + why};
+    out.push_back(v * scale);
+  };
+  if (auto arr = n.as_array()) {
+    for (const auto& el : *arr) take(el);
+    if (!allow_scalar && out.empty()) throw KeyError{path, node_text(n), "expected a non-empty array of numbers"};
+  } else if (allow_scalar) {
+    take(n);
+  } else {
+    throw KeyError{path, node_text(n), "expected a non-empty array of numbers"};
+  }
+  return out;
+}
+
 Key number_array(std::string tab, std::string name, std::string doc,
                  std::function<std::vector<double>&(Scene&)> ref, double scale,
                  NumCheck check = any_value) {
   Key k{tab, name, Type::number_array, std::move(doc), {}, {}};
   const std::string path = tab + "." + name;
   k.set = [ref, scale, check, path](Scene& s, const toml::node& n) {
-    std::vector<double> out;
-    if (auto arr = n.as_array()) {
-      for (const auto& el : *arr) {
-        bool ok = false;
-        const double v = as_number(el, ok);
-        if (!ok) throw KeyError{path, node_text(n), "expected an array of numbers"};
-        if (!std::isfinite(v)) throw KeyError{path, node_text(n), "values must be finite"};
-        if (auto why = check(v); !why.empty()) throw KeyError{path, node_text(n), "values " + why};
-        out.push_back(v * scale);
-      }
-    } else {
-      bool ok = false;  // a single number is accepted as a one-element array
-      const double v = as_number(n, ok);
-      if (!ok) throw KeyError{path, node_text(n), "expected an array of numbers"};
-      if (auto why = check(v); !why.empty()) throw KeyError{path, node_text(n), why};
-      out.push_back(v * scale);
-    }
-    ref(s) = std::move(out);
+    ref(s) = read_numbers(n, path, scale, check);
   };
   k.get = [ref, scale, name](const Scene& s, toml::table& t) {
     toml::array a;
@@ -317,16 +323,7 @@ const std::vector<Key>& schema() {
     {
       Key times{"loading", "times_ms", Type::number_array, "ms, start time of each load value", {}, {}};
       times.set = [](Scene&, const toml::node& n) {
-        auto arr = n.as_array();
-        if (!arr || arr->empty()) throw KeyError{"loading.times_ms", node_text(n), "expected a non-empty array of numbers"};
-        g_loading->times.clear();
-        for (const auto& el : *arr) {
-          bool ok = false;
-          const double v = as_number(el, ok);
-          if (!ok || !std::isfinite(v)) throw KeyError{"loading.times_ms", node_text(n), "expected an array of numbers"};
-          if (v < 0.0) throw KeyError{"loading.times_ms", node_text(n), "times must not be negative"};
-          g_loading->times.push_back(units::ms_to_s(v));
-        }
+        g_loading->times = read_numbers(n, "loading.times_ms", 1e-3, nonnegative, false);
         for (std::size_t i = 1; i < g_loading->times.size(); ++i)
           if (!(g_loading->times[i] > g_loading->times[i - 1]))
             throw KeyError{"loading.times_ms", node_text(n), "times must increase strictly"};
@@ -352,15 +349,7 @@ const std::vector<Key>& schema() {
           throw KeyError{path, node_text(n),
                          traction ? "not for kind = \"traction\" (use values_MPa)"
                                   : "not for kind = \"velocity\" (use values_m_per_s)"};
-        auto arr = n.as_array();
-        if (!arr || arr->empty()) throw KeyError{path, node_text(n), "expected a non-empty array of numbers"};
-        g_loading->values.clear();
-        for (const auto& el : *arr) {
-          bool ok = false;
-          const double v = as_number(el, ok);
-          if (!ok || !std::isfinite(v)) throw KeyError{path, node_text(n), "expected an array of numbers"};
-          g_loading->values.push_back(is_stress ? units::MPa_to_Pa(v) : v);
-        }
+        g_loading->values = read_numbers(n, path, is_stress ? 1e6 : 1.0, any_value, false);
         g_loading->have_values = true;
         g_loading->values_key = path;
       };
