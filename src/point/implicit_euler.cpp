@@ -1,0 +1,308 @@
+// Backward-Euler point integrators: return-map (Newton, consistent tangent) and semi-implicit
+// (the paper's iteration, section 2.5, Steps 1-8 with the convergence test of eq. 46).
+//
+// Both solve the same backward-Euler equations over a step h with the strain increment
+// de = eps_dot h. The unknowns are the inelastic multipliers g1 = lambda_1 h, g2 = lambda_2 h
+// (the equivalent inelastic strain increments of eqs. 36b, 37b); with the flow directions
+// d_i = sign of the elastic trial relative to the back stress, every state variable at the end
+// of the step follows in closed form from (g1, g2):
+//   eps_tr = eps_tr_n + d1 g1,   n = |eps_tr| / eps_m,   E = E(n)                (38a, 40a)
+//   a = (a_n + 3/2 k1 d1 g1) / (1 + k2 g1),  b = (b_n + 3/2 k3 d2 g2) / (1 + k4 g2)  (36c, 37c)
+//   R = (R_n + m R1 g2) / (1 + m g2)                                              (39)
+//   sigma = sigma_n + E (de - d1 g1 - d2 g2)                                      (40b, 41c)
+// and the equations are g_i = h rate_ref <F_i / Z_i>^n_i (eqs. 44a, 45a).
+//  - return-map: Newton's method on them (the inverted form F_i = Z_i (g_i / (rate_ref h))^(1/n_i)
+//    once the flow is stiff, which keeps Newton monotone), then the consistent tangent.
+//  - semi-implicit: the paper's fixed-point iteration g^(k+1) = h rate_ref <F(g^(k))/Z>^n, started
+//    from delta_0 = 0 (Step 1) and stopped by eq. (46) |g^(k+1) - g^(k)| < err g^(k).
+//    The fixed point contracts only when h dlambda/dF E < 1 (about h < 70 ns in the transforming
+//    tension state at 1000 1/s). When it does not converge within max_iters, or diverges, the
+//    step is split into two halves (recursively, at most 30 levels) and stats.not_converged is
+//    incremented once per failed attempt.
+// Saturation: if the transformation increment would carry |eps_tr| past eps_m, it is capped at
+// the remaining capacity g1 = eps_m - d1 eps_tr_n and the transformation equation is dropped
+// (n = 1 at the end of the step, where the flow is blocked). Active sets are checked after the
+// solve: a flow that was off in the trial but is on at the solution is switched on and the step
+// re-solved (at most 4 passes).
+#include <algorithm>
+#include <cmath>
+
+#include "common.hpp"
+
+namespace smawave::detail {
+
+namespace {
+
+constexpr double sgn(double x) noexcept { return x < 0.0 ? -1.0 : 1.0; }
+
+struct Eval {
+  State1D y;
+  double E = 0.0;
+  double F1 = 0.0, F2 = 0.0;
+  double F1_g1 = 0.0, F1_g2 = 0.0, F2_g1 = 0.0, F2_g2 = 0.0;  // dF_i / dg_j
+  double s_g1 = 0.0, s_g2 = 0.0;                              // d sigma / dg_j
+};
+
+struct Step {
+  const Model1D& m;
+  State1D yn;
+  double de = 0.0, h = 0.0;
+  Thresholds th;
+  double d1 = 1.0, d2 = 1.0;
+
+  void eval(double g1, double g2, Eval& o) const noexcept {
+    const MaterialParams& p = m.params();
+    const double H1 = 1.5 * p.k1, H3 = 1.5 * p.k3;
+    State1D& y = o.y;
+    y.eps_tr = yn.eps_tr + d1 * g1;
+    const double ae = std::abs(y.eps_tr);
+    const double nn = std::min(ae / p.eps_m, 1.0);
+    const double dn = (ae > 0.0 && ae < p.eps_m) ? d1 * sgn(y.eps_tr) / p.eps_m : 0.0;
+    o.E = (1.0 - nn) * p.E_A + nn * p.E_M;
+    y.a = (yn.a + H1 * d1 * g1) / (1.0 + p.k2 * g1);
+    const double a_g1 = (H1 * d1 - p.k2 * y.a) / (1.0 + p.k2 * g1);
+    y.eps_p = yn.eps_p + d2 * g2;
+    y.b = (yn.b + H3 * d2 * g2) / (1.0 + p.k4 * g2);
+    const double b_g2 = (H3 * d2 - p.k4 * y.b) / (1.0 + p.k4 * g2);
+    y.R = (yn.R + p.m * p.R1 * g2) / (1.0 + p.m * g2);
+    const double R_g2 = p.m * (p.R1 - y.R) / (1.0 + p.m * g2);
+    const double rem = de - d1 * g1 - d2 * g2;
+    y.stress = yn.stress + o.E * rem;
+    o.s_g1 = (p.E_M - p.E_A) * dn * rem - o.E * d1;
+    o.s_g2 = -o.E * d2;
+    o.F1 = d1 * (y.stress - y.a) - ((1.0 - nn) * th.sigma_s + nn * th.sigma_f);
+    o.F1_g1 = d1 * (o.s_g1 - a_g1) - (th.sigma_f - th.sigma_s) * dn;
+    o.F1_g2 = d1 * o.s_g2;
+    o.F2 = d2 * (y.stress - y.b) - th.sigma_y - y.R;
+    o.F2_g1 = d2 * o.s_g1;
+    o.F2_g2 = d2 * (o.s_g2 - b_g2) - R_g2;
+  }
+};
+
+struct Law {
+  double Z, nexp, rr;
+  void operator()(double F, double& lam, double& dlam) const noexcept {
+    Model1D::overstress(F, Z, nexp, rr, lam, dlam);
+  }
+};
+
+enum class Mode { newton, fixed_point };
+
+class BackwardEuler final : public PointIntegrator {
+ public:
+  BackwardEuler(const Model1D& m, const PointIntegratorOptions& o, Mode mode)
+      : PointIntegrator(m), opts_(o), mode_(mode) {}
+  std::string_view name() const noexcept override {
+    return mode_ == Mode::newton ? "return-map" : "semi-implicit";
+  }
+  double tangent() const noexcept override { return tangent_; }
+
+  void advance(State1D& y, double eps_dot, double dt, PointHint* hint) override {
+    ++stats_.calls;
+    State1D w = y;
+    if (elastic_trial(model_, w, eps_dot, dt, tangent_)) {
+      ++stats_.elastic_skips;
+      y = w;
+      return;
+    }
+    int nsub = 1;
+    if (opts_.fixed_step > 0.0) nsub = std::max(1, static_cast<int>(std::ceil(dt / opts_.fixed_step - 1e-9)));
+    const double h = dt / nsub;
+    for (int k = 0; k < nsub; ++k) substep(w, eps_dot, h, 0);
+    require_finite(w, name(), dt);
+    y = w;
+    if (hint) hint->h_last = h;
+  }
+
+ private:
+  void substep(State1D& y, double eps_dot, double h, int depth) {
+    if (step(y, eps_dot, h)) return;
+    ++stats_.not_converged;
+    if (depth >= 30)
+      throw SolverError(std::string(name()), mode_ == Mode::newton ? "newton" : "fixed_point", -1,
+                        "NOT_CONVERGED", h, "no convergence after 30 step halvings");
+    substep(y, eps_dot, 0.5 * h, depth + 1);
+    substep(y, eps_dot, 0.5 * h, depth + 1);
+  }
+
+  // One backward-Euler step; false (y unchanged) when the iteration did not converge.
+  bool step(State1D& y, double eps_dot, double h) {
+    const Model1D& m = model_;
+    const MaterialParams& p = m.params();
+    const Physics& ph = m.physics();
+    Step s{m, y, eps_dot * h, h, m.thresholds_for(eps_dot)};
+    const double trial = y.stress + m.modulus(y) * s.de;
+    s.d1 = sgn(trial - y.a);
+    s.d2 = sgn(trial - y.b);
+    ++stats_.steps;
+    Eval o;
+    s.eval(0.0, 0.0, o);
+    ++stats_.rhs_evals;
+    const bool tr_allowed =
+        ph.transformation && !(std::abs(y.eps_tr) >= p.eps_m && s.d1 * y.eps_tr > 0.0);
+    bool act1 = tr_allowed && o.F1 > 0.0;
+    bool act2 = ph.plasticity && o.F2 > 0.0;
+    const double gcap = p.eps_m - s.d1 * y.eps_tr;  // |eps_tr| <= eps_m  <=>  g1 <= gcap
+    bool capped = false;
+    double g1 = 0.0, g2 = 0.0;
+    if (act1 || act2) {
+      for (int pass = 0; pass < 4; ++pass) {
+        if (capped) g1 = gcap;
+        if (!act1 && !capped) g1 = 0.0;
+        if (!act2) g2 = 0.0;
+        const bool ok = mode_ == Mode::newton ? newton(s, act1, act2, g1, g2, o)
+                                              : fixed_point(s, act1, act2, g1, g2, o, gcap);
+        if (!ok) return false;
+        if (act1 && g1 > gcap) {
+          capped = true;
+          act1 = false;
+          continue;
+        }
+        bool again = false;
+        if (!act2 && ph.plasticity && o.F2 > 0.0) { act2 = true; again = true; }
+        if (!act1 && !capped && tr_allowed && o.F1 > 0.0) { act1 = true; again = true; }
+        if (!again) break;
+        if (pass == 3) return false;
+      }
+      if (capped) o.y.eps_tr = std::copysign(p.eps_m, o.y.eps_tr);
+    }
+    if (!finite(o.y)) return false;
+    tangent_ = (mode_ == Mode::newton && (act1 || act2)) ? consistent_tangent(s, act1, act2, g1, g2, o)
+                                                        : o.E;
+    y = o.y;
+    return true;
+  }
+
+  // Newton on r_i = g_i - h lambda_i(F_i) (or its inverted form when stiff).
+  bool newton(const Step& s, bool act1, bool act2, double& g1, double& g2, Eval& o) {
+    const MaterialParams& p = model_.params();
+    const Law L1{p.Z1, p.n1, p.rate_ref}, L2{p.Z2, p.n2, p.rate_ref};
+    const double rh = p.rate_ref * s.h;
+    for (int it = 0; it < opts_.max_iters; ++it) {
+      s.eval(g1, g2, o);
+      ++stats_.rhs_evals;
+      ++stats_.nonlin_iters;
+      ++stats_.jac_evals;
+      // rows: residual and its gradient per active flow
+      double r[2] = {0.0, 0.0}, J[2][2] = {{1.0, 0.0}, {0.0, 1.0}};
+      auto row = [&](int i, double g, double F, double Fg1, double Fg2, const Law& L,
+                     double Zi, double ni) {
+        double lam, dlam;
+        L(F, lam, dlam);
+        const double Fgi = i == 0 ? Fg1 : Fg2;
+        const bool stiff = g > 0.0 && s.h * dlam * std::abs(Fgi) > 1.0;
+        if (stiff) {
+          const double q = std::pow(g / rh, 1.0 / ni);
+          r[i] = F - Zi * q;
+          J[i][0] = Fg1;
+          J[i][1] = Fg2;
+          J[i][i] -= Zi * q / (ni * g);
+        } else {
+          r[i] = g - s.h * lam;
+          J[i][0] = -s.h * dlam * Fg1;
+          J[i][1] = -s.h * dlam * Fg2;
+          J[i][i] += 1.0;
+        }
+      };
+      if (act1) row(0, g1, o.F1, o.F1_g1, o.F1_g2, L1, p.Z1, p.n1);
+      if (act2) row(1, g2, o.F2, o.F2_g1, o.F2_g2, L2, p.Z2, p.n2);
+      if (!act1) { J[0][0] = 1.0; J[0][1] = 0.0; J[1][0] = 0.0; }
+      if (!act2) { J[1][1] = 1.0; J[1][0] = 0.0; J[0][1] = 0.0; }
+      const double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+      if (!(std::abs(det) > 0.0) || !std::isfinite(det)) return false;
+      const double dg1 = act1 ? -(J[1][1] * r[0] - J[0][1] * r[1]) / det : 0.0;
+      const double dg2 = act2 ? -(J[0][0] * r[1] - J[1][0] * r[0]) / det : 0.0;
+      const double n1 = g1 + dg1, n2 = g2 + dg2;
+      // keep the multipliers positive (Newton approaches from below for one flow)
+      g1 = act1 ? (n1 > 0.0 ? n1 : 0.5 * g1) : g1;
+      g2 = act2 ? (n2 > 0.0 ? n2 : 0.5 * g2) : g2;
+      if (!std::isfinite(g1) || !std::isfinite(g2)) return false;
+      const bool c1 = !act1 || std::abs(dg1) <= std::max(opts_.iter_tol * g1, 1e-18);
+      const bool c2 = !act2 || std::abs(dg2) <= std::max(opts_.iter_tol * g2, 1e-18);
+      if (c1 && c2) {
+        s.eval(g1, g2, o);
+        ++stats_.rhs_evals;
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // The paper's iteration: Delta eps^(k+1) = h lambda(F(state^(k))) (Steps 2-7), eq. (46).
+  bool fixed_point(const Step& s, bool act1, bool act2, double& g1, double& g2, Eval& o,
+                   double gcap) {
+    const MaterialParams& p = model_.params();
+    for (int it = 0; it < opts_.max_iters; ++it) {
+      s.eval(g1, g2, o);
+      ++stats_.rhs_evals;
+      ++stats_.nonlin_iters;
+      double lam, dlam, n1 = g1, n2 = g2;
+      if (act1) {
+        Model1D::overstress(o.F1, p.Z1, p.n1, p.rate_ref, lam, dlam);
+        // beyond the capacity the caller caps: stop iterating there
+        n1 = std::min(s.h * lam, gcap * (1.0 + 1e-12) + 1e-300);
+      }
+      if (act2) {
+        Model1D::overstress(o.F2, p.Z2, p.n2, p.rate_ref, lam, dlam);
+        n2 = s.h * lam;
+      }
+      if (!std::isfinite(n1) || !std::isfinite(n2)) return false;
+      const bool c1 = !act1 || (it > 0 && std::abs(n1 - g1) <= opts_.iter_tol * std::max(g1, 1e-300));
+      const bool c2 = !act2 || (it > 0 && std::abs(n2 - g2) <= opts_.iter_tol * std::max(g2, 1e-300));
+      g1 = n1;
+      g2 = n2;
+      if (act1 && g1 > gcap) return true;  // saturates within the step: capped by the caller
+      if (c1 && c2) {
+        s.eval(g1, g2, o);
+        ++stats_.rhs_evals;
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // d sigma_{n+1} / d eps_{n+1} at the converged solution (implicit function theorem on the
+  // direct residuals r_i = g_i - h lambda_i(F_i)).
+  double consistent_tangent(const Step& s, bool act1, bool act2, double, double,
+                            const Eval& o) const {
+    const MaterialParams& p = model_.params();
+    double l1 = 0, dl1 = 0, l2 = 0, dl2 = 0;
+    if (act1) Model1D::overstress(o.F1, p.Z1, p.n1, p.rate_ref, l1, dl1);
+    if (act2) Model1D::overstress(o.F2, p.Z2, p.n2, p.rate_ref, l2, dl2);
+    double J[2][2] = {{1.0, 0.0}, {0.0, 1.0}}, b[2] = {0.0, 0.0};
+    if (act1) {
+      J[0][0] = 1.0 - s.h * dl1 * o.F1_g1;
+      J[0][1] = -s.h * dl1 * o.F1_g2;
+      b[0] = s.h * dl1 * s.d1 * o.E;  // -dr_1 / d(de)
+    }
+    if (act2) {
+      J[1][0] = -s.h * dl2 * o.F2_g1;
+      J[1][1] = 1.0 - s.h * dl2 * o.F2_g2;
+      b[1] = s.h * dl2 * s.d2 * o.E;
+    }
+    if (!act1) J[1][0] = 0.0;
+    if (!act2) J[0][1] = 0.0;
+    const double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+    if (!(std::abs(det) > 0.0)) return o.E;
+    const double dg1 = (J[1][1] * b[0] - J[0][1] * b[1]) / det;
+    const double dg2 = (J[0][0] * b[1] - J[1][0] * b[0]) / det;
+    return o.E + o.s_g1 * dg1 + o.s_g2 * dg2;
+  }
+
+  PointIntegratorOptions opts_;
+  Mode mode_;
+  double tangent_ = 0.0;
+};
+
+}  // namespace
+
+std::unique_ptr<PointIntegrator> make_return_map(const Model1D& m,
+                                                 const PointIntegratorOptions& o) {
+  return std::make_unique<BackwardEuler>(m, o, Mode::newton);
+}
+std::unique_ptr<PointIntegrator> make_semi_implicit(const Model1D& m,
+                                                    const PointIntegratorOptions& o) {
+  return std::make_unique<BackwardEuler>(m, o, Mode::fixed_point);
+}
+
+}  // namespace smawave::detail

@@ -1,0 +1,371 @@
+// Point integrators built on SUNDIALS 6.4: arkode-dirk (ARKStep, implicit DIRK, dense direct
+// linear solver with the analytic Jacobian of Model1D), arkode-erk (ERKStep, adaptive explicit)
+// and cvode-bdf (CVODE BDF, dense direct, analytic Jacobian).
+//
+// Per advance(): the elastic trial first (no solver call when it stays inside both thresholds);
+// otherwise ReInit at t = 0 with the current state (memory is created once per object), initial
+// step from hint->h_last, stop time dt. Kinks of the right-hand side are located by rootfinding
+// on g = (F_tr, F_p, |eps_tr| - eps_m); at a root the solver is re-initialised at the root so no
+// step straddles the switch (one-step and multistep methods alike), |eps_tr| is snapped onto
+// eps_m at saturation, and after 20 restarts in one call rootfinding is switched off for the
+// rest of that call (a safeguard against chattering; never observed in the tests).
+#include <arkode/arkode_arkstep.h>
+#include <arkode/arkode_erkstep.h>
+#include <cvode/cvode.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "common.hpp"
+#include "sundials_util.hpp"
+
+namespace smawave::detail {
+
+namespace {
+
+constexpr int kRoots = 3;
+constexpr int kMaxRestarts = 20;
+
+class SundialsBase : public PointIntegrator {
+ public:
+  SundialsBase(const Model1D& m, const PointIntegratorOptions& o)
+      : PointIntegrator(m), opts_(o), ctx_(make_context()) {
+    y_ = NVector(N_VNew_Serial(State1D::size, ctx_.get()));
+    atol_ = NVector(N_VNew_Serial(State1D::size, ctx_.get()));
+    if (!y_ || !atol_) throw SolverError("sundials", "N_VNew_Serial", -1, "SUN_ERR_MEM", 0.0);
+    double* a = N_VGetArrayPointer(atol_.get());
+    for (int i = 0; i < State1D::size; ++i) a[i] = opts_.atol[static_cast<std::size_t>(i)];
+  }
+
+  double tangent() const noexcept override { return tangent_; }
+
+  void advance(State1D& y, double eps_dot, double dt, PointHint* hint) final {
+    ++stats_.calls;
+    State1D w = y;
+    if (elastic_trial(model_, w, eps_dot, dt, tangent_)) {
+      ++stats_.elastic_skips;
+      y = w;
+      return;
+    }
+    eps_dot_ = eps_dot;
+    w.store(N_VGetArrayPointer(y_.get()));
+    double h0 = 0.0;
+    if (opts_.fixed_step <= 0.0 && hint && hint->h_last > 0.0) h0 = std::min(hint->h_last, dt);
+    const bool roots = opts_.rootfinding;
+    set_roots(roots);
+    reinit(0.0, h0, dt);
+    int restarts = 0;
+    double t = 0.0;
+    for (;;) {
+      const int flag = evolve(dt, t);
+      guard_.rethrow_if_any();
+      collect();
+      if (flag < 0) throw SolverError(std::string(name()), evolve_name(), flag, flag_name(flag), t);
+      if (flag != root_flag() || t >= dt) break;
+      // Restart at the switch: the right-hand side changes its form here.
+      double* v = N_VGetArrayPointer(y_.get());
+      State1D s = State1D::unpack(v);
+      snap_saturation(model_, s);
+      s.store(v);
+      if (++restarts >= kMaxRestarts) set_roots(false);
+      reinit(t, 0.0, dt);
+    }
+    State1D out = State1D::unpack(N_VGetArrayPointer(y_.get()));
+    snap_saturation(model_, out);
+    require_finite(out, name(), t);
+    tangent_ = model_.modulus(out);
+    y = out;
+    if (hint) hint->h_last = last_step_;
+  }
+
+ protected:
+  static int rhs(sunrealtype, N_Vector y, N_Vector ydot, void* user) {
+    auto* self = static_cast<SundialsBase*>(user);
+    try {
+      const State1D s = State1D::unpack(N_VGetArrayPointer(y));
+      State1D d;
+      self->model_.rates(s, self->eps_dot_, d);
+      if (!finite(d)) return 1;  // recoverable: the solver retries with a smaller step
+      d.store(N_VGetArrayPointer(ydot));
+      return 0;
+    } catch (...) {
+      self->guard_.error = std::current_exception();
+      return -1;
+    }
+  }
+
+  static int jac(sunrealtype, N_Vector y, N_Vector, SUNMatrix J, void* user, N_Vector, N_Vector,
+                 N_Vector) {
+    auto* self = static_cast<SundialsBase*>(user);
+    try {
+      const State1D s = State1D::unpack(N_VGetArrayPointer(y));
+      Jacobian6 a;
+      self->model_.jacobian(s, self->eps_dot_, a);
+      for (sunindextype j = 0; j < State1D::size; ++j) {
+        double* col = SUNDenseMatrix_Column(J, j);
+        for (sunindextype i = 0; i < State1D::size; ++i) {
+          const double v = a[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+          if (!std::isfinite(v)) return 1;
+          col[i] = v;
+        }
+      }
+      return 0;
+    } catch (...) {
+      self->guard_.error = std::current_exception();
+      return -1;
+    }
+  }
+
+  static int roots_fn(sunrealtype, N_Vector y, sunrealtype* g, void* user) {
+    auto* self = static_cast<SundialsBase*>(user);
+    try {
+      const State1D s = State1D::unpack(N_VGetArrayPointer(y));
+      const Model1D& m = self->model_;
+      const Thresholds th = m.thresholds_for(self->eps_dot_);
+      const auto& ph = m.physics();
+      g[0] = ph.transformation ? m.F_tr(s, th) : 1.0;
+      g[1] = ph.plasticity ? m.F_p(s, th) : 1.0;
+      g[2] = ph.transformation ? std::abs(s.eps_tr) - m.params().eps_m : 1.0;
+      return 0;
+    } catch (...) {
+      self->guard_.error = std::current_exception();
+      return -1;
+    }
+  }
+
+  void check(int flag, const char* fn) const {
+    if (flag < 0) throw SolverError(std::string(name()), fn, flag, flag_name(flag), 0.0);
+  }
+  void set_roots(bool on) {
+    if (on == roots_on_) return;
+    root_init(on ? kRoots : 0);
+    roots_on_ = on;
+  }
+
+  virtual void reinit(double t0, double h0, double tstop) = 0;
+  virtual int evolve(double tout, double& t) = 0;
+  virtual void collect() = 0;  // add the solver counters of the last segment to stats_
+  virtual void root_init(int n) = 0;
+  virtual std::string flag_name(int flag) const = 0;
+  virtual const char* evolve_name() const noexcept = 0;
+  virtual int root_flag() const noexcept = 0;
+
+  PointIntegratorOptions opts_;
+  Context ctx_;
+  NVector y_, atol_;
+  CallbackGuard guard_;
+  double eps_dot_ = 0.0;
+  double tangent_ = 0.0;
+  double last_step_ = 0.0;
+  bool roots_on_ = false;
+};
+
+// --------------------------------------------------------------------------------------------
+void free_arkode(void* mem) { ARKStepFree(&mem); }
+void free_erk(void* mem) { ERKStepFree(&mem); }
+void free_cvode(void* mem) { CVodeFree(&mem); }
+using ArkMem = Owner<void*, free_arkode>;
+using ErkMem = Owner<void*, free_erk>;
+using CvMem = Owner<void*, free_cvode>;
+
+class ArkodeDirk final : public SundialsBase {
+ public:
+  ArkodeDirk(const Model1D& m, const PointIntegratorOptions& o) : SundialsBase(m, o) {
+    mem_ = ArkMem(ARKStepCreate(nullptr, rhs, 0.0, y_.get(), ctx_.get()));
+    if (!mem_) throw SolverError("arkode-dirk", "ARKStepCreate", -1, "ARK_MEM_NULL", 0.0);
+    void* a = mem_.get();
+    check(ARKStepSetUserData(a, this), "ARKStepSetUserData");
+    check(ARKStepSVtolerances(a, opts_.rtol, atol_.get()), "ARKStepSVtolerances");
+    A_ = Matrix(SUNDenseMatrix(State1D::size, State1D::size, ctx_.get()));
+    LS_ = LinSol(SUNLinSol_Dense(y_.get(), A_.get(), ctx_.get()));
+    if (!A_ || !LS_) throw SolverError("arkode-dirk", "SUNLinSol_Dense", -1, "SUN_ERR_MEM", 0.0);
+    check(ARKStepSetLinearSolver(a, LS_.get(), A_.get()), "ARKStepSetLinearSolver");
+    check(ARKStepSetJacFn(a, jac), "ARKStepSetJacFn");
+    if (!opts_.butcher_table.empty())
+      check(ARKStepSetTableName(a, opts_.butcher_table.c_str(), "ARKODE_ERK_NONE"),
+            "ARKStepSetTableName");
+    else if (opts_.order > 0)
+      check(ARKStepSetOrder(a, opts_.order), "ARKStepSetOrder");
+    check(ARKStepSetMaxNumSteps(a, opts_.max_steps), "ARKStepSetMaxNumSteps");
+    if (opts_.fixed_step > 0.0) check(ARKStepSetFixedStep(a, opts_.fixed_step), "ARKStepSetFixedStep");
+  }
+  std::string_view name() const noexcept override { return "arkode-dirk"; }
+
+ private:
+  void reinit(double t0, double h0, double tstop) override {
+    void* a = mem_.get();
+    check(ARKStepReInit(a, nullptr, rhs, t0, y_.get()), "ARKStepReInit");
+    if (opts_.fixed_step <= 0.0) check(ARKStepSetInitStep(a, h0), "ARKStepSetInitStep");
+    check(ARKStepSetStopTime(a, tstop), "ARKStepSetStopTime");
+  }
+  int evolve(double tout, double& t) override {
+    return ARKStepEvolve(mem_.get(), tout, y_.get(), &t, ARK_NORMAL);
+  }
+  void collect() override {
+    void* a = mem_.get();
+    long nst = 0, nfe = 0, nfi = 0, nje = 0, nni = 0, nls = 0, netf = 0, ncf = 0;
+    ARKStepGetNumSteps(a, &nst);
+    ARKStepGetNumRhsEvals(a, &nfe, &nfi);
+    ARKStepGetNumJacEvals(a, &nje);
+    ARKStepGetNumNonlinSolvIters(a, &nni);
+    ARKStepGetNumLinSolvSetups(a, &nls);
+    ARKStepGetNumErrTestFails(a, &netf);
+    ARKStepGetNumNonlinSolvConvFails(a, &ncf);
+    stats_.steps += nst;
+    stats_.rhs_evals += nfe + nfi;
+    stats_.jac_evals += nje;
+    stats_.nonlin_iters += nni;
+    stats_.lin_setups += nls;
+    stats_.error_test_fails += netf;
+    stats_.conv_fails += ncf;
+    double h = 0.0;
+    if (nst > 0 && ARKStepGetLastStep(a, &h) == ARK_SUCCESS) last_step_ = h;
+  }
+  void root_init(int n) override {
+    check(ARKStepRootInit(mem_.get(), n, n > 0 ? roots_fn : nullptr), "ARKStepRootInit");
+    if (n > 0) check(ARKStepSetNoInactiveRootWarn(mem_.get()), "ARKStepSetNoInactiveRootWarn");
+  }
+  std::string flag_name(int flag) const override {
+    return take_name(ARKStepGetReturnFlagName(flag));
+  }
+  const char* evolve_name() const noexcept override { return "ARKStepEvolve"; }
+  int root_flag() const noexcept override { return ARK_ROOT_RETURN; }
+
+  ArkMem mem_;
+  Matrix A_;
+  LinSol LS_;
+};
+
+class ArkodeErk final : public SundialsBase {
+ public:
+  ArkodeErk(const Model1D& m, const PointIntegratorOptions& o) : SundialsBase(m, o) {
+    mem_ = ErkMem(ERKStepCreate(rhs, 0.0, y_.get(), ctx_.get()));
+    if (!mem_) throw SolverError("arkode-erk", "ERKStepCreate", -1, "ARK_MEM_NULL", 0.0);
+    void* a = mem_.get();
+    check(ERKStepSetUserData(a, this), "ERKStepSetUserData");
+    check(ERKStepSVtolerances(a, opts_.rtol, atol_.get()), "ERKStepSVtolerances");
+    if (!opts_.butcher_table.empty())
+      check(ERKStepSetTableName(a, opts_.butcher_table.c_str()), "ERKStepSetTableName");
+    else if (opts_.order > 0)
+      check(ERKStepSetOrder(a, opts_.order), "ERKStepSetOrder");
+    check(ERKStepSetMaxNumSteps(a, opts_.max_steps), "ERKStepSetMaxNumSteps");
+    if (opts_.fixed_step > 0.0) check(ERKStepSetFixedStep(a, opts_.fixed_step), "ERKStepSetFixedStep");
+  }
+  std::string_view name() const noexcept override { return "arkode-erk"; }
+
+ private:
+  void reinit(double t0, double h0, double tstop) override {
+    void* a = mem_.get();
+    check(ERKStepReInit(a, rhs, t0, y_.get()), "ERKStepReInit");
+    if (opts_.fixed_step <= 0.0) check(ERKStepSetInitStep(a, h0), "ERKStepSetInitStep");
+    check(ERKStepSetStopTime(a, tstop), "ERKStepSetStopTime");
+  }
+  int evolve(double tout, double& t) override {
+    return ERKStepEvolve(mem_.get(), tout, y_.get(), &t, ARK_NORMAL);
+  }
+  void collect() override {
+    void* a = mem_.get();
+    long nst = 0, nfe = 0, netf = 0;
+    ERKStepGetNumSteps(a, &nst);
+    ERKStepGetNumRhsEvals(a, &nfe);
+    ERKStepGetNumErrTestFails(a, &netf);
+    stats_.steps += nst;
+    stats_.rhs_evals += nfe;
+    stats_.error_test_fails += netf;
+    double h = 0.0;
+    if (nst > 0 && ERKStepGetLastStep(a, &h) == ARK_SUCCESS) last_step_ = h;
+  }
+  void root_init(int n) override {
+    check(ERKStepRootInit(mem_.get(), n, n > 0 ? roots_fn : nullptr), "ERKStepRootInit");
+    if (n > 0) check(ERKStepSetNoInactiveRootWarn(mem_.get()), "ERKStepSetNoInactiveRootWarn");
+  }
+  std::string flag_name(int flag) const override {
+    return take_name(ERKStepGetReturnFlagName(flag));
+  }
+  const char* evolve_name() const noexcept override { return "ERKStepEvolve"; }
+  int root_flag() const noexcept override { return ARK_ROOT_RETURN; }
+
+  ErkMem mem_;
+};
+
+// CVODE has no fixed-step mode: opts.fixed_step is ignored here (documented in docs/model.md).
+class CvodeBdf final : public SundialsBase {
+ public:
+  CvodeBdf(const Model1D& m, const PointIntegratorOptions& o) : SundialsBase(m, o) {
+    mem_ = CvMem(CVodeCreate(CV_BDF, ctx_.get()));
+    if (!mem_) throw SolverError("cvode-bdf", "CVodeCreate", -1, "CV_MEM_NULL", 0.0);
+    void* c = mem_.get();
+    check(CVodeInit(c, rhs, 0.0, y_.get()), "CVodeInit");
+    check(CVodeSetUserData(c, this), "CVodeSetUserData");
+    check(CVodeSVtolerances(c, opts_.rtol, atol_.get()), "CVodeSVtolerances");
+    A_ = Matrix(SUNDenseMatrix(State1D::size, State1D::size, ctx_.get()));
+    LS_ = LinSol(SUNLinSol_Dense(y_.get(), A_.get(), ctx_.get()));
+    if (!A_ || !LS_) throw SolverError("cvode-bdf", "SUNLinSol_Dense", -1, "SUN_ERR_MEM", 0.0);
+    check(CVodeSetLinearSolver(c, LS_.get(), A_.get()), "CVodeSetLinearSolver");
+    check(CVodeSetJacFn(c, jac), "CVodeSetJacFn");
+    if (opts_.order > 0) check(CVodeSetMaxOrd(c, std::min(opts_.order, 5)), "CVodeSetMaxOrd");
+    check(CVodeSetMaxNumSteps(c, opts_.max_steps), "CVodeSetMaxNumSteps");
+  }
+  std::string_view name() const noexcept override { return "cvode-bdf"; }
+
+ private:
+  void reinit(double t0, double h0, double tstop) override {
+    void* c = mem_.get();
+    check(CVodeReInit(c, t0, y_.get()), "CVodeReInit");
+    check(CVodeSetInitStep(c, h0), "CVodeSetInitStep");
+    check(CVodeSetStopTime(c, tstop), "CVodeSetStopTime");
+  }
+  int evolve(double tout, double& t) override {
+    return CVode(mem_.get(), tout, y_.get(), &t, CV_NORMAL);
+  }
+  void collect() override {
+    void* c = mem_.get();
+    long nst = 0, nfe = 0, nje = 0, nni = 0, nls = 0, netf = 0, ncf = 0;
+    CVodeGetNumSteps(c, &nst);
+    CVodeGetNumRhsEvals(c, &nfe);
+    CVodeGetNumJacEvals(c, &nje);
+    CVodeGetNumNonlinSolvIters(c, &nni);
+    CVodeGetNumLinSolvSetups(c, &nls);
+    CVodeGetNumErrTestFails(c, &netf);
+    CVodeGetNumNonlinSolvConvFails(c, &ncf);
+    stats_.steps += nst;
+    stats_.rhs_evals += nfe;
+    stats_.jac_evals += nje;
+    stats_.nonlin_iters += nni;
+    stats_.lin_setups += nls;
+    stats_.error_test_fails += netf;
+    stats_.conv_fails += ncf;
+    double h = 0.0;
+    if (nst > 0 && CVodeGetLastStep(c, &h) == CV_SUCCESS) last_step_ = h;
+  }
+  void root_init(int n) override {
+    check(CVodeRootInit(mem_.get(), n, n > 0 ? roots_fn : nullptr), "CVodeRootInit");
+    if (n > 0) check(CVodeSetNoInactiveRootWarn(mem_.get()), "CVodeSetNoInactiveRootWarn");
+  }
+  std::string flag_name(int flag) const override {
+    return take_name(CVodeGetReturnFlagName(flag));
+  }
+  const char* evolve_name() const noexcept override { return "CVode"; }
+  int root_flag() const noexcept override { return CV_ROOT_RETURN; }
+
+  CvMem mem_;
+  Matrix A_;
+  LinSol LS_;
+};
+
+}  // namespace
+
+std::unique_ptr<PointIntegrator> make_arkode_dirk(const Model1D& m,
+                                                  const PointIntegratorOptions& o) {
+  return std::make_unique<ArkodeDirk>(m, o);
+}
+std::unique_ptr<PointIntegrator> make_arkode_erk(const Model1D& m,
+                                                 const PointIntegratorOptions& o) {
+  return std::make_unique<ArkodeErk>(m, o);
+}
+std::unique_ptr<PointIntegrator> make_cvode_bdf(const Model1D& m,
+                                                const PointIntegratorOptions& o) {
+  return std::make_unique<CvodeBdf>(m, o);
+}
+
+}  // namespace smawave::detail

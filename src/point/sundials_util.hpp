@@ -1,0 +1,76 @@
+#pragma once
+// SUNDIALS at the boundary: move-only RAII owners and flag checks (private to the point layer).
+#include <cstdlib>
+#include <exception>
+#include <string>
+#include <utility>
+
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "smawave/core/error.hpp"
+
+namespace smawave::detail {
+
+// Owner of one SUNDIALS handle with a destroy function.
+template <class T, void (*Destroy)(T)>
+class Owner {
+ public:
+  Owner() = default;
+  explicit Owner(T h) : h_(h) {}
+  Owner(const Owner&) = delete;
+  Owner& operator=(const Owner&) = delete;
+  Owner(Owner&& o) noexcept : h_(std::exchange(o.h_, nullptr)) {}
+  Owner& operator=(Owner&& o) noexcept {
+    if (this != &o) { reset(); h_ = std::exchange(o.h_, nullptr); }
+    return *this;
+  }
+  ~Owner() { reset(); }
+  T get() const noexcept { return h_; }
+  explicit operator bool() const noexcept { return h_ != nullptr; }
+
+ private:
+  void reset() noexcept {
+    if (h_) Destroy(h_);
+    h_ = nullptr;
+  }
+  T h_ = nullptr;
+};
+
+inline void free_context(SUNContext c) { SUNContext_Free(&c); }
+inline void free_nvector(N_Vector v) { N_VDestroy(v); }
+inline void free_matrix(SUNMatrix m) { SUNMatDestroy(m); }
+inline void free_linsol(SUNLinearSolver s) { SUNLinSolFree(s); }
+
+using Context = Owner<SUNContext, free_context>;
+using NVector = Owner<N_Vector, free_nvector>;
+using Matrix = Owner<SUNMatrix, free_matrix>;
+using LinSol = Owner<SUNLinearSolver, free_linsol>;
+
+inline Context make_context() {
+  SUNContext c = nullptr;
+  if (SUNContext_Create(nullptr, &c) != 0 || !c)
+    throw SolverError("sundials", "SUNContext_Create", -1, "SUN_ERR", 0.0);
+  return Context(c);
+}
+
+// Names returned by *GetReturnFlagName are malloc'ed: copy and free.
+inline std::string take_name(char* s) {
+  std::string r = s ? s : "UNKNOWN";
+  std::free(s);
+  return r;
+}
+
+// Exception raised inside a C callback: stored and rethrown after the SUNDIALS call returns.
+struct CallbackGuard {
+  std::exception_ptr error;
+  void rethrow_if_any() {
+    if (error) std::rethrow_exception(std::exchange(error, nullptr));
+  }
+};
+
+}  // namespace smawave::detail
