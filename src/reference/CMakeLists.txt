@@ -1,4 +1,4 @@
 smawave_layer(reference
-  SOURCES reference.cpp
+  SOURCES backbone.cpp riemann.cpp front_tracking.cpp reference.cpp
   DEPENDS scene
   LIBS GSL::gsl)

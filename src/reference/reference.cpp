@@ -1,4 +1,247 @@
+// run_reference: the exact (front-tracking) solution of a scene's rod, sampled like the rod
+// solvers' output. Method and validity: docs/reference.md.
+//
+// The scene is solved in the loading direction (tension: as is; compression: the mirror image
+// eps -> -eps, v -> -v, sigma -> -sigma, which maps solutions of the p-system onto solutions),
+// on a polygon of Scene.solver.reference_segments segments of the backbone
+// (Scene.solver.backbone = "driven" | "rate_independent").
 #include "smawave/reference/reference.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
 #include "smawave/core/error.hpp"
-// placeholder: implemented by the [reference] issue
-namespace smawave { RodResult run_reference(const Scene&) { throw InternalError("reference solver not implemented yet"); } }
+#include "smawave/core/units.hpp"
+#include "smawave/reference/backbone.hpp"
+#include "smawave/reference/front_tracking.hpp"
+
+namespace smawave {
+
+namespace ref = reference;
+
+namespace {
+
+constexpr int kRampSubsteps = 50;  // a ramp is replaced by this many steps per interval
+
+// Piecewise-constant steps of the loading history, in the loading direction (sign s applied).
+void history_steps(const History& h, double s, std::vector<double>& times,
+                   std::vector<double>& values) {
+  const auto& bt = h.breakpoints();
+  if (!h.ramp()) {
+    for (std::size_t k = 0; k < bt.size(); ++k) {
+      times.push_back(std::max(bt[k], 0.0));
+      values.push_back(s * h.values()[k]);
+    }
+    return;
+  }
+  std::vector<double> knots;
+  if (bt.front() > 0.0) knots.push_back(0.0);
+  knots.insert(knots.end(), bt.begin(), bt.end());
+  for (std::size_t k = 0; k + 1 < knots.size(); ++k) {
+    const double dt = (knots[k + 1] - knots[k]) / kRampSubsteps;
+    for (int j = 0; j < kRampSubsteps; ++j) {
+      times.push_back(knots[k] + j * dt);
+      values.push_back(s * h.value(knots[k] + (j + 0.5) * dt));
+    }
+  }
+  times.push_back(knots.back());
+  values.push_back(s * h.value(knots.back()));
+}
+
+std::string kind_of(const ref::WaveRecord& w) {
+  std::string base =
+      w.stage == Stage::mixed ? std::string("composite") : std::string(stage_name(w.stage));
+  return w.family > 0 ? "reflected_" + base : base;
+}
+
+}  // namespace
+
+RodResult run_reference(const Scene& sc) {
+  const auto& h = sc.loading.history;
+  if (h.empty() || h.max_abs() == 0.0)
+    throw InputError(sc.source, "loading.history", "", "the reference needs a nonzero load");
+  // Loading direction: the sign of the largest load.
+  double sgn = 1.0;
+  {
+    double best = 0.0;
+    for (double v : h.values())
+      if (std::abs(v) > best) { best = std::abs(v); sgn = v < 0.0 ? -1.0 : 1.0; }
+  }
+  for (double v : h.values())
+    if (v * sgn < 0.0)
+      throw InputError(sc.source, "loading.history", std::to_string(v),
+                       "the reference covers monotone loading in one direction only");
+  const bool traction = sc.loading.kind == LoadKind::traction;
+  const double rho = sc.rod.density, L = sc.rod.length;
+  const double load_max = h.max_abs();
+  // Range of the backbone: a reflection at the fixed end can double the stress.
+  const double sigma_cap = traction ? 2.5 * load_max : 1e13;
+  const double eps_cap = 0.5;
+  ref::Curve dense = ref::scene_backbone(sc, sigma_cap, eps_cap);
+  if (traction && !(dense.sigma.back() > load_max))
+    throw InputError(sc.source, "loading.history", std::to_string(units::Pa_to_MPa(load_max)) + " MPa",
+                     "the load exceeds the largest stress of the " + sc.solver.backbone +
+                         " backbone (" + std::to_string(units::Pa_to_MPa(dense.sigma.back())) +
+                         " MPa): no monotone-loading state carries it");
+  const ref::Curve poly = ref::make_polygon(dense, sc.solver.reference_segments);
+
+  ref::TrackingProblem tp;
+  tp.length = L;
+  tp.density = rho;
+  tp.traction = traction;
+  history_steps(h, sgn, tp.step_times, tp.step_values);
+  tp.end_time = sc.output.end_time;
+  const double T = sc.output.end_time;
+  // Sample times: profiles, gauges (every T/1000), x-t field (~200 rows or xt_interval).
+  std::vector<double> gauge_t, xt_t;
+  for (int k = 0; k <= 1000; ++k) gauge_t.push_back(T * k / 1000.0);
+  const int nxt = sc.output.xt_interval > 0.0
+                      ? std::max(2, static_cast<int>(std::floor(T / sc.output.xt_interval)) + 1)
+                      : 201;
+  for (int k = 0; k < nxt; ++k) xt_t.push_back(T * k / (nxt - 1));
+  tp.sample_times = sc.output.profile_times;
+  tp.sample_times.insert(tp.sample_times.end(), gauge_t.begin(), gauge_t.end());
+  tp.sample_times.insert(tp.sample_times.end(), xt_t.begin(), xt_t.end());
+  std::sort(tp.sample_times.begin(), tp.sample_times.end());
+  tp.sample_times.erase(std::unique(tp.sample_times.begin(), tp.sample_times.end()),
+                        tp.sample_times.end());
+
+  const ref::TrackingResult tr = ref::track_fronts(poly, tp);
+  auto snap = [&](double t) -> const ref::Snapshot& {
+    const auto it = std::lower_bound(tp.sample_times.begin(), tp.sample_times.end(), t);
+    return tr.snapshots[static_cast<std::size_t>(it - tp.sample_times.begin())];
+  };
+  auto stress = [&](const ref::State& s) { return sgn * poly.sigma_at(s.eps); };
+
+  RodResult out;
+  out.solver = "reference";
+  out.method = "front-tracking/" + sc.solver.backbone + "/" +
+               std::to_string(poly.size() - 1) + "-segments";
+  const int npts = sc.output.profile_points > 0 ? sc.output.profile_points : std::max(sc.rod.cells, 200);
+  std::vector<double> grid(static_cast<std::size_t>(npts));
+  for (int i = 0; i < npts; ++i) grid[static_cast<std::size_t>(i)] = L * i / (npts - 1);
+  for (double t : sc.output.profile_times) {
+    if (t < 0.0 || t > T) continue;
+    const auto& s = snap(t);
+    Profile p;
+    p.t = t;
+    p.x = grid;
+    for (double x : grid) {
+      const auto st = s.at(x);
+      p.stress.push_back(stress(st));
+      p.velocity.push_back(sgn * st.v);
+      p.strain.push_back(sgn * st.eps);
+    }
+    out.profiles.push_back(std::move(p));
+  }
+  for (double xg : sc.output.gauges) {
+    GaugeSeries g;
+    g.x = xg;
+    for (double t : gauge_t) {
+      const auto st = snap(t).at(xg);
+      g.t.push_back(t);
+      g.stress.push_back(stress(st));
+      g.velocity.push_back(sgn * st.v);
+    }
+    out.gauges.push_back(std::move(g));
+  }
+  for (int i = 0; i < 200; ++i) out.xt.x.push_back(L * i / 199.0);
+  out.xt.t = xt_t;
+  for (double t : xt_t) {
+    const auto& s = snap(t);
+    for (double x : out.xt.x) out.xt.stress.push_back(stress(s.at(x)));
+  }
+
+  // Wave table: waves carrying at least 1% of the load (the rest counted in stats).
+  const double sig_scale = traction ? load_max : poly.sigma.back();
+  int minor = 0;
+  for (const auto& w : tr.waves) {
+    const double sa = stress(w.ahead), sb = stress(w.behind);
+    if (std::abs(sb - sa) < 0.01 * sig_scale) { ++minor; continue; }
+    Wave wv;
+    wv.kind = kind_of(w);
+    wv.speed_leading = w.speed_leading;
+    wv.speed_trailing = w.speed_trailing;
+    wv.speed = 0.5 * (w.speed_leading + w.speed_trailing);
+    wv.stress_ahead = sa;
+    wv.stress_behind = sb;
+    wv.born_t = w.born_t;
+    wv.born_x = w.born_x;
+    wv.died_t = w.died_t;
+    wv.died_x = w.died_x;
+    wv.samples = w.fronts;
+    out.waves.push_back(wv);
+  }
+
+  // Reflection at the fixed end (first arrival), eqs. (72b) and (74) with A_x -> infinity.
+  if (tr.first_reflection.present) {
+    const auto& fr = tr.first_reflection;
+    Reflection r;
+    r.present = true;
+    r.t = fr.t;
+    r.incident = stress(fr.incident);
+    r.reflected_increment = stress(fr.wall) - r.incident;
+    const double C1 = ref::tangent_speed(poly.tangent(poly.segment(0.5 * fr.incident.eps)), rho);
+    double C2 = C1;
+    for (int wi : fr.waves) {
+      const auto& w = tr.waves[static_cast<std::size_t>(wi)];
+      if (w.stage == Stage::transformation) { C2 = 0.5 * (w.speed_leading + w.speed_trailing); break; }
+      C2 = std::min(C2, w.speed_trailing);
+    }
+    r.eq72b = r.incident;
+    r.eq74 = C2 / C1 * r.incident;
+    out.reflection = r;
+    out.stats["reflection_C1_m_per_s"] = C1;
+    out.stats["reflection_C2_m_per_s"] = C2;
+  }
+
+  out.stats["events"] = static_cast<double>(tr.events);
+  out.stats["collisions"] = static_cast<double>(tr.collisions);
+  out.stats["boundary_hits"] = static_cast<double>(tr.boundary_hits);
+  out.stats["fronts_total"] = static_cast<double>(tr.fronts.size());
+  out.stats["fronts_max_alive"] = static_cast<double>(tr.max_alive);
+  out.stats["waves_total"] = static_cast<double>(tr.waves.size());
+  out.stats["waves_minor"] = minor;
+  out.stats["polygon_segments"] = static_cast<double>(poly.size() - 1);
+  out.stats["backbone_max_stress_MPa"] = units::Pa_to_MPa(dense.sigma.back());
+  out.stats["unloading_violations"] = static_cast<double>(tr.violations.size());
+
+  out.notes.push_back("reference: entropy solution of the p-system on the " + sc.solver.backbone +
+                      " backbone of monotone loading (front tracking on " +
+                      std::to_string(poly.size() - 1) + " segments)");
+  if (!tr.violations.empty()) {
+    // Unloading outside an elastic stage: the first one, and the first one of at least 0.1% of
+    // the load (weak waves reflected in overtakings are of that kind).
+    const auto first = tr.violations.front();
+    double worst = 0.0;
+    const ref::Violation* significant = nullptr;
+    for (const auto& v : tr.violations) {
+      worst = std::max(worst, v.dsigma);
+      if (!significant && v.dsigma >= 1e-3 * sig_scale) significant = &v;
+    }
+    auto where = [](const ref::Violation& v) {
+      return "t = " + std::to_string(units::s_to_ms(v.t)) + " ms, x = " + std::to_string(v.x) +
+             " m (drop " + std::to_string(units::Pa_to_MPa(v.dsigma)) + " MPa)";
+    };
+    out.stats["unloading_first_s"] = first.t;
+    out.stats["unloading_largest_MPa"] = units::Pa_to_MPa(worst);
+    if (significant) out.stats["valid_until_s"] = significant->t;
+    out.notes.push_back(
+        "reference: " + std::to_string(tr.violations.size()) +
+        " fronts unload a point outside an elastic stage (the model would unload elastically "
+        "there, without reverse transformation; the reference follows the backbone): first at " +
+        where(first) + ", largest drop " + std::to_string(units::Pa_to_MPa(worst)) + " MPa" +
+        (significant ? "; the reference leaves its validity at " + where(*significant)
+                     : std::string("; all below 0.1% of the load")));
+  }
+  if (tr.out_of_range) {
+    out.notes.push_back("reference: a state leaves the backbone's strain range at t = " +
+                        std::to_string(units::s_to_ms(tr.out_of_range->t)) + " ms, x = " +
+                        std::to_string(tr.out_of_range->x) +
+                        " m (the end segment is extended linearly)");
+  }
+  return out;
+}
+
+}  // namespace smawave

@@ -1,0 +1,9 @@
+#pragma once
+// Lets Boost.Test print a Stage in failed assertions.
+#include <ostream>
+
+#include "smawave/material/model.hpp"
+
+namespace smawave {
+inline std::ostream& operator<<(std::ostream& os, Stage s) { return os << stage_name(s); }
+}  // namespace smawave
