@@ -6,6 +6,7 @@
 #include <string>
 
 #include "smawave/core/error.hpp"
+#include "smawave/point/driver.hpp"
 
 namespace smawave::reference {
 
@@ -230,14 +231,38 @@ Curve make_polygon(const Curve& dense, int segments) {
 
 namespace smawave::reference {
 
+Curve driven_backbone(const Model1D& model, const PointIntegratorOptions& opts, double strain_rate,
+                      double sigma_cap, double eps_max, int samples) {
+  auto integ = make_point_integrator("arkode-dirk", model, opts);
+  PointPath path;
+  path.control = "strain";
+  path.strain_rate = std::abs(strain_rate);
+  path.strain_max = eps_max;
+  path.samples = samples;
+  const auto rows = drive_point(model, *integ, path, 0.0);
+  Curve c;
+  c.append(0.0, 0.0, Stage::austenite_elastic);
+  for (const auto& r : rows) {
+    // Keep the curve strictly increasing: where the overstress relaxes and sigma dips, the
+    // running maximum is kept (the row is skipped).
+    if (!(r.strain > c.eps.back()) || !(r.stress > c.sigma.back())) continue;
+    c.append(r.strain, r.stress, r.stage);
+    if (r.stress >= sigma_cap) break;
+  }
+  if (c.size() < 2)
+    throw SolverError("arkode-dirk", "driven_backbone", 0, "EMPTY_BACKBONE", 0.0,
+                      "the driven point model gave no increasing stress");
+  return c;
+}
+
 Curve scene_backbone(const Scene& scene, double sigma_cap, double eps_cap) {
   const Model1D model(scene.material, scene.physics);
   const Thresholds th = model.thresholds(std::abs(scene.material.nominal_strain_rate));
   if (scene.solver.backbone == "rate_independent")
     return rate_independent_backbone(scene.material, scene.physics, th, sigma_cap, eps_cap);
   if (scene.solver.backbone == "driven")
-    throw InputError(scene.source, "solver.backbone", "driven",
-                     "the driven backbone is not available yet; use \"rate_independent\"");
+    return driven_backbone(model, scene.solver.point, scene.material.nominal_strain_rate,
+                           sigma_cap, std::min(eps_cap, 0.15), 3000);
   throw InputError(scene.source, "solver.backbone", scene.solver.backbone,
                    "expected \"driven\" or \"rate_independent\"");
 }

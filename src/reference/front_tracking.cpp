@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <queue>
 #include <string>
 
 #include "smawave/core/error.hpp"
@@ -38,20 +40,34 @@ class Tracker {
     for (double v : p.step_values) load_scale_ = std::max(load_scale_, std::abs(v));
     if (p.traction) sigma_scale_ = load_scale_;
     else sigma_scale_ = c.sigma.back();
-    states_.push_back(State{});
   }
 
   TrackingResult run();
 
  private:
-  enum class Ev { end, sample, step, collision, wall, loaded_end };
-  double pos(std::size_t k, double t) const { return r_.fronts[alive_[k]].x(t); }
-  double speed(std::size_t k) const { return r_.fronts[alive_[k]].front.speed; }
+  // Alive fronts form a doubly linked list in spatial order (ids into r_.fronts); the state
+  // right of a front is its front.right, the state left of the first one is left_state_.
+  // Fronts never change once born, so the meeting time of two neighbours is fixed while both
+  // live and stay neighbours: events sit in a min-heap and are checked when popped.
+  enum class Ev { collision, wall, loaded_end };
+  struct Event {
+    double t;
+    Ev kind;
+    int a, b;  // collision: a left of b; wall / loaded_end: a
+    bool operator>(const Event& o) const { return t > o.t; }
+  };
+  static constexpr int none = -1;
+  const TrackedFront& F(int id) const { return r_.fronts[static_cast<std::size_t>(id)]; }
+  bool alive(int id) const { return !std::isfinite(F(id).t1); }
+  State state_left_of(int id) const { return prev_[id] == none ? left_state_ : F(prev_[id]).front.right; }
+  State right_state() const { return tail_ == none ? left_state_ : F(tail_).front.right; }
   Side bc() const { return p_.traction ? Side::traction(bc_) : Side::velocity(bc_); }
 
-  // Replace alive fronts [i0, i1) by the solution's fronts born at (t, x); the states outside
-  // become sol.left / sol.right (boundary states included).
-  void splice(std::size_t i0, std::size_t i1, const RiemannSolution& sol, double t, double x,
+  void schedule_pair(int a, int b, double t);
+  void schedule_ends(double t);
+  // Replace the alive fronts first..last (inclusive; none for an empty range inserted after
+  // `after`) by the solution's fronts born at (t, x).
+  void splice(int first, int last, int after, const RiemannSolution& sol, double t, double x,
               Origin origin);
   int new_wave(const std::vector<Front>& fr, std::size_t a, std::size_t b, Origin o, double t,
                double x);
@@ -62,8 +78,11 @@ class Tracker {
   const TrackingProblem& p_;
   const RiemannSolver& solve_;
   TrackingResult r_;
-  std::vector<std::size_t> alive_;  // indices into r_.fronts, in spatial order
-  std::vector<State> states_;       // alive_.size() + 1
+  std::vector<int> prev_, next_;
+  int head_ = none, tail_ = none;
+  std::size_t alive_count_ = 0;
+  State left_state_;
+  std::priority_queue<Event, std::vector<Event>, std::greater<Event>> queue_;
   double bc_ = 0.0;
   double load_scale_ = 0.0, sigma_scale_ = 1.0;
 };
@@ -106,34 +125,57 @@ void Tracker::check(const Front& f, double t, double x) {
                          "there (hypoelastic model without reverse transformation)");
 }
 
-void Tracker::splice(std::size_t i0, std::size_t i1, const RiemannSolution& sol, double t,
+void Tracker::schedule_pair(int a, int b, double t) {
+  if (a == none || b == none) return;
+  const double s0 = F(a).front.speed, s1 = F(b).front.speed;
+  if (s0 - s1 <= 1e-12 * (std::abs(s0) + std::abs(s1))) return;
+  const double dt = std::max((F(b).x(t) - F(a).x(t)) / (s0 - s1), 0.0);
+  queue_.push({t + dt, Ev::collision, a, b});
+}
+
+void Tracker::schedule_ends(double t) {
+  if (head_ != none && F(head_).front.speed < 0.0)
+    queue_.push({t + std::max(F(head_).x(t) / -F(head_).front.speed, 0.0), Ev::wall, head_, none});
+  if (tail_ != none && F(tail_).front.speed > 0.0)
+    queue_.push({t + std::max((p_.length - F(tail_).x(t)) / F(tail_).front.speed, 0.0),
+                 Ev::loaded_end, tail_, none});
+}
+
+void Tracker::splice(int first, int last, int after, const RiemannSolution& sol, double t,
                      double x, Origin origin) {
   // Drop fronts of vanishing strength (rounding of the middle state).
   const double tiny = 1e-13 * std::max(c_.eps.back(), 1e-12);
   std::vector<Front> fr;
   for (const auto& f : sol.fronts)
     if (std::abs(f.right.eps - f.left.eps) > tiny) fr.push_back(f);
-  // Wave identity of the new fronts.
+  std::vector<int> removed;
+  if (first != none)
+    for (int id = first;; id = next_[id]) {
+      removed.push_back(id);
+      if (id == last) break;
+    }
+  const int before = first != none ? prev_[first] : after;
+  const int beyond = last != none ? next_[last] : (after == none ? head_ : next_[after]);
+  // Wave identity of the new fronts: a wave crossing waves of the other family keeps its
+  // identity; in an overtaking, an outgoing group continues the incoming wave of the same kind
+  // (the overtaking one first), else a new wave is born.
   std::vector<int> wave(fr.size(), -1);
   const auto groups = group_fronts(fr);
   for (int fam : {-1, +1}) {
     std::vector<int> incoming;  // waves of this family among the removed fronts, spatial order
-    for (std::size_t k = i0; k < i1; ++k)
-      if (r_.fronts[alive_[k]].front.family == fam) incoming.push_back(r_.fronts[alive_[k]].wave);
-    bool single = !incoming.empty() &&
-                  std::all_of(incoming.begin(), incoming.end(), [&](int w) { return w == incoming[0]; });
-    // The overtaking wave is the one behind: rightmost for family -1, leftmost for +1.
-    const int behind = incoming.empty() ? -1 : (fam < 0 ? incoming.back() : incoming.front());
+    for (int id : removed)
+      if (F(id).front.family == fam) incoming.push_back(F(id).wave);
+    if (fam < 0) std::reverse(incoming.begin(), incoming.end());  // behind (overtaking) first
+    const bool single = !incoming.empty() &&
+        std::all_of(incoming.begin(), incoming.end(), [&](int w) { return w == incoming[0]; });
     for (std::size_t a = 0; a < fr.size();) {
       std::size_t b = a + 1;
       while (b < fr.size() && groups[b] == groups[a]) ++b;
       if (fr[a].family == fam) {
-        int w = -1;
-        if (single) {
-          w = incoming[0];
-        } else if (behind >= 0) {
-          const auto& wb = r_.waves[static_cast<std::size_t>(behind)];
-          if (wb.stage == fr[a].stage && wb.follows_curve == fr[a].follows_curve) w = behind;
+        int w = single ? incoming[0] : -1;
+        for (std::size_t k = 0; w < 0 && k < incoming.size(); ++k) {
+          const auto& wi = r_.waves[static_cast<std::size_t>(incoming[k])];
+          if (wi.stage == fr[a].stage && wi.follows_curve == fr[a].follows_curve) w = incoming[k];
         }
         if (w < 0) w = new_wave(fr, a, b, origin, t, x);
         for (std::size_t k = a; k < b; ++k) wave[k] = w;
@@ -142,48 +184,56 @@ void Tracker::splice(std::size_t i0, std::size_t i1, const RiemannSolution& sol,
     }
   }
   // Kill the old fronts.
-  std::vector<int> touched;
-  for (std::size_t k = i0; k < i1; ++k) {
-    auto& tf = r_.fronts[alive_[k]];
+  for (int id : removed) {
+    auto& tf = r_.fronts[static_cast<std::size_t>(id)];
     tf.x1 = x;
     tf.t1 = t;
     r_.waves[static_cast<std::size_t>(tf.wave)].alive -= 1;
-    touched.push_back(tf.wave);
+    --alive_count_;
   }
-  // Insert the new ones.
-  std::vector<std::size_t> ids;
-  std::vector<State> st;
-  st.push_back(sol.left);
+  // Insert the new ones between `before` and `beyond`.
+  int left = before;
   for (std::size_t k = 0; k < fr.size(); ++k) {
     TrackedFront tf;
     tf.front = fr[k];
     tf.wave = wave[k];
     tf.x0 = x;
     tf.t0 = t;
+    if (k + 1 == fr.size()) tf.front.right = sol.right;
     r_.waves[static_cast<std::size_t>(wave[k])].alive += 1;
     r_.fronts.push_back(tf);
-    ids.push_back(r_.fronts.size() - 1);
-    if (k + 1 < fr.size()) st.push_back(fr[k].right);
+    const int id = static_cast<int>(r_.fronts.size()) - 1;
+    prev_.push_back(left);
+    next_.push_back(none);
+    if (left == none) head_ = id; else next_[left] = id;
+    left = id;
+    ++alive_count_;
     check(fr[k], t, x);
   }
-  st.push_back(sol.right);
-  for (int w : touched) {
-    auto& wr = r_.waves[static_cast<std::size_t>(w)];
+  if (left == none) head_ = beyond; else next_[left] = beyond;
+  if (beyond == none) tail_ = left; else prev_[beyond] = left;
+  // The states outside the range become the solution's outer states (boundary states).
+  if (before == none) left_state_ = sol.left;
+  else r_.fronts[static_cast<std::size_t>(before)].front.right = sol.left;
+  if (fr.empty()) {
+    if (before == none) left_state_ = sol.right;
+    else r_.fronts[static_cast<std::size_t>(before)].front.right = sol.right;
+  }
+  for (int id : removed) {
+    auto& wr = r_.waves[static_cast<std::size_t>(F(id).wave)];
     if (wr.alive == 0 && !wr.died_t) {
       wr.died_t = t;
       wr.died_x = x;
     }
   }
-  alive_.erase(alive_.begin() + static_cast<std::ptrdiff_t>(i0),
-               alive_.begin() + static_cast<std::ptrdiff_t>(i1));
-  alive_.insert(alive_.begin() + static_cast<std::ptrdiff_t>(i0), ids.begin(), ids.end());
-  // states_[i0] .. states_[i1] are replaced by st.
-  states_.erase(states_.begin() + static_cast<std::ptrdiff_t>(i0),
-                states_.begin() + static_cast<std::ptrdiff_t>(i1) + 1);
-  states_.insert(states_.begin() + static_cast<std::ptrdiff_t>(i0), st.begin(), st.end());
-  r_.max_alive = std::max(r_.max_alive, alive_.size());
-  if (alive_.size() > p_.max_fronts)
-    throw SolverError("reference", "track_fronts", static_cast<int>(alive_.size()),
+  // New neighbour pairs and end events.
+  const int first_new = before == none ? head_ : next_[before];
+  for (int id = before == none ? first_new : before; id != none && id != beyond; id = next_[id])
+    schedule_pair(id, next_[id], t);
+  schedule_ends(t);
+  r_.max_alive = std::max(r_.max_alive, alive_count_);
+  if (alive_count_ > p_.max_fronts)
+    throw SolverError("reference", "track_fronts", static_cast<int>(alive_count_),
                       "TOO_MANY_FRONTS", t,
                       "more than " + std::to_string(p_.max_fronts) + " fronts alive");
 }
@@ -191,9 +241,13 @@ void Tracker::splice(std::size_t i0, std::size_t i1, const RiemannSolution& sol,
 void Tracker::snapshot(double t) {
   Snapshot s;
   s.t = t;
-  s.x.reserve(alive_.size());
-  for (std::size_t k = 0; k < alive_.size(); ++k) s.x.push_back(std::clamp(pos(k, t), 0.0, p_.length));
-  s.states = states_;
+  s.x.reserve(alive_count_);
+  s.states.reserve(alive_count_ + 1);
+  s.states.push_back(left_state_);
+  for (int id = head_; id != none; id = next_[id]) {
+    s.x.push_back(std::clamp(F(id).x(t), 0.0, p_.length));
+    s.states.push_back(F(id).front.right);
+  }
   r_.snapshots.push_back(std::move(s));
 }
 
@@ -205,52 +259,48 @@ TrackingResult Tracker::run() {
   std::size_t next_sample = 0, next_step = 0;
   const double L = p_.length, rho = p_.density;
   const double tolx = 1e-12 * L;
-  double t = 0.0;
   for (;;) {
-    double tn = p_.end_time;
-    Ev ev = Ev::end;
-    std::size_t idx = 0;
-    auto consider = [&](double tc, Ev e, std::size_t i) {
-      if (tc < tn) {  // ties: the first considered (samples before events)
-        tn = tc; ev = e; idx = i;
-      }
-    };
-    if (next_sample < samples.size()) consider(samples[next_sample], Ev::sample, 0);
-    if (next_step < p_.step_times.size() && p_.step_times[next_step] <= p_.end_time)
-      consider(std::max(p_.step_times[next_step], t), Ev::step, 0);
-    const std::size_t n = alive_.size();
-    for (std::size_t k = 0; k + 1 < n; ++k) {
-      const double s0 = speed(k), s1 = speed(k + 1);
-      if (s0 - s1 <= 1e-12 * (std::abs(s0) + std::abs(s1))) continue;
-      const double dt = std::max((pos(k + 1, t) - pos(k, t)) / (s0 - s1), 0.0);
-      consider(t + dt, Ev::collision, k);
+    // Discard events that no longer hold.
+    while (!queue_.empty()) {
+      const Event& e = queue_.top();
+      bool valid = alive(e.a);
+      if (valid && e.kind == Ev::collision) valid = alive(e.b) && next_[e.a] == e.b;
+      if (valid && e.kind == Ev::wall) valid = prev_[e.a] == none;
+      if (valid && e.kind == Ev::loaded_end) valid = next_[e.a] == none;
+      if (valid) break;
+      queue_.pop();
     }
-    if (n > 0 && speed(0) < 0.0) consider(t + std::max(pos(0, t) / -speed(0), 0.0), Ev::wall, 0);
-    if (n > 0 && speed(n - 1) > 0.0)
-      consider(t + std::max((L - pos(n - 1, t)) / speed(n - 1), 0.0), Ev::loaded_end, n - 1);
-    t = tn;
-    if (ev == Ev::end) {
+    const double t_sample = next_sample < samples.size() ? samples[next_sample] : HUGE_VAL;
+    const double t_step = next_step < p_.step_times.size() ? p_.step_times[next_step] : HUGE_VAL;
+    const double t_event = queue_.empty() ? HUGE_VAL : queue_.top().t;
+    const double tn = std::min({t_sample, t_step, t_event});
+    if (tn > p_.end_time) {
       while (next_sample < samples.size()) snapshot(samples[next_sample++]);
       break;
     }
-    if (ev == Ev::sample) {
-      snapshot(t);
+    if (t_sample == tn) {  // samples first at equal times
+      snapshot(tn);
       ++next_sample;
       continue;
     }
+    const double t = tn;
     if (++r_.events > p_.max_events)
       throw SolverError("reference", "track_fronts", static_cast<int>(r_.events), "TOO_MANY_EVENTS",
                         t, "more than " + std::to_string(p_.max_events) + " interactions");
-    if (ev == Ev::step) {
+    if (t_step == tn) {
       bc_ = p_.step_values[next_step++];
-      const auto sol = solve_(c_, rho, Side::of(states_.back()), bc());
-      splice(n, n, sol, t, L, Origin::loaded_end);
-    } else if (ev == Ev::wall) {
+      const auto sol = solve_(c_, rho, Side::of(right_state()), bc());
+      splice(none, none, tail_, sol, t, L, Origin::loaded_end);
+      continue;
+    }
+    const Event e = queue_.top();
+    queue_.pop();
+    if (e.kind == Ev::wall) {
       ++r_.boundary_hits;
-      const State incident = states_[1];
-      const auto sol = solve_(c_, rho, Side::velocity(0.0), Side::of(states_[1]));
+      const State incident = F(e.a).front.right;
+      const auto sol = solve_(c_, rho, Side::velocity(0.0), Side::of(incident));
       const std::size_t before = r_.waves.size();
-      splice(0, 1, sol, t, 0.0, Origin::fixed_end);
+      splice(e.a, e.a, none, sol, t, 0.0, Origin::fixed_end);
       if (!r_.first_reflection.present) {
         r_.first_reflection.present = true;
         r_.first_reflection.t = t;
@@ -259,18 +309,18 @@ TrackingResult Tracker::run() {
         for (std::size_t w = before; w < r_.waves.size(); ++w)
           r_.first_reflection.waves.push_back(static_cast<int>(w));
       }
-    } else if (ev == Ev::loaded_end) {
+    } else if (e.kind == Ev::loaded_end) {
       ++r_.boundary_hits;
-      const auto sol = solve_(c_, rho, Side::of(states_[n - 1]), bc());
-      splice(n - 1, n, sol, t, L, Origin::loaded_end);
-    } else {  // collision
+      const auto sol = solve_(c_, rho, Side::of(state_left_of(e.a)), bc());
+      splice(e.a, e.a, none, sol, t, L, Origin::loaded_end);
+    } else {
       ++r_.collisions;
-      const double xc = std::clamp(pos(idx, t), 0.0, L);
-      std::size_t k0 = idx, k1 = idx + 1;
-      while (k0 > 0 && std::abs(pos(k0 - 1, t) - xc) <= tolx) --k0;
-      while (k1 + 1 < n && std::abs(pos(k1 + 1, t) - xc) <= tolx) ++k1;
-      const auto sol = solve_(c_, rho, Side::of(states_[k0]), Side::of(states_[k1 + 1]));
-      splice(k0, k1 + 1, sol, t, xc, Origin::interaction);
+      const double xc = std::clamp(F(e.a).x(t), 0.0, L);
+      int k0 = e.a, k1 = e.b;
+      while (prev_[k0] != none && std::abs(F(prev_[k0]).x(t) - xc) <= tolx) k0 = prev_[k0];
+      while (next_[k1] != none && std::abs(F(next_[k1]).x(t) - xc) <= tolx) k1 = next_[k1];
+      const auto sol = solve_(c_, rho, Side::of(state_left_of(k0)), Side::of(F(k1).front.right));
+      splice(k0, k1, none, sol, t, xc, Origin::interaction);
     }
   }
   return std::move(r_);

@@ -22,7 +22,7 @@ double cross_scale(const Pt& o, const Pt& a, const Pt& p) {
   return std::abs(a.x - o.x) * std::abs(p.y - o.y) + std::abs(a.y - o.y) * std::abs(p.x - o.x);
 }
 
-// Root of an increasing function by bracket expansion and bisection to full precision.
+// Root of an increasing function: bracket expansion, then Illinois iterations.
 template <class F>
 double solve_increasing(F&& f, double lo, double hi, double width) {
   if (!(width > 0.0)) width = 1e-6;
@@ -39,12 +39,25 @@ double solve_increasing(F&& f, double lo, double hi, double width) {
   }
   if (flo == 0.0) return lo;
   if (fhi == 0.0) return hi;
+  // Illinois (modified regula falsi): superlinear on the piecewise-smooth wave curves, and the
+  // bracket is kept, so it cannot fail. Stops at |f| below 1e-14 of the bracket's values.
+  const double ftol = 1e-14 * std::max(-flo, fhi);
+  int side = 0;
   for (int it = 0; it < 200; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    if (mid <= lo || mid >= hi) break;
-    const double fm = f(mid);
-    if (fm == 0.0) return mid;
-    if (fm < 0.0) lo = mid; else hi = mid;
+    double m = hi - fhi * (hi - lo) / (fhi - flo);
+    if (!(m > lo && m < hi)) m = 0.5 * (lo + hi);
+    if (m <= lo || m >= hi) break;
+    const double fm = f(m);
+    if (std::abs(fm) <= ftol) return m;
+    if (fm < 0.0) {
+      lo = m; flo = fm;
+      if (side < 0) fhi *= 0.5;
+      side = -1;
+    } else {
+      hi = m; fhi = fm;
+      if (side > 0) flo *= 0.5;
+      side = 1;
+    }
   }
   return 0.5 * (lo + hi);
 }
@@ -92,13 +105,11 @@ std::vector<Front> family_fronts(const Curve& c, double rho, int family, const S
   return out;
 }
 
-double min_speed_guess(const Curve& c, double rho) {
-  double smin = 0.0;
-  for (std::size_t k = 0; k + 1 < c.size(); ++k) {
-    const double s = std::sqrt(c.tangent(k) / rho);
-    if (k == 0 || s < smin) smin = s;
-  }
-  return std::max(smin, 1.0);
+// A strain scale for the first bracket of the middle state: velocity jump over the local
+// tangent speed (the bracket grows by doubling if it is too small).
+double bracket_width(const Curve& c, double rho, double e0, double e1, double dv) {
+  const double s = std::sqrt(std::max(c.tangent(c.segment(e0)), c.tangent(c.segment(e1))) / rho);
+  return std::max(1e-9, std::abs(dv) / std::max(s, 1.0));
 }
 
 }  // namespace
@@ -134,6 +145,15 @@ std::vector<double> hull_path(const Curve& c, double ahead, double behind) {
 }
 
 double velocity_integral(const Curve& c, double rho, double ahead, double behind) {
+  {
+    // Fast path: no polygon vertex strictly between the two strains (one edge).
+    const double lo = std::min(ahead, behind), hi = std::max(ahead, behind);
+    const auto it = std::upper_bound(c.eps.begin(), c.eps.end(), lo);
+    if (it == c.eps.end() || !(*it < hi)) {
+      const double w = std::sqrt((c.sigma_at(hi) - c.sigma_at(lo)) * (hi - lo) / rho);
+      return behind >= ahead ? w : -w;
+    }
+  }
   const auto path = hull_path(c, ahead, behind);
   double w = 0.0;
   for (std::size_t k = 0; k + 1 < path.size(); ++k) {
@@ -154,13 +174,12 @@ RiemannSolution riemann_exact(const Curve& c, double rho, const Side& left, cons
   using K = Side::Kind;
   if (left.kind != K::state && right.kind != K::state)
     throw InternalError("riemann_exact: both sides are boundary conditions");
-  const double width = 1e-4;
   RiemannSolution sol;
   auto W = [&](double a, double b) { return velocity_integral(c, rho, a, b); };
   if (left.kind == K::state && right.kind == K::state) {
     const State l = left.state, r = right.state;
     const double lo = std::min(l.eps, r.eps), hi = std::max(l.eps, r.eps);
-    const double w = std::max(width, std::abs(r.v - l.v) / min_speed_guess(c, rho));
+    const double w = bracket_width(c, rho, l.eps, r.eps, r.v - l.v);
     const double em = solve_increasing(
         [&](double e) { return l.v + W(l.eps, e) + W(r.eps, e) - r.v; }, lo, hi, w);
     sol.left = l;
@@ -172,7 +191,7 @@ RiemannSolution riemann_exact(const Curve& c, double rho, const Side& left, cons
     if (left.kind == K::traction) {
       em = c.eps_at(left.value);
     } else {
-      const double w = std::max(width, std::abs(r.v - left.value) / min_speed_guess(c, rho));
+      const double w = bracket_width(c, rho, r.eps, r.eps, r.v - left.value);
       em = solve_increasing([&](double e) { return W(r.eps, e) - (r.v - left.value); }, r.eps,
                             r.eps, w);
     }
@@ -185,7 +204,7 @@ RiemannSolution riemann_exact(const Curve& c, double rho, const Side& left, cons
     if (right.kind == K::traction) {
       em = c.eps_at(right.value);
     } else {
-      const double w = std::max(width, std::abs(right.value - l.v) / min_speed_guess(c, rho));
+      const double w = bracket_width(c, rho, l.eps, l.eps, right.value - l.v);
       em = solve_increasing([&](double e) { return l.v + W(l.eps, e) - right.value; }, l.eps,
                             l.eps, w);
     }

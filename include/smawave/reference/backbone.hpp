@@ -61,6 +61,13 @@ Curve bilinear_curve(double E1, double eps1, double E2, double eps_max,
 Curve trilinear_curve(double E_A, double sigma_s, double E_T, double sigma_f, double E_M,
                       double eps_max);
 
+// Driven backbone: the point model under strain control at |strain_rate| from 0 to eps_max
+// (ARKODE DIRK integrator with the scene's point options), `samples` rows, stage per row;
+// stops once sigma reaches sigma_cap. Rows where sigma does not increase (overstress
+// relaxing) are skipped, so the curve is the running maximum.
+Curve driven_backbone(const Model1D& model, const PointIntegratorOptions& opts, double strain_rate,
+                      double sigma_cap, double eps_max, int samples = 3000);
+
 // Piecewise-linear approximation with about `segments` segments: every stage boundary and
 // kink of `dense` is a vertex; linear stages take one segment; the rest are distributed
 // over the nonlinear stages in proportion to their stress span, uniform in stress.
