@@ -9,24 +9,11 @@
 
 namespace smawave::detail {
 
-// The elastic trial: with no flow at the start and at the end of a purely elastic increment,
-// no flow occurs in between (the elastic domain {F <= 0 or blocked} is convex in sigma at
-// fixed internal variables). Then y is advanced exactly and true is returned.
+// The elastic trial (Model1D::elastic_step): true when y was advanced exactly and no ODE solver
+// needs to be called.
 inline bool elastic_trial(const Model1D& m, State1D& y, double eps_dot, double dt,
-                          double& tangent) {
-  const double E = m.modulus(y);
-  tangent = E;
-  if (m.physics().elastic()) {
-    y.stress += E * eps_dot * dt;
-    return true;
-  }
-  const Thresholds th = m.thresholds_for(eps_dot);
-  if (m.flow_tr(y, th).lambda != 0.0 || m.flow_p(y, th).lambda != 0.0) return false;
-  State1D t = y;
-  t.stress += E * eps_dot * dt;
-  if (m.flow_tr(t, th).lambda != 0.0 || m.flow_p(t, th).lambda != 0.0) return false;
-  y = t;
-  return true;
+                          double& tangent) noexcept {
+  return m.elastic_step(y, eps_dot, dt, tangent);
 }
 
 inline bool finite(const State1D& y) noexcept {

@@ -99,12 +99,11 @@ class BackwardEuler final : public PointIntegrator {
 
   void advance(State1D& y, double eps_dot, double dt, PointHint* hint) override {
     ++stats_.calls;
-    State1D w = y;
-    if (elastic_trial(model_, w, eps_dot, dt, tangent_)) {
+    if (elastic_trial(model_, y, eps_dot, dt, tangent_)) {
       ++stats_.elastic_skips;
-      y = w;
       return;
     }
+    State1D w = y;
     int nsub = 1;
     if (opts_.fixed_step > 0.0) nsub = std::max(1, static_cast<int>(std::ceil(dt / opts_.fixed_step - 1e-9)));
     const double h = dt / nsub;

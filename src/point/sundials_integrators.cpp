@@ -41,12 +41,11 @@ class SundialsBase : public PointIntegrator {
 
   void advance(State1D& y, double eps_dot, double dt, PointHint* hint) final {
     ++stats_.calls;
-    State1D w = y;
-    if (elastic_trial(model_, w, eps_dot, dt, tangent_)) {
+    if (elastic_trial(model_, y, eps_dot, dt, tangent_)) {
       ++stats_.elastic_skips;
-      y = w;
       return;
     }
+    State1D w = y;
     eps_dot_ = eps_dot;
     w.store(N_VGetArrayPointer(y_.get()));
     double h0 = 0.0;
@@ -150,6 +149,25 @@ class SundialsBase : public PointIntegrator {
   virtual const char* evolve_name() const noexcept = 0;
   virtual int root_flag() const noexcept = 0;
 
+  // Solver counters are cumulative since the last ReInit (ARKStepReset keeps them): stats_
+  // receives the differences.
+  struct Counters {
+    long nst = 0, nfe = 0, nje = 0, nni = 0, nls = 0, netf = 0, ncf = 0;
+  };
+  void add_delta(const Counters& now) {
+    stats_.steps += now.nst - base_.nst;
+    stats_.rhs_evals += now.nfe - base_.nfe;
+    stats_.jac_evals += now.nje - base_.nje;
+    stats_.nonlin_iters += now.nni - base_.nni;
+    stats_.lin_setups += now.nls - base_.nls;
+    stats_.error_test_fails += now.netf - base_.netf;
+    stats_.conv_fails += now.ncf - base_.ncf;
+    base_ = now;
+  }
+  Counters base_;
+  bool started_ = false;
+  bool use_reset_ = true;
+
   PointIntegratorOptions opts_;
   Context ctx_;
   NVector y_, atol_;
@@ -187,14 +205,22 @@ class ArkodeDirk final : public SundialsBase {
     else if (opts_.order > 0)
       check(ARKStepSetOrder(a, opts_.order), "ARKStepSetOrder");
     check(ARKStepSetMaxNumSteps(a, opts_.max_steps), "ARKStepSetMaxNumSteps");
-    if (opts_.fixed_step > 0.0) check(ARKStepSetFixedStep(a, opts_.fixed_step), "ARKStepSetFixedStep");
+    if (opts_.fixed_step > 0.0) {
+      // A fixed step cannot shrink after a Newton failure: let Newton iterate to convergence.
+      check(ARKStepSetFixedStep(a, opts_.fixed_step), "ARKStepSetFixedStep");
+      check(ARKStepSetMaxNonlinIters(a, std::max(opts_.max_iters, 3)), "ARKStepSetMaxNonlinIters");
+    }
+    check(ARKStepSetErrFile(a, nullptr), "ARKStepSetErrFile");  // SolverError reports instead
   }
   std::string_view name() const noexcept override { return "arkode-dirk"; }
 
  private:
   void reinit(double t0, double h0, double tstop) override {
     void* a = mem_.get();
-    check(ARKStepReInit(a, nullptr, rhs, t0, y_.get()), "ARKStepReInit");
+    if (use_reset_ && started_) check(ARKStepReset(a, t0, y_.get()), "ARKStepReset");
+    else check(ARKStepReInit(a, nullptr, rhs, t0, y_.get()), "ARKStepReInit");
+    if (!use_reset_ || !started_) base_ = {};
+    started_ = true;
     if (opts_.fixed_step <= 0.0) check(ARKStepSetInitStep(a, h0), "ARKStepSetInitStep");
     check(ARKStepSetStopTime(a, tstop), "ARKStepSetStopTime");
   }
@@ -211,15 +237,9 @@ class ArkodeDirk final : public SundialsBase {
     ARKStepGetNumLinSolvSetups(a, &nls);
     ARKStepGetNumErrTestFails(a, &netf);
     ARKStepGetNumNonlinSolvConvFails(a, &ncf);
-    stats_.steps += nst;
-    stats_.rhs_evals += nfe + nfi;
-    stats_.jac_evals += nje;
-    stats_.nonlin_iters += nni;
-    stats_.lin_setups += nls;
-    stats_.error_test_fails += netf;
-    stats_.conv_fails += ncf;
+    add_delta(Counters{nst, nfe + nfi, nje, nni, nls, netf, ncf});
     double h = 0.0;
-    if (nst > 0 && ARKStepGetLastStep(a, &h) == ARK_SUCCESS) last_step_ = h;
+    if (ARKStepGetLastStep(a, &h) == ARK_SUCCESS && h > 0.0) last_step_ = h;
   }
   void root_init(int n) override {
     check(ARKStepRootInit(mem_.get(), n, n > 0 ? roots_fn : nullptr), "ARKStepRootInit");
@@ -250,13 +270,17 @@ class ArkodeErk final : public SundialsBase {
       check(ERKStepSetOrder(a, opts_.order), "ERKStepSetOrder");
     check(ERKStepSetMaxNumSteps(a, opts_.max_steps), "ERKStepSetMaxNumSteps");
     if (opts_.fixed_step > 0.0) check(ERKStepSetFixedStep(a, opts_.fixed_step), "ERKStepSetFixedStep");
+    check(ERKStepSetErrFile(a, nullptr), "ERKStepSetErrFile");
   }
   std::string_view name() const noexcept override { return "arkode-erk"; }
 
  private:
   void reinit(double t0, double h0, double tstop) override {
     void* a = mem_.get();
-    check(ERKStepReInit(a, rhs, t0, y_.get()), "ERKStepReInit");
+    if (use_reset_ && started_) check(ERKStepReset(a, t0, y_.get()), "ERKStepReset");
+    else check(ERKStepReInit(a, rhs, t0, y_.get()), "ERKStepReInit");
+    if (!use_reset_ || !started_) base_ = {};
+    started_ = true;
     if (opts_.fixed_step <= 0.0) check(ERKStepSetInitStep(a, h0), "ERKStepSetInitStep");
     check(ERKStepSetStopTime(a, tstop), "ERKStepSetStopTime");
   }
@@ -269,11 +293,9 @@ class ArkodeErk final : public SundialsBase {
     ERKStepGetNumSteps(a, &nst);
     ERKStepGetNumRhsEvals(a, &nfe);
     ERKStepGetNumErrTestFails(a, &netf);
-    stats_.steps += nst;
-    stats_.rhs_evals += nfe;
-    stats_.error_test_fails += netf;
+    add_delta(Counters{nst, nfe, 0, 0, 0, netf, 0});
     double h = 0.0;
-    if (nst > 0 && ERKStepGetLastStep(a, &h) == ARK_SUCCESS) last_step_ = h;
+    if (ERKStepGetLastStep(a, &h) == ARK_SUCCESS && h > 0.0) last_step_ = h;
   }
   void root_init(int n) override {
     check(ERKStepRootInit(mem_.get(), n, n > 0 ? roots_fn : nullptr), "ERKStepRootInit");
@@ -305,13 +327,15 @@ class CvodeBdf final : public SundialsBase {
     check(CVodeSetJacFn(c, jac), "CVodeSetJacFn");
     if (opts_.order > 0) check(CVodeSetMaxOrd(c, std::min(opts_.order, 5)), "CVodeSetMaxOrd");
     check(CVodeSetMaxNumSteps(c, opts_.max_steps), "CVodeSetMaxNumSteps");
+    check(CVodeSetErrFile(c, nullptr), "CVodeSetErrFile");
   }
   std::string_view name() const noexcept override { return "cvode-bdf"; }
 
  private:
   void reinit(double t0, double h0, double tstop) override {
     void* c = mem_.get();
-    check(CVodeReInit(c, t0, y_.get()), "CVodeReInit");
+    check(CVodeReInit(c, t0, y_.get()), "CVodeReInit");  // zeroes the counters
+    base_ = {};
     check(CVodeSetInitStep(c, h0), "CVodeSetInitStep");
     check(CVodeSetStopTime(c, tstop), "CVodeSetStopTime");
   }
@@ -328,15 +352,9 @@ class CvodeBdf final : public SundialsBase {
     CVodeGetNumLinSolvSetups(c, &nls);
     CVodeGetNumErrTestFails(c, &netf);
     CVodeGetNumNonlinSolvConvFails(c, &ncf);
-    stats_.steps += nst;
-    stats_.rhs_evals += nfe;
-    stats_.jac_evals += nje;
-    stats_.nonlin_iters += nni;
-    stats_.lin_setups += nls;
-    stats_.error_test_fails += netf;
-    stats_.conv_fails += ncf;
+    add_delta(Counters{nst, nfe, nje, nni, nls, netf, ncf});
     double h = 0.0;
-    if (nst > 0 && CVodeGetLastStep(c, &h) == CV_SUCCESS) last_step_ = h;
+    if (CVodeGetLastStep(c, &h) == CV_SUCCESS && h > 0.0) last_step_ = h;
   }
   void root_init(int n) override {
     check(CVodeRootInit(mem_.get(), n, n > 0 ? roots_fn : nullptr), "CVodeRootInit");

@@ -70,6 +70,12 @@ class Model1D {
   // the point is elastic and no ODE solver needs to be called.
   bool elastic(const State1D& y, double eps_dot) const noexcept;
 
+  // The elastic trial of the point integrators: advances y exactly by the elastic increment
+  // eps_dot dt and returns true when neither flow is active at the start nor at the end (the
+  // elastic domain is convex in sigma at fixed internal variables, so none is active between);
+  // otherwise leaves y unchanged and returns false. Same switching rules as flow_tr / flow_p.
+  inline bool elastic_step(State1D& y, double eps_dot, double dt, double& E) const noexcept;
+
   // dy/dt for a prescribed total strain rate eps_dot (1/s).
   void rates(const State1D& y, double eps_dot, State1D& dydt) const noexcept;
   // Analytic Jacobian d(dy/dt)/dy at fixed eps_dot.
@@ -98,5 +104,38 @@ class Model1D {
   Physics phys_;
   Thresholds nominal_;  // thresholds at the nominal strain rate
 };
+
+inline bool Model1D::elastic_step(State1D& y, double eps_dot, double dt,
+                                  double& E) const noexcept {
+  const double ae = y.eps_tr < 0.0 ? -y.eps_tr : y.eps_tr;
+  const double nn = ae >= p_.eps_m ? 1.0 : ae / p_.eps_m;
+  E = (1.0 - nn) * p_.E_A + nn * p_.E_M;
+  const double s1 = y.stress + E * eps_dot * dt;
+  if (phys_.elastic()) {
+    y.stress = s1;
+    return true;
+  }
+  const Thresholds th = p_.rate_source == RateSource::local ? thresholds(eps_dot) : nominal_;
+  if (phys_.transformation) {
+    const double lim = (1.0 - nn) * th.sigma_s + nn * th.sigma_f;
+    const bool sat = ae >= p_.eps_m;
+    auto quiet = [&](double s) {
+      const double x = s - y.a;
+      const double dir = x < 0.0 ? -1.0 : 1.0;
+      return (x < 0.0 ? -x : x) - lim <= 0.0 || (sat && dir * y.eps_tr > 0.0);
+    };
+    if (!quiet(y.stress) || !quiet(s1)) return false;
+  }
+  if (phys_.plasticity) {
+    const double lim = th.sigma_y + y.R;
+    auto quiet = [&](double s) {
+      const double x = s - y.b;
+      return (x < 0.0 ? -x : x) - lim <= 0.0;
+    };
+    if (!quiet(y.stress) || !quiet(s1)) return false;
+  }
+  y.stress = s1;
+  return true;
+}
 
 }  // namespace smawave
