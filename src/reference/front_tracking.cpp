@@ -104,6 +104,13 @@ int Tracker::new_wave(const std::vector<Front>& fr, std::size_t a, std::size_t b
   w.ahead = lead.ahead();
   w.behind = trail.behind();
   w.fronts = static_cast<int>(b - a);
+  double sw = 0.0, ss = 0.0;
+  for (std::size_t k = a; k < b; ++k) {
+    const double ds = std::abs(c_.sigma_at(fr[k].right.eps) - c_.sigma_at(fr[k].left.eps));
+    sw += ds * std::abs(fr[k].speed);
+    ss += ds;
+  }
+  w.speed_mean = ss > 0.0 ? sw / ss : 0.5 * (w.speed_leading + w.speed_trailing);
   r_.waves.push_back(w);
   return static_cast<int>(r_.waves.size()) - 1;
 }

@@ -163,7 +163,7 @@ RodResult run_reference(const Scene& sc) {
     wv.kind = kind_of(w);
     wv.speed_leading = w.speed_leading;
     wv.speed_trailing = w.speed_trailing;
-    wv.speed = 0.5 * (w.speed_leading + w.speed_trailing);
+    wv.speed = w.speed_mean;
     wv.stress_ahead = sa;
     wv.stress_behind = sb;
     wv.born_t = w.born_t;
@@ -186,7 +186,7 @@ RodResult run_reference(const Scene& sc) {
     double C2 = C1;
     for (int wi : fr.waves) {
       const auto& w = tr.waves[static_cast<std::size_t>(wi)];
-      if (w.stage == Stage::transformation) { C2 = 0.5 * (w.speed_leading + w.speed_trailing); break; }
+      if (w.stage == Stage::transformation) { C2 = w.speed_mean; break; }
       C2 = std::min(C2, w.speed_trailing);
     }
     r.eq72b = r.incident;

@@ -4,6 +4,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
+#include <utility>
 
 #include "print_stage.hpp"
 
@@ -120,4 +121,37 @@ BOOST_AUTO_TEST_CASE(polygon_keeps_kinks_and_converges) {
     if (prev_err > 0.0) BOOST_TEST(prev_err / err > 1.8);
     prev_err = err;
   }
+}
+
+BOOST_AUTO_TEST_CASE(driven_backbone_tends_to_the_rate_independent_one) {
+  // The driven backbone integrates H1's point model (arkode-dirk). With a fast overstress law
+  // (rate_ref = 1e6 1/s: overstress ~ Z (rate / rate_ref)^(1/3) ~ 1 MPa in transformation) it
+  // must approach the closed-form rate-independent curve; with the default law it lies above.
+  MaterialParams p = preset("niti-tension");
+  Physics phys;
+  phys.rate_dependence = false;
+  const Thresholds th = table2_thresholds();
+  const Curve ri = rate_independent_backbone(p, phys, th, 2e9, 0.5, 2000);
+  const Curve dflt = driven_backbone(Model1D(p, phys), PointIntegratorOptions{}, 1000.0, 2e9, 0.1, 1000);
+  BOOST_TEST(dflt.tangent(0) == p.E_A, boost::test_tools::tolerance(1e-6));
+  BOOST_TEST(dflt.stage.front() == Stage::austenite_elastic);
+  for (std::size_t k = 1; k < dflt.size(); ++k) BOOST_TEST(dflt.sigma[k] > dflt.sigma[k - 1]);
+  bool seen_tr = false, seen_m = false, seen_p = false;
+  for (auto s : dflt.stage) {
+    seen_tr = seen_tr || s == Stage::transformation;
+    seen_m = seen_m || s == Stage::martensite_elastic;
+    seen_p = seen_p || s == Stage::plastic;
+  }
+  BOOST_TEST(seen_tr);
+  BOOST_TEST(seen_m);
+  BOOST_TEST(seen_p);
+  for (double e : {0.02, 0.04, 0.07, 0.09}) BOOST_TEST(dflt.sigma_at(e) > ri.sigma_at(e) - 1e6);
+  p.rate_ref = 1e6;
+  const Curve fast = driven_backbone(Model1D(p, phys), PointIntegratorOptions{}, 1000.0, 2e9, 0.1, 1000);
+  // Bounds: transformation / martensite within 3 MPa (overstress <= Z1 (1e-3)^(1/3) = 1 MPa);
+  // plastic within Z2 (1e-3)^(1/3) = 17 MPa.
+  const std::pair<double, double> checks[] = {{0.005, 3e6}, {0.02, 3e6}, {0.04, 3e6}, {0.07, 3e6}, {0.09, 17e6}};
+  for (auto [e, tol] : checks)
+    BOOST_TEST(std::abs(fast.sigma_at(e) - ri.sigma_at(e)) < tol, "eps " << e << ": driven "
+               << fast.sigma_at(e) * 1e-6 << " MPa, rate-independent " << ri.sigma_at(e) * 1e-6);
 }

@@ -168,3 +168,19 @@ BOOST_AUTO_TEST_CASE(errors) {
   sc.loading.history = History();
   BOOST_REQUIRE_THROW(run_reference(sc), InputError);
 }
+
+BOOST_AUTO_TEST_CASE(fig10_driven_backbone_carries_1000_MPa) {
+  // With the driven backbone (overstress at the nominal rate) 1000 MPa is a monotone-loading
+  // state; 100 segments keep the test short (docs/reference.md quotes 400).
+  Scene sc = paper_scene(10, "driven", 1000e6);
+  sc.solver.reference_segments = 100;
+  const RodResult r = run_reference(sc);
+  BOOST_TEST_MESSAGE("Fig. 10 scene, driven backbone, 100 segments\n" << table(r));
+  BOOST_TEST(r.profiles.back().stress.back() == 1000e6, tt::tolerance(1e-9));
+  BOOST_TEST(find(r, "austenite_elastic"));
+  BOOST_TEST(find(r, "transformation"));
+  const Wave* p = find(r, "plastic");
+  BOOST_TEST_REQUIRE(p);
+  BOOST_TEST(p->stress_behind == 1000e6, tt::tolerance(1e-9));
+  BOOST_TEST(p->born_t == 0.075e-3, tt::tolerance(1e-12));
+}

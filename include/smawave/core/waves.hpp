@@ -16,7 +16,8 @@ struct Wave {
   double born_t = 0.0, born_x = 0.0;  // s, m
   std::optional<double> died_t, died_x;  // s, m: where it is overtaken or absorbed
   int samples = 0;              // fronts fitted (measured tables)
-  // Fans (reference): |speed| of the leading and trailing edge; speed is their mean.
+  // Fans (reference): |speed| of the leading and trailing edge; speed is then the mean over
+  // the fan weighted by the stress jumps.
   double speed_leading = 0.0, speed_trailing = 0.0;  // m/s (0: not a fan / not known)
 };
 

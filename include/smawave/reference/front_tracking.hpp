@@ -57,6 +57,10 @@ struct WaveRecord {
   enum class Origin { loaded_end, fixed_end, interaction } origin = Origin::loaded_end;
   double born_t = 0.0, born_x = 0.0;
   double speed_leading = 0.0, speed_trailing = 0.0;  // |speed| of first/last front at birth
+  // |speed| averaged over the fronts weighted by their stress jumps: the speed at which the
+  // bulk of the wave's stress travels (a fan's edges can be far apart when the curve bends
+  // sharply, e.g. the overstress knee of the driven backbone).
+  double speed_mean = 0.0;
   State ahead, behind;          // at birth
   std::optional<double> died_t, died_x;
   int fronts = 0;               // fronts at birth
