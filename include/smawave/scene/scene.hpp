@@ -46,6 +46,13 @@ struct SolverOptions {
   // Reference
   std::string backbone = "driven";            // "driven" | "rate_independent"
   int reference_segments = 400;               // polygon segments of the front-tracking curve
+  // MOL absolute tolerances per kind of unknown; 0 = atol times the scene's scale (stress: the
+  // load in Pa; velocity: load / Z_A; strains: load / E_A).
+  double mol_atol_stress = 0.0;               // Pa
+  double mol_atol_velocity = 0.0;             // m/s
+  double mol_atol_strain = 0.0;               // -
+  int mol_order = 0;                          // method order (ARKODE tables); 0 = smawave default
+  long mol_max_steps = 2000000;               // step budget of one MOL run (all segments)
 };
 
 struct PointControl {

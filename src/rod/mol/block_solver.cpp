@@ -1,0 +1,166 @@
+#include "block_solver.hpp"
+
+#include <arkode/arkode_arkstep.h>
+#include <nvector/nvector_serial.h>
+
+#include <cmath>
+
+namespace smawave::mol {
+
+namespace {
+
+// In-place LU with partial pivoting of the n x n row-major block M.
+bool lu_factor(double* M, int* piv, int n) noexcept {
+  for (int k = 0; k < n; ++k) {
+    int p = k;
+    double best = std::abs(M[k * n + k]);
+    for (int r = k + 1; r < n; ++r)
+      if (std::abs(M[r * n + k]) > best) { best = std::abs(M[r * n + k]); p = r; }
+    if (!(best > 0.0) || !std::isfinite(best)) return false;
+    piv[k] = p;
+    if (p != k)
+      for (int c = 0; c < n; ++c) std::swap(M[k * n + c], M[p * n + c]);
+    const double inv = 1.0 / M[k * n + k];
+    for (int r = k + 1; r < n; ++r) {
+      const double l = M[r * n + k] * inv;
+      M[r * n + k] = l;
+      for (int c = k + 1; c < n; ++c) M[r * n + c] -= l * M[k * n + c];
+    }
+  }
+  return true;
+}
+
+void lu_solve(const double* M, const int* piv, int n, double* x) noexcept {
+  for (int k = 0; k < n; ++k) {
+    if (piv[k] != k) std::swap(x[k], x[piv[k]]);
+    for (int r = k + 1; r < n; ++r) x[r] -= M[r * n + k] * x[k];
+  }
+  for (int k = n - 1; k >= 0; --k) {
+    double s = x[k];
+    for (int c = k + 1; c < n; ++c) s -= M[k * n + c] * x[c];
+    x[k] = s / M[k * n + k];
+  }
+}
+
+}  // namespace
+
+bool BlockSolver::setup(double t, const double* y, double gamma) {
+  sys_.relax_jacobian(t, y, J_, active_);
+  ++setups;
+  return refactor(gamma);
+}
+
+bool BlockSolver::refactor(double gamma) {
+  const auto& lay = sys_.layout();
+  const int nb = lay.nblock, N = lay.cells;
+  LU_.resize(J_.size());
+  piv_.resize(static_cast<std::size_t>(N) * nb);
+  ++factorizations;
+  active_blocks = 0;
+  bool ok = true;
+  for (int i = 0; i < N; ++i) {
+    if (!active_[i]) continue;
+    ++active_blocks;
+    const std::size_t o = static_cast<std::size_t>(i) * nb * nb;
+    for (int r = 0; r < nb; ++r)
+      for (int c = 0; c < nb; ++c)
+        LU_[o + r * nb + c] = (r == c ? 1.0 : 0.0) - gamma * J_[o + r * nb + c];
+    ok = lu_factor(LU_.data() + o, piv_.data() + static_cast<std::size_t>(i) * nb, nb) && ok;
+  }
+  return ok;
+}
+
+void BlockSolver::solve(double* x) const {
+  const auto& lay = sys_.layout();
+  const int nb = lay.nblock, N = lay.cells, m = lay.per_cell;
+  if (active_.size() != static_cast<std::size_t>(N)) return;  // no setup yet: identity
+  for (int i = 0; i < N; ++i) {
+    if (!active_[i]) continue;
+    lu_solve(LU_.data() + static_cast<std::size_t>(i) * nb * nb,
+             piv_.data() + static_cast<std::size_t>(i) * nb, nb, x + i * m);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// SUNLinearSolver (matrix embedded) around a BlockSolver.
+namespace {
+
+struct Content {
+  BlockSolver* bs = nullptr;
+  void* arkode_mem = nullptr;
+  std::exception_ptr* err = nullptr;
+  int last_flag = 0;
+};
+
+Content* content(SUNLinearSolver S) { return static_cast<Content*>(S->content); }
+
+SUNLinearSolver_Type ls_type(SUNLinearSolver) { return SUNLINEARSOLVER_MATRIX_EMBEDDED; }
+SUNLinearSolver_ID ls_id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+int ls_initialize(SUNLinearSolver) { return SUNLS_SUCCESS; }
+
+int ls_setup(SUNLinearSolver S, SUNMatrix) {
+  Content* c = content(S);
+  try {
+    double gamma = 0.0, t = 0.0;
+    N_Vector y = nullptr;
+    if (ARKStepGetCurrentGamma(c->arkode_mem, &gamma) != ARK_SUCCESS ||
+        ARKStepGetCurrentState(c->arkode_mem, &y) != ARK_SUCCESS ||
+        ARKStepGetCurrentTime(c->arkode_mem, &t) != ARK_SUCCESS) {
+      c->last_flag = SUNLS_MEM_FAIL;
+      return SUNLS_MEM_FAIL;
+    }
+    const bool ok = c->bs->setup(t, N_VGetArrayPointer(y), gamma);
+    c->last_flag = ok ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
+    return c->last_flag;  // a singular block is recoverable: ARKStep retries with a smaller step
+  } catch (...) {
+    if (c->err) *c->err = std::current_exception();
+    c->last_flag = SUNLS_MEM_FAIL;
+    return SUNLS_MEM_FAIL;
+  }
+}
+
+int ls_solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, realtype) {
+  Content* c = content(S);
+  N_VScale(1.0, b, x);
+  c->bs->solve(N_VGetArrayPointer(x));
+  ++c->bs->solves;
+  c->last_flag = SUNLS_SUCCESS;
+  return SUNLS_SUCCESS;
+}
+
+int ls_numiters(SUNLinearSolver) { return 1; }  // one direct block sweep per solve
+sunindextype ls_lastflag(SUNLinearSolver S) { return content(S)->last_flag; }
+
+int ls_free(SUNLinearSolver S) {
+  if (!S) return SUNLS_SUCCESS;
+  delete content(S);
+  S->content = nullptr;
+  SUNLinSolFreeEmpty(S);
+  return SUNLS_SUCCESS;
+}
+
+}  // namespace
+
+SUNLinearSolver make_block_linear_solver(SUNContext ctx, BlockSolver* bs, std::exception_ptr* err) {
+  SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+  if (!S) return nullptr;
+  S->ops->gettype = ls_type;
+  S->ops->getid = ls_id;
+  S->ops->initialize = ls_initialize;
+  S->ops->setup = ls_setup;
+  S->ops->solve = ls_solve;
+  S->ops->numiters = ls_numiters;
+  S->ops->lastflag = ls_lastflag;
+  S->ops->free = ls_free;
+  auto* c = new Content;
+  c->bs = bs;
+  c->err = err;
+  S->content = c;
+  return S;
+}
+
+void set_block_linear_solver_memory(SUNLinearSolver S, void* arkode_mem) {
+  content(S)->arkode_mem = arkode_mem;
+}
+
+}  // namespace smawave::mol

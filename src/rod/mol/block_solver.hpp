@@ -1,0 +1,45 @@
+#pragma once
+// The cell-local linear solve of the implicit relaxation: the Newton matrix I - gamma J of the
+// relaxation part is block diagonal (one nblock x nblock block per cell, from Model1D's analytic
+// Jacobian; identity on the velocities, strains and energy scalars). BlockSolver factors the
+// blocks of active cells (LU with partial pivoting, nblock <= 6) and solves them in place.
+// It serves three SUNDIALS roles:
+//  - make_block_linear_solver(): a SUNLinearSolver of type MATRIX_EMBEDDED for ARKStep (imex,
+//    and the fast implicit stepper of mri); its setup asks ARKStep for gamma and the current
+//    stage state;
+//  - the block-Jacobi preconditioner of CVODE's SPGMR (bdf).
+#include <exception>
+#include <vector>
+
+#include <sundials/sundials_linearsolver.h>
+
+#include "rod_system.hpp"
+
+namespace smawave::mol {
+
+class BlockSolver {
+ public:
+  explicit BlockSolver(RodSystem& sys) : sys_(sys) {}
+  // Evaluate the cell Jacobians at (t, y) and factor I - gamma J. Returns false when a block
+  // is singular (the caller reports a recoverable failure).
+  bool setup(double t, const double* y, double gamma);
+  // Re-factor the stored Jacobians with a new gamma.
+  bool refactor(double gamma);
+  // x <- (I - gamma J)^-1 x, block by block.
+  void solve(double* x) const;
+  long setups = 0, factorizations = 0, solves = 0, active_blocks = 0;
+
+ private:
+  RodSystem& sys_;
+  std::vector<double> J_, LU_;
+  std::vector<int> piv_;
+  std::vector<unsigned char> active_;
+};
+
+// A matrix-embedded SUNLinearSolver around `bs` for the ARKStep memory `arkode_mem` (which may
+// be set after creation with set_block_linear_solver_memory, as ARKStep needs the solver first).
+// `err` receives an exception thrown inside setup (rethrown by the caller).
+SUNLinearSolver make_block_linear_solver(SUNContext ctx, BlockSolver* bs, std::exception_ptr* err);
+void set_block_linear_solver_memory(SUNLinearSolver S, void* arkode_mem);
+
+}  // namespace smawave::mol

@@ -1,0 +1,331 @@
+// The semi-discrete rod: see rod_system.hpp for the equations and the layout.
+#include "rod_system.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "smawave/core/error.hpp"
+#include "smawave/core/units.hpp"
+
+namespace smawave::mol {
+
+namespace {
+
+enum { S = 0, TR = 1, A = 2, P = 3, B = 4, R = 5 };
+
+double minmod(double a, double b) noexcept {
+  if (a * b <= 0.0) return 0.0;
+  return std::abs(a) < std::abs(b) ? a : b;
+}
+
+Scheme parse_scheme(const Scene& s) {
+  if (s.solver.mol_scheme == "godunov") return Scheme::godunov;
+  if (s.solver.mol_scheme == "muscl") return Scheme::muscl;
+  throw InputError(s.source, "solver.mol_scheme", s.solver.mol_scheme,
+                   "unknown MOL scheme (known: godunov, muscl)");
+}
+
+Limiter parse_limiter(const Scene& s) {
+  if (s.solver.mol_limiter == "minmod") return Limiter::minmod;
+  if (s.solver.mol_limiter == "mc") return Limiter::mc;
+  if (s.solver.mol_limiter == "vanleer") return Limiter::vanleer;
+  throw InputError(s.source, "solver.mol_limiter", s.solver.mol_limiter,
+                   "unknown limiter (known: minmod, mc, vanleer)");
+}
+
+}  // namespace
+
+RodSystem::RodSystem(const Scene& scene)
+    : scene_(scene), model_(scene.material, scene.physics) {
+  const auto& g = scene.rod;
+  if (g.cells < 2) throw InputError(scene.source, "rod.cells", std::to_string(g.cells), "need at least 2 cells");
+  if (!(g.length > 0.0)) throw InputError(scene.source, "rod.length", std::to_string(g.length), "must be positive");
+  if (!(g.density > 0.0)) throw InputError(scene.source, "rod.density", std::to_string(g.density), "must be positive");
+  if (!(g.cfl > 0.0)) throw InputError(scene.source, "rod.cfl", std::to_string(g.cfl), "must be positive");
+  scheme_ = parse_scheme(scene);
+  limiter_ = parse_limiter(scene);
+  traction_ = scene.loading.kind == LoadKind::traction;
+  ramp_ = scene.loading.history.ramp();
+  local_rate_ = scene.material.rate_source == RateSource::local;
+  dx_ = g.length / g.cells;
+  rho_ = g.density;
+  area_ = g.area;
+  cfl_ = g.cfl;
+  const auto& m = scene.material;
+  const double Emax = scene.physics.transformation ? std::max(m.E_A, m.E_M) : m.E_A;
+  cmax_ = units::bar_speed(Emax, rho_);
+
+  // Layout: [sigma, (eps_tr, a), (eps_p, b, R), v, (eps)].
+  lay_.cells = g.cells;
+  int k = 0;
+  lay_.model_index[k++] = S;
+  if (scene.physics.transformation) { lay_.model_index[k++] = TR; lay_.model_index[k++] = A; }
+  if (scene.physics.plasticity) {
+    lay_.model_index[k++] = P; lay_.model_index[k++] = B; lay_.model_index[k++] = R;
+  }
+  lay_.nblock = k;
+  lay_.iv = k;
+  if (scene.physics.elastic()) {
+    lay_.per_cell = k + 1;
+    lay_.ieps = -1;
+    lay_.nglobal = 1;
+  } else {
+    lay_.ieps = k + 1;
+    lay_.per_cell = k + 2;
+    lay_.nglobal = 3;
+  }
+
+  const double Smax = scene.loading.history.max_abs();
+  const double ZA = units::impedance(m.E_A, rho_);
+  stress_scale_ = traction_ ? Smax : ZA * Smax;
+  if (!(stress_scale_ > 0.0)) stress_scale_ = 1e6;
+
+  const std::size_t n = static_cast<std::size_t>(g.cells);
+  E_.assign(n, m.E_A);
+  Z_.assign(n, ZA);
+  sL_.assign(n, 0.0); sR_.assign(n, 0.0); vL_.assign(n, 0.0); vR_.assign(n, 0.0);
+  vstar_.assign(n + 1, 0.0); sstar_.assign(n + 1, 0.0);
+  D_.assign(n, 0.0);
+  set_segment(0.0, scene.output.end_time);
+}
+
+std::string RodSystem::method_tag() const {
+  if (scheme_ == Scheme::godunov) return "godunov";
+  return "muscl-" + scene_.solver.mol_limiter;
+}
+
+void RodSystem::set_segment(double t_begin, double t_end) {
+  seg_value_ = scene_.loading.history.value(0.5 * (t_begin + t_end));
+}
+
+double RodSystem::load(double t) const noexcept {
+  return ramp_ ? scene_.loading.history.value(t) : seg_value_;
+}
+
+double RodSystem::slope(double a, double b) const noexcept {
+  switch (limiter_) {
+    case Limiter::minmod: return minmod(a, b);
+    case Limiter::mc: {
+      if (a * b <= 0.0) return 0.0;
+      const double c = 0.5 * (a + b);
+      const double m2 = std::min(2.0 * std::abs(a), 2.0 * std::abs(b));
+      return std::copysign(std::min(std::abs(c), m2), c);
+    }
+    case Limiter::vanleer: return a * b > 0.0 ? 2.0 * a * b / (a + b) : 0.0;
+  }
+  return 0.0;
+}
+
+void RodSystem::modulus_and_impedance(const double* y) {
+  if (!lay_.inelastic() || !scene_.physics.transformation) return;  // E = E_A everywhere
+  const int N = lay_.cells, m = lay_.per_cell;
+  const auto& p = scene_.material;
+  for (int i = 0; i < N; ++i) {
+    const double n = std::clamp(std::abs(y[i * m + 1]) / p.eps_m, 0.0, 1.0);
+    const double E = (1.0 - n) * p.E_A + n * p.E_M;
+    E_[i] = E;
+    Z_[i] = std::sqrt(rho_ * E);
+  }
+}
+
+void RodSystem::reconstruct(const double* y, double g) {
+  const int N = lay_.cells, m = lay_.per_cell, iv = lay_.iv;
+  if (scheme_ == Scheme::godunov) {
+    for (int i = 0; i < N; ++i) {
+      sL_[i] = sR_[i] = y[i * m];
+      vL_[i] = vR_[i] = y[i * m + iv];
+    }
+    return;
+  }
+  for (int i = 0; i < N; ++i) {
+    const double s = y[i * m], v = y[i * m + iv];
+    double sm, vm, sp, vp;  // left and right neighbours (ghosts at the ends)
+    if (i > 0) { sm = y[(i - 1) * m]; vm = y[(i - 1) * m + iv]; }
+    else { sm = s; vm = -v; }  // mirror at the fixed wall
+    if (i < N - 1) { sp = y[(i + 1) * m]; vp = y[(i + 1) * m + iv]; }
+    else if (traction_) { sp = 2.0 * g - s; vp = v; }  // mirror about the applied traction
+    else { sp = s; vp = 2.0 * g - v; }                // mirror about the applied velocity
+    const double Z = Z_[i];
+    const double dsl = s - sm, dvl = v - vm, dsr = sp - s, dvr = vp - v;
+    const double wp = slope(dsl - Z * dvl, dsr - Z * dvr);  // w+ = sigma - Z v
+    const double wm = slope(dsl + Z * dvl, dsr + Z * dvr);  // w- = sigma + Z v
+    const double ds = 0.25 * (wp + wm);                      // half of the sigma slope
+    const double dv = 0.25 * (wm - wp) / Z;                  // half of the v slope
+    sL_[i] = s - ds; sR_[i] = s + ds;
+    vL_[i] = v - dv; vR_[i] = v + dv;
+  }
+}
+
+void RodSystem::fluxes(double t, const double* y) {
+  const int N = lay_.cells;
+  const double g = load(t);
+  modulus_and_impedance(y);
+  reconstruct(y, g);
+  // Fixed end: v* = 0, the left-going invariant sigma + Z v comes from cell 0.
+  vstar_[0] = 0.0;
+  sstar_[0] = sL_[0] + Z_[0] * vL_[0];
+  for (int j = 1; j < N; ++j) {
+    const double ZL = Z_[j - 1], ZR = Z_[j];
+    const double sl = sR_[j - 1], vl = vR_[j - 1], sr = sL_[j], vr = vL_[j];
+    const double inv = 1.0 / (ZL + ZR);
+    vstar_[j] = (sr - sl + ZL * vl + ZR * vr) * inv;
+    sstar_[j] = (ZR * sl + ZL * sr + ZL * ZR * (vr - vl)) * inv;
+  }
+  // Loaded end: the right-going invariant sigma - Z v comes from cell N-1.
+  const double Zl = Z_[N - 1], sl = sR_[N - 1], vl = vR_[N - 1];
+  if (traction_) { sstar_[N] = g; vstar_[N] = vl + (g - sl) / Zl; }
+  else { vstar_[N] = g; sstar_[N] = sl + Zl * (g - vl); }
+  const double idx = 1.0 / dx_;
+  for (int i = 0; i < N; ++i) D_[i] = (vstar_[i + 1] - vstar_[i]) * idx;
+}
+
+void RodSystem::rhs_wave(double t, const double* y, double* ydot) {
+  fluxes(t, y);
+  const int N = lay_.cells, m = lay_.per_cell, iv = lay_.iv, ie = lay_.ieps;
+  const double a = 1.0 / (rho_ * dx_);
+  for (int i = 0; i < N; ++i) {
+    double* d = ydot + i * m;
+    for (int k = 0; k < m; ++k) d[k] = 0.0;
+    d[0] = E_[i] * D_[i];
+    d[iv] = (sstar_[i + 1] - sstar_[i]) * a;
+    if (ie >= 0) d[ie] = D_[i];
+  }
+  const long w = lay_.iW();
+  ydot[w] = area_ * sstar_[N] * vstar_[N];
+  for (int k = 1; k < lay_.nglobal; ++k) ydot[w + k] = 0.0;
+  wave_evals += N;
+}
+
+void RodSystem::rhs_relax(double t, const double* y, double* ydot) {
+  const int N = lay_.cells, m = lay_.per_cell, nb = lay_.nblock;
+  const long w = lay_.iW();
+  std::fill(ydot, ydot + lay_.size(), 0.0);
+  if (!lay_.inelastic()) return;
+  // Under the nominal rate source the internal rates do not depend on the strain rate, and the
+  // relaxation part of sigma_t is rates(y, 0).stress exactly; only a local rate needs D.
+  if (local_rate_) fluxes(t, y);
+  double Dis = 0.0, Hyp = 0.0;
+  State1D d;
+  for (int i = 0; i < N; ++i) {
+    const State1D st = cell_state(y, i);
+    const double Di = local_rate_ ? D_[i] : 0.0;
+    model_.rates(st, Di, d);
+    if (d.eps_tr == 0.0 && d.eps_p == 0.0) continue;  // elastic cell: nothing relaxes
+    const auto dv = d.pack();
+    double* out = ydot + i * m;
+    out[0] = dv[S] - (Di != 0.0 ? model_.modulus(st) * Di : 0.0);
+    for (int k = 1; k < nb; ++k) out[k] = dv[lay_.model_index[k]];
+    Dis += model_.dissipation_rate(st, Di);
+    Hyp += model_.hypoelastic_power(st, Di);
+  }
+  ydot[w + 1] = area_ * dx_ * Dis;
+  ydot[w + 2] = area_ * dx_ * Hyp;
+  relax_evals += N;
+}
+
+void RodSystem::rhs_full(double t, const double* y, double* ydot) {
+  rhs_wave(t, y, ydot);
+  if (!lay_.inelastic()) return;
+  const int N = lay_.cells, m = lay_.per_cell, nb = lay_.nblock;
+  const long w = lay_.iW();
+  double Dis = 0.0, Hyp = 0.0;
+  State1D d;
+  for (int i = 0; i < N; ++i) {
+    const State1D st = cell_state(y, i);
+    const double Di = local_rate_ ? D_[i] : 0.0;  // D_ is fresh from rhs_wave
+    model_.rates(st, Di, d);
+    if (d.eps_tr == 0.0 && d.eps_p == 0.0) continue;
+    const auto dv = d.pack();
+    double* out = ydot + i * m;
+    out[0] += dv[S] - (Di != 0.0 ? model_.modulus(st) * Di : 0.0);
+    for (int k = 1; k < nb; ++k) out[k] += dv[lay_.model_index[k]];
+    Dis += model_.dissipation_rate(st, Di);
+    Hyp += model_.hypoelastic_power(st, Di);
+  }
+  ydot[w + 1] = area_ * dx_ * Dis;
+  ydot[w + 2] = area_ * dx_ * Hyp;
+  relax_evals += N;
+}
+
+void RodSystem::relax_jacobian(double t, const double* y, std::vector<double>& J,
+                               std::vector<unsigned char>& active) {
+  const int N = lay_.cells, nb = lay_.nblock;
+  J.assign(static_cast<std::size_t>(N) * nb * nb, 0.0);
+  active.assign(static_cast<std::size_t>(N), 0);
+  if (!lay_.inelastic()) return;
+  if (local_rate_) fluxes(t, y);
+  const auto& p = scene_.material;
+  Jacobian6 J6;
+  for (int i = 0; i < N; ++i) {
+    const State1D st = cell_state(y, i);
+    const double Di = local_rate_ ? D_[i] : 0.0;
+    if (model_.elastic(st, Di)) continue;
+    active[i] = 1;
+    model_.jacobian(st, Di, J6);
+    if (Di != 0.0) {
+      // jacobian() differentiates E(n) D as well; that term belongs to the wave part.
+      const double ae = std::abs(st.eps_tr);
+      const double dn = (ae > 0.0 && ae < p.eps_m) ? std::copysign(1.0, st.eps_tr) / p.eps_m : 0.0;
+      J6[S][TR] -= (p.E_M - p.E_A) * dn * Di;
+    }
+    double* Jb = J.data() + static_cast<std::size_t>(i) * nb * nb;
+    for (int r = 0; r < nb; ++r)
+      for (int c = 0; c < nb; ++c) Jb[r * nb + c] = J6[lay_.model_index[r]][lay_.model_index[c]];
+  }
+  jac_evals += N;
+}
+
+State1D RodSystem::cell_state(const double* y, int i) const noexcept {
+  State1D st;
+  const double* c = y + i * lay_.per_cell;
+  double v[6] = {0, 0, 0, 0, 0, 0};
+  for (int k = 0; k < lay_.nblock; ++k) v[lay_.model_index[k]] = c[k];
+  st = State1D::unpack(v);
+  return st;
+}
+
+double RodSystem::strain(const double* y, int i) const noexcept {
+  if (lay_.inelastic()) return y[i * lay_.per_cell + lay_.ieps];
+  return y[i * lay_.per_cell] / scene_.material.E_A;
+}
+
+double RodSystem::kinetic(const double* y) const noexcept {
+  double k = 0.0;
+  for (int i = 0; i < lay_.cells; ++i) {
+    const double v = velocity(y, i);
+    k += v * v;
+  }
+  return 0.5 * rho_ * k * dx_ * area_;
+}
+
+double RodSystem::stored(const double* y) const noexcept {
+  double u = 0.0;
+  if (!lay_.inelastic()) {
+    for (int i = 0; i < lay_.cells; ++i) u += stress(y, i) * stress(y, i);
+    return 0.5 * u / scene_.material.E_A * dx_ * area_;
+  }
+  for (int i = 0; i < lay_.cells; ++i) u += model_.stored_energy(cell_state(y, i));
+  return u * dx_ * area_;
+}
+
+void RodSystem::fill_atol(double* atol) const {
+  const auto& so = scene_.solver;
+  const auto& p = scene_.material;
+  const double Z = units::impedance(p.E_A, rho_);
+  const double a_s = so.mol_atol_stress > 0.0 ? so.mol_atol_stress : so.atol * stress_scale_;
+  const double a_v = so.mol_atol_velocity > 0.0 ? so.mol_atol_velocity : so.atol * stress_scale_ / Z;
+  const double a_e = so.mol_atol_strain > 0.0 ? so.mol_atol_strain : so.atol * stress_scale_ / p.E_A;
+  const double energy = stress_scale_ * (stress_scale_ / Z) * scene_.output.end_time * area_ *
+                        units::bar_speed(p.E_A, rho_);
+  std::array<double, 6> comp = {a_s, std::max(a_e, so.atol * p.eps_m), a_s, a_e, a_s, a_s};
+  const int N = lay_.cells, m = lay_.per_cell;
+  for (int i = 0; i < N; ++i) {
+    double* c = atol + i * m;
+    for (int k = 0; k < lay_.nblock; ++k) c[k] = comp[lay_.model_index[k]];
+    c[lay_.iv] = a_v;
+    if (lay_.ieps >= 0) c[lay_.ieps] = a_e;
+  }
+  for (int k = 0; k < lay_.nglobal; ++k) atol[lay_.iW() + k] = std::max(so.atol, 1e-6) * energy;
+}
+
+}  // namespace smawave::mol

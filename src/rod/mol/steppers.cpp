@@ -1,0 +1,354 @@
+// The four MOL integrators (see steppers.hpp). Every SUNDIALS flag goes through check(); every
+// callback catches, stores the exception and returns -1 (or 1 for a recoverable non-finite
+// right-hand side), and the exception is rethrown after the SUNDIALS call returns.
+#include "steppers.hpp"
+
+#include <arkode/arkode_arkstep.h>
+#include <arkode/arkode_erkstep.h>
+#include <arkode/arkode_mristep.h>
+#include <cvode/cvode.h>
+#include <cvode/cvode_ls.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
+
+#include <cmath>
+#include <exception>
+
+#include "block_solver.hpp"
+
+namespace smawave::mol {
+
+namespace {
+
+static_assert(ARK_NORMAL == 1 && CV_NORMAL == 1 && ARK_TOO_MUCH_WORK == CV_TOO_MUCH_WORK,
+              "evolve_with() passes one itask and tests one flag for ARKODE and CVODE");
+
+struct Callback {
+  RodSystem* sys = nullptr;
+  BlockSolver* bs = nullptr;
+  std::exception_ptr err;
+};
+
+bool all_finite(const double* v, long n) noexcept {
+  double s = 0.0;
+  for (long i = 0; i < n; ++i) s += v[i] * 0.0;  // NaN or inf poisons the sum
+  return s == 0.0;
+}
+
+template <void (RodSystem::*F)(double, const double*, double*)>
+int rhs_cb(realtype t, N_Vector y, N_Vector ydot, void* ud) {
+  auto* c = static_cast<Callback*>(ud);
+  try {
+    (c->sys->*F)(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+    return all_finite(N_VGetArrayPointer(ydot), N_VGetLength(ydot)) ? 0 : 1;
+  } catch (...) {
+    c->err = std::current_exception();
+    return -1;
+  }
+}
+
+int stability_cb(N_Vector, realtype, realtype* hstab, void* ud) {
+  *hstab = static_cast<Callback*>(ud)->sys->stable_step();
+  return 0;
+}
+
+int cv_psetup(realtype t, N_Vector y, N_Vector, booleantype jok, booleantype* jcur, realtype gamma,
+              void* ud) {
+  auto* c = static_cast<Callback*>(ud);
+  try {
+    bool ok;
+    if (jok) { ok = c->bs->refactor(gamma); *jcur = SUNFALSE; }
+    else { ok = c->bs->setup(t, N_VGetArrayPointer(y), gamma); *jcur = SUNTRUE; }
+    return ok ? 0 : 1;
+  } catch (...) {
+    c->err = std::current_exception();
+    return -1;
+  }
+}
+
+int cv_psolve(realtype, N_Vector, N_Vector, N_Vector r, N_Vector z, realtype, realtype, int,
+              void* ud) {
+  auto* c = static_cast<Callback*>(ud);
+  N_VScale(1.0, r, z);
+  c->bs->solve(N_VGetArrayPointer(z));
+  ++c->bs->solves;
+  return 0;
+}
+
+// Statistics of an implicit ARKStep memory (imex, and the fast stepper of mri).
+void implicit_stats(void* m, const BlockSolver& bs, std::map<std::string, double>& s) {
+  long v = 0;
+  ARKStepGetNumErrTestFails(m, &v); s["err_test_fails"] = double(v);
+  ARKStepGetNumNonlinSolvIters(m, &v); s["nonlin_iters"] = double(v);
+  ARKStepGetNumNonlinSolvConvFails(m, &v); s["nonlin_conv_fails"] = double(v);
+  ARKStepGetNumLinIters(m, &v); s["lin_iters"] = double(v);
+  ARKStepGetNumLinConvFails(m, &v); s["lin_conv_fails"] = double(v);
+  ARKStepGetNumLinSolvSetups(m, &v); s["lin_setups"] = double(v);
+  s["block_setups"] = double(bs.setups);
+  s["block_solves"] = double(bs.solves);
+}
+
+// Shared pieces: tolerances, the callback data, the step budget, and the evolve loop.
+class Base : public Stepper {
+ protected:
+  Base(RodSystem& sys, SUNContext ctx, std::string name)
+      : sys_(sys), name_(std::move(name)), atol_(sys.layout().size(), ctx), bs_(sys) {
+    sys.fill_atol(atol_.data());
+    cb_.sys = &sys;
+    cb_.bs = &bs_;
+    rtol_ = sys.scene().solver.rtol;
+    budget_ = sys.scene().solver.mol_max_steps;
+    inelastic_ = sys.layout().inelastic();
+    order_ = sys.scene().solver.mol_order;
+  }
+  void rethrow() {
+    if (cb_.err) {
+      auto e = cb_.err;
+      cb_.err = nullptr;
+      std::rethrow_exception(e);
+    }
+  }
+  // Calls a SUNDIALS function that returns a flag; rethrows a callback's exception first.
+  int ck(int flag, Family fam, const char* fn, double t, const std::string& detail = {}) {
+    if (flag < 0) rethrow();
+    return check(flag, fam, "mol-" + name_, fn, t, detail);
+  }
+  long remaining(long used) const { return std::max(1L, budget_ - used); }
+  // One SUNDIALS family's evolve call with the step budget and tstop (the same for all four).
+  struct Api {
+    Family fam;
+    int (*get_steps)(void*, long*);
+    int (*set_stop)(void*, double);
+    int (*set_max)(void*, long);
+    int (*evolve)(void*, double, N_Vector, double*, int);
+    const char* evolve_name;
+  };
+  void evolve_with(const Api& a, void* m, double tout, double tstop, N_Vector y) {
+    long used = 0;
+    ck(a.get_steps(m, &used), a.fam, "GetNumSteps", tout);
+    ck(a.set_stop(m, tstop), a.fam, "SetStopTime", tout);
+    ck(a.set_max(m, remaining(used)), a.fam, "SetMaxNumSteps", tout);
+    double tret = 0.0;
+    const int flag = a.evolve(m, tout, y, &tret, 1);  // ARK_NORMAL == CV_NORMAL == 1
+    const bool budget = flag == ARK_TOO_MUCH_WORK;    // == CV_TOO_MUCH_WORK
+    if (budget) a.get_steps(m, &used);
+    ck(flag, a.fam, a.evolve_name, tret, budget ? budget_detail(used) : std::string{});
+  }
+  std::string budget_detail(long used) const {
+    return "step budget solver.mol_max_steps = " + std::to_string(budget_) + " exhausted after " +
+           std::to_string(used) + " steps" +
+           (name_ == "erk" ? ": the constitutive relaxation is stiff for an explicit method; "
+                             "use mol_integrator = \"imex\" or \"bdf\""
+                           : "");
+  }
+
+  RodSystem& sys_;
+  std::string name_;
+  Vector atol_;
+  BlockSolver bs_;
+  Callback cb_;
+  double rtol_ = 1e-6;
+  long budget_ = 0;
+  bool inelastic_ = false;
+  int order_ = 0;
+};
+
+// ---------------------------------------------------------------------------------------------
+class Erk final : public Base {
+ public:
+  Erk(RodSystem& sys, SUNContext ctx, N_Vector y0) : Base(sys, ctx, "erk") {
+    mem_ = ErkMemory(check_ptr(ERKStepCreate(rhs_cb<&RodSystem::rhs_full>, 0.0, y0, ctx),
+                               "mol-erk", "ERKStepCreate"));
+    void* m = mem_.get();
+    ck(ERKStepSetErrFile(m, nullptr), Family::erkstep, "ERKStepSetErrFile", 0.0);
+    ck(ERKStepSetUserData(m, &cb_), Family::erkstep, "ERKStepSetUserData", 0.0);
+    ck(ERKStepSVtolerances(m, rtol_, atol_), Family::erkstep, "ERKStepSVtolerances", 0.0);
+    ck(ERKStepSetStabilityFn(m, stability_cb, &cb_), Family::erkstep, "ERKStepSetStabilityFn", 0.0);
+    ck(ERKStepSetOrder(m, order_ > 0 ? order_ : 3), Family::erkstep, "ERKStepSetOrder", 0.0);
+  }
+  void reset(double t, N_Vector y) override {
+    ck(ERKStepReset(mem_.get(), t, y), Family::erkstep, "ERKStepReset", t);
+  }
+  void evolve(double tout, double tstop, N_Vector y) override {
+    static constexpr Api api{Family::erkstep, ERKStepGetNumSteps, ERKStepSetStopTime,
+                             ERKStepSetMaxNumSteps, ERKStepEvolve, "ERKStepEvolve"};
+    evolve_with(api, mem_.get(), tout, tstop, y);
+  }
+  void stats(std::map<std::string, double>& s) const override {
+    void* m = mem_.get();
+    long v = 0, w = 0;
+    ERKStepGetNumSteps(m, &v); s["steps"] = double(v);
+    ERKStepGetNumStepAttempts(m, &v); s["step_attempts"] = double(v);
+    ERKStepGetNumExpSteps(m, &v); s["steps_stability_limited"] = double(v);
+    ERKStepGetNumAccSteps(m, &w); s["steps_accuracy_limited"] = double(w);
+    ERKStepGetNumRhsEvals(m, &v); s["rhs_explicit"] = double(v); s["rhs_implicit"] = 0;
+    ERKStepGetNumErrTestFails(m, &v); s["err_test_fails"] = double(v);
+    s["nonlin_iters"] = 0; s["lin_iters"] = 0; s["nonlin_conv_fails"] = 0; s["lin_conv_fails"] = 0;
+  }
+
+ private:
+  ErkMemory mem_;
+};
+
+// ---------------------------------------------------------------------------------------------
+class Imex final : public Base {
+ public:
+  Imex(RodSystem& sys, SUNContext ctx, N_Vector y0)
+      : Base(sys, ctx, "imex"),
+        ls_(check_ptr(make_block_linear_solver(ctx, &bs_, &cb_.err), "mol-imex", "SUNLinSolNewEmpty")) {
+    mem_ = ArkMemory(check_ptr(ARKStepCreate(rhs_cb<&RodSystem::rhs_wave>,
+                                             rhs_cb<&RodSystem::rhs_relax>, 0.0, y0, ctx),
+                               "mol-imex", "ARKStepCreate"));
+    void* m = mem_.get();
+    const auto F = Family::arkstep;
+    ck(ARKStepSetErrFile(m, nullptr), F, "ARKStepSetErrFile", 0.0);
+    ck(ARKStepSetUserData(m, &cb_), F, "ARKStepSetUserData", 0.0);
+    ck(ARKStepSVtolerances(m, rtol_, atol_), F, "ARKStepSVtolerances", 0.0);
+    ck(ARKStepSetLinearSolver(m, ls_, nullptr), F, "ARKStepSetLinearSolver", 0.0);
+    set_block_linear_solver_memory(ls_, m);
+    ck(ARKStepSetStabilityFn(m, stability_cb, &cb_), F, "ARKStepSetStabilityFn", 0.0);
+    ck(ARKStepSetOrder(m, order_ > 0 ? order_ : 3), F, "ARKStepSetOrder", 0.0);
+    if (!inelastic_) ck(ARKStepSetLinear(m, 0), F, "ARKStepSetLinear", 0.0);  // relax part is 0
+  }
+  void reset(double t, N_Vector y) override {
+    ck(ARKStepReset(mem_.get(), t, y), Family::arkstep, "ARKStepReset", t);
+  }
+  void evolve(double tout, double tstop, N_Vector y) override {
+    static constexpr Api api{Family::arkstep, ARKStepGetNumSteps, ARKStepSetStopTime,
+                             ARKStepSetMaxNumSteps, ARKStepEvolve, "ARKStepEvolve"};
+    evolve_with(api, mem_.get(), tout, tstop, y);
+  }
+  void stats(std::map<std::string, double>& s) const override {
+    void* m = mem_.get();
+    long v = 0, w = 0;
+    ARKStepGetNumSteps(m, &v); s["steps"] = double(v);
+    ARKStepGetNumStepAttempts(m, &v); s["step_attempts"] = double(v);
+    ARKStepGetNumExpSteps(m, &v); s["steps_stability_limited"] = double(v);
+    ARKStepGetNumAccSteps(m, &w); s["steps_accuracy_limited"] = double(w);
+    ARKStepGetNumRhsEvals(m, &v, &w); s["rhs_explicit"] = double(v); s["rhs_implicit"] = double(w);
+    implicit_stats(m, bs_, s);
+  }
+
+ private:
+  LinearSolver ls_;  // outlives mem_
+  ArkMemory mem_;
+};
+
+// ---------------------------------------------------------------------------------------------
+class Mri final : public Base {
+ public:
+  Mri(RodSystem& sys, SUNContext ctx, N_Vector y0)
+      : Base(sys, ctx, "mri"),
+        ls_(check_ptr(make_block_linear_solver(ctx, &bs_, &cb_.err), "mol-mri", "SUNLinSolNewEmpty")) {
+    const auto F = Family::arkstep;
+    inner_ = ArkMemory(check_ptr(ARKStepCreate(nullptr, rhs_cb<&RodSystem::rhs_relax>, 0.0, y0, ctx),
+                                 "mol-mri", "ARKStepCreate"));
+    void* in = inner_.get();
+    ck(ARKStepSetErrFile(in, nullptr), F, "ARKStepSetErrFile", 0.0);
+    ck(ARKStepSetUserData(in, &cb_), F, "ARKStepSetUserData", 0.0);
+    ck(ARKStepSVtolerances(in, rtol_, atol_), F, "ARKStepSVtolerances", 0.0);
+    ck(ARKStepSetLinearSolver(in, ls_, nullptr), F, "ARKStepSetLinearSolver", 0.0);
+    set_block_linear_solver_memory(ls_, in);
+    ck(ARKStepSetOrder(in, order_ > 0 ? order_ : 3), F, "ARKStepSetOrder", 0.0);
+    ck(ARKStepSetMaxNumSteps(in, budget_), F, "ARKStepSetMaxNumSteps", 0.0);
+    if (!inelastic_) ck(ARKStepSetLinear(in, 0), F, "ARKStepSetLinear", 0.0);
+    MRIStepInnerStepper st = nullptr;
+    ck(ARKStepCreateMRIStepInnerStepper(in, &st), F, "ARKStepCreateMRIStepInnerStepper", 0.0);
+    stepper_ = std::make_unique<InnerStepper>(st);
+    const auto M = Family::mristep;
+    mri_ = MriMemory(check_ptr(MRIStepCreate(rhs_cb<&RodSystem::rhs_wave>, nullptr, 0.0, y0, st, ctx),
+                               "mol-mri", "MRIStepCreate"));
+    void* m = mri_.get();
+    ck(MRIStepSetErrFile(m, nullptr), M, "MRIStepSetErrFile", 0.0);
+    ck(MRIStepSetUserData(m, &cb_), M, "MRIStepSetUserData", 0.0);
+    ck(MRIStepSVtolerances(m, rtol_, atol_), M, "MRIStepSVtolerances", 0.0);
+    ck(MRIStepSetFixedStep(m, sys.stable_step()), M, "MRIStepSetFixedStep", 0.0);
+  }
+  void reset(double t, N_Vector y) override {
+    ck(MRIStepReset(mri_.get(), t, y), Family::mristep, "MRIStepReset", t);
+  }
+  void evolve(double tout, double tstop, N_Vector y) override {
+    static constexpr Api api{Family::mristep, MRIStepGetNumSteps, MRIStepSetStopTime,
+                             MRIStepSetMaxNumSteps, MRIStepEvolve, "MRIStepEvolve"};
+    evolve_with(api, mri_.get(), tout, tstop, y);
+  }
+  void stats(std::map<std::string, double>& s) const override {
+    void* m = mri_.get();
+    void* in = inner_.get();
+    long v = 0, w = 0;
+    MRIStepGetNumSteps(m, &v); s["steps"] = double(v); s["slow_steps"] = double(v);
+    MRIStepGetNumRhsEvals(m, &v, &w); s["rhs_explicit"] = double(v);
+    ARKStepGetNumSteps(in, &v); s["fast_steps"] = double(v);
+    ARKStepGetNumStepAttempts(in, &v); s["step_attempts"] = double(v);
+    ARKStepGetNumRhsEvals(in, &v, &w); s["rhs_implicit"] = double(w);
+    implicit_stats(in, bs_, s);
+    s["slow_step_s"] = sys_.stable_step();
+  }
+
+ private:
+  LinearSolver ls_;                        // outlives inner_
+  ArkMemory inner_;                        // outlives stepper_ and mri_
+  std::unique_ptr<InnerStepper> stepper_;  // outlives mri_
+  MriMemory mri_;
+};
+
+// ---------------------------------------------------------------------------------------------
+class Bdf final : public Base {
+ public:
+  Bdf(RodSystem& sys, SUNContext ctx, N_Vector y0) : Base(sys, ctx, "bdf") {
+    const auto C = Family::cvode;
+    ls_ = LinearSolver(check_ptr(SUNLinSol_SPGMR(y0, inelastic_ ? SUN_PREC_LEFT : SUN_PREC_NONE, 10, ctx),
+                                 "mol-bdf", "SUNLinSol_SPGMR"));
+    mem_ = CvodeMemory(check_ptr(CVodeCreate(CV_BDF, ctx), "mol-bdf", "CVodeCreate"));
+    void* m = mem_.get();
+    ck(CVodeSetErrFile(m, nullptr), C, "CVodeSetErrFile", 0.0);
+    ck(CVodeInit(m, rhs_cb<&RodSystem::rhs_full>, 0.0, y0), C, "CVodeInit", 0.0);
+    ck(CVodeSetUserData(m, &cb_), C, "CVodeSetUserData", 0.0);
+    ck(CVodeSVtolerances(m, rtol_, atol_), C, "CVodeSVtolerances", 0.0);
+    ck(CVodeSetLinearSolver(m, ls_, nullptr), C, "CVodeSetLinearSolver", 0.0);
+    if (inelastic_) ck(CVodeSetPreconditioner(m, cv_psetup, cv_psolve), C, "CVodeSetPreconditioner", 0.0);
+    if (order_ > 0) ck(CVodeSetMaxOrd(m, order_), C, "CVodeSetMaxOrd", 0.0);
+  }
+  void reset(double t, N_Vector y) override {
+    ck(CVodeReInit(mem_.get(), t, y), Family::cvode, "CVodeReInit", t);
+  }
+  void evolve(double tout, double tstop, N_Vector y) override {
+    static constexpr Api api{Family::cvode, CVodeGetNumSteps, CVodeSetStopTime,
+                             CVodeSetMaxNumSteps, CVode, "CVode"};
+    evolve_with(api, mem_.get(), tout, tstop, y);
+  }
+  void stats(std::map<std::string, double>& s) const override {
+    void* m = mem_.get();
+    long v = 0;
+    CVodeGetNumSteps(m, &v); s["steps"] = double(v);
+    CVodeGetNumRhsEvals(m, &v); s["rhs_explicit"] = 0; s["rhs_implicit"] = double(v);
+    CVodeGetNumLinRhsEvals(m, &v); s["rhs_jtimes"] = double(v);
+    CVodeGetNumErrTestFails(m, &v); s["err_test_fails"] = double(v);
+    CVodeGetNumNonlinSolvIters(m, &v); s["nonlin_iters"] = double(v);
+    CVodeGetNumNonlinSolvConvFails(m, &v); s["nonlin_conv_fails"] = double(v);
+    CVodeGetNumLinIters(m, &v); s["lin_iters"] = double(v);
+    CVodeGetNumLinConvFails(m, &v); s["lin_conv_fails"] = double(v);
+    CVodeGetNumLinSolvSetups(m, &v); s["lin_setups"] = double(v);
+    CVodeGetNumPrecEvals(m, &v); s["prec_evals"] = double(v);
+    CVodeGetNumPrecSolves(m, &v); s["prec_solves"] = double(v);
+    s["step_attempts"] = s["steps"] + s["err_test_fails"] + s["nonlin_conv_fails"];
+    s["block_setups"] = double(bs_.setups);
+  }
+
+ private:
+  LinearSolver ls_;  // outlives mem_
+  CvodeMemory mem_;
+};
+
+}  // namespace
+
+std::unique_ptr<Stepper> make_stepper(const std::string& name, RodSystem& sys, SUNContext ctx,
+                                      N_Vector y0) {
+  if (name == "erk") return std::make_unique<Erk>(sys, ctx, y0);
+  if (name == "imex") return std::make_unique<Imex>(sys, ctx, y0);
+  if (name == "mri") return std::make_unique<Mri>(sys, ctx, y0);
+  if (name == "bdf") return std::make_unique<Bdf>(sys, ctx, y0);
+  throw InputError(sys.scene().source, "solver.mol_integrator", name,
+                   "unknown MOL integrator (known: erk, imex, mri, bdf)");
+}
+
+}  // namespace smawave::mol

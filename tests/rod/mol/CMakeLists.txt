@@ -1,0 +1,1 @@
+smawave_add_test(test_mol_elastic SOURCES test_mol_elastic.cpp LABELS verification LIBS smawave_rod)
