@@ -39,21 +39,36 @@ std::vector<PointRow> drive(const char* preset_name, bool rate_dependence, doubl
 }  // namespace
 
 // Section 3.3: the martensite elastic stage spans strain ~0.055-0.07 (tension) and ~0.05-0.1
-// (compression). With Tables 2 and 3 and rate-independent thresholds it comes out at
-// 0.0583-0.0757 and 0.0495-0.1023 (docs/model.md derives both): asserted within +-0.005.
-// With the rate-dependent thresholds of eq. (22b) at 1000 1/s the tension C2 = 0.075 raises
-// sigma_f to 42 GPa, the transformation never completes and there is no martensite stage.
+// (compression). Rate-independent estimate with the hypoelastic law (docs/model.md):
+//   start = eps_m + sigma_s / E_A + (sigma_f - sigma_s) ln(E_A / E_M) / (E_A - E_M)
+//   end   = start + (sigma_y0 - sigma_f) / E_M
+// (tension 0.0579 .. 0.0771, compression 0.0503 .. 0.1020). The viscous overstress at 1000 1/s
+// (about Z1 at the end of transformation) shifts the start later by under 0.001 and the end
+// earlier (the stage starts at a stress above sigma_f): asserted within [-0.0015, +0.0012]
+// of the estimate. The paper's 0.055 / 0.05 starts match eps_m + sigma_f / E_A instead (0.0543,
+// 0.0489): see docs/model.md. With the rate-dependent thresholds of eq. (22b) at 1000 1/s the
+// tension C2 = 0.075 raises sigma_f to 42 GPa: no martensite stage at all.
 BOOST_AUTO_TEST_CASE(martensite_elastic_stage_span) {
-  const auto [t_lo, t_hi] = martensite_span(drive("niti-tension", false, 0.12));
-  BOOST_TEST_MESSAGE("tension martensite elastic: " << t_lo << " .. " << t_hi);
-  BOOST_TEST(std::abs(t_lo - 0.0583) <= 0.005);
-  BOOST_TEST(std::abs(t_hi - 0.0757) <= 0.005);
-  const auto [c_lo, c_hi] = martensite_span(drive("niti-compression", false, -0.12));
-  BOOST_TEST_MESSAGE("compression martensite elastic: " << c_lo << " .. " << c_hi);
-  BOOST_TEST(std::abs(c_lo - 0.0495) <= 0.005);
-  BOOST_TEST(std::abs(c_hi - 0.1023) <= 0.005);
-  // the paper's statement that compression's stage is the longer one
-  BOOST_TEST(c_hi - c_lo > 2.0 * (t_hi - t_lo));
+  auto estimate = [](const MaterialParams& p) {
+    const double start = p.eps_m + p.sigma_s0_tr / p.E_A +
+                         (p.sigma_f0_tr - p.sigma_s0_tr) * std::log(p.E_A / p.E_M) / (p.E_A - p.E_M);
+    return std::pair{start, start + (p.sigma_y0_p - p.sigma_f0_tr) / p.E_M};
+  };
+  for (auto [name, peak] : {std::pair{"niti-tension", 0.12}, std::pair{"niti-compression", -0.12}}) {
+    const auto [lo, hi] = martensite_span(drive(name, false, peak));
+    const auto [elo, ehi] = estimate(preset(name));
+    BOOST_TEST_MESSAGE(name << " martensite elastic: " << lo << " .. " << hi << " (estimate "
+                            << elo << " .. " << ehi << ")");
+    BOOST_TEST_CONTEXT(name) {
+      BOOST_TEST(lo - elo >= -0.0002);
+      BOOST_TEST(lo - elo <= 0.0012);
+      BOOST_TEST(hi - ehi >= -0.0015);
+      BOOST_TEST(hi - ehi <= 0.0012);
+    }
+  }
+  const auto t = martensite_span(drive("niti-tension", false, 0.12));
+  const auto c = martensite_span(drive("niti-compression", false, -0.12));
+  BOOST_TEST(c.second - c.first > 2.0 * (t.second - t.first));  // compression's is longer
   const auto rd = martensite_span(drive("niti-tension", true, 0.12));
   BOOST_TEST(rd.first == 0.0);
   BOOST_TEST(rd.second == 0.0);

@@ -208,6 +208,41 @@ BOOST_DATA_TEST_CASE(small_Z_gives_rate_independent_thresholds,
   }
 }
 
+// dt = 0.1 us in the transforming state: the paper's fixed point does not contract
+// (h dlambda/dF E > 1), so the step is halved; the result is backward Euler at the halved step.
+BOOST_AUTO_TEST_CASE(semi_implicit_halves_when_the_fixed_point_diverges) {
+  const Model1D m(preset("niti-tension"), Physics{true, true, false});
+  State1D y0;
+  {
+    auto it = make_point_integrator("return-map", m, PointIntegratorOptions{});
+    for (int k = 0; k < 200; ++k) it->advance(y0, 1000.0, 1e-7);
+  }
+  BOOST_REQUIRE(m.stage(y0, 1000.0) == Stage::transformation);
+  PointIntegratorOptions o;
+  o.iter_tol = 1e-13;
+  o.max_iters = 400;
+  auto si = make_point_integrator("semi-implicit", m, o);
+  State1D a = y0;
+  si->advance(a, 1000.0, 1e-7);
+  BOOST_TEST(si->stats().not_converged >= 1);
+  BOOST_TEST_MESSAGE("semi-implicit: steps " << si->stats().steps << " not_converged " << si->stats().not_converged << " iters " << si->stats().nonlin_iters);
+  // The substeps are halvings of 0.1 us; backward Euler with uniform steps of the finest and
+  // coarsest accepted sizes brackets the result (the BE error is monotone in h here).
+  const int levels = static_cast<int>(si->stats().not_converged);
+  std::vector<double> bracket;
+  for (int l : {1, levels}) {
+    o.fixed_step = 1e-7 / std::pow(2.0, l);
+    auto rm = make_point_integrator("return-map", m, o);
+    State1D b = y0;
+    rm->advance(b, 1000.0, 1e-7);
+    bracket.push_back(b.stress);
+  }
+  const double lo = std::min(bracket[0], bracket[1]), hi = std::max(bracket[0], bracket[1]);
+  BOOST_TEST(a.stress >= lo - 1e-9 * std::abs(lo));
+  BOOST_TEST(a.stress <= hi + 1e-9 * std::abs(hi));
+  BOOST_TEST(hi - lo <= 1e-5 * std::abs(hi));
+}
+
 BOOST_AUTO_TEST_CASE(return_map_tangent_is_consistent) {
   const Model1D m(preset("niti-tension"), Physics{true, true, false});
   auto it = make_point_integrator("return-map", m, PointIntegratorOptions{});
