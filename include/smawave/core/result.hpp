@@ -38,7 +38,9 @@ struct EnergyRecord {
   double kinetic = 0.0;
   double stored = 0.0;
   double dissipated = 0.0;
-  double balance_error = 0.0;     // (W - K - U - D) / max(W, tiny)
+  double hypoelastic = 0.0;       // J, lost by the hypoelastic law when E changes with n
+                                  // (Model1D::hypoelastic_power; 0 where E is constant)
+  double balance_error = 0.0;     // (W - K - U - D - hypoelastic) / max(W, tiny)
 };
 
 struct RodResult {

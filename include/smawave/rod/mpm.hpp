@@ -4,5 +4,11 @@
 #include "smawave/scene/scene.hpp"
 
 namespace smawave {
+// Run the scene with the MPM rod (docs/mpm.md). Throws InputError for a scene the MPM rod
+// cannot run (unknown variant names, a step above the stable limit without solver.force_dt,
+// ...) and SolverError when the run fails (non-finite values, a point integrator failure).
 RodResult run_mpm(const Scene& scene);
+// Names of the variants (SolverOptions::mpm_update, mpm_shape).
+const std::vector<std::string>& mpm_update_names();
+const std::vector<std::string>& mpm_shape_names();
 }  // namespace smawave

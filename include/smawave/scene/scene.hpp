@@ -38,6 +38,11 @@ struct SolverOptions {
   std::string mpm_shape = "linear";           // "linear" | "gimp" | "bspline2"
   std::string mpm_traction = "boundary_node"; // "boundary_node" | "layers" (eq. 48)
   int mpm_traction_layers = 1;                // h of eq. (48)
+  // Strain rate handed to the points: "reference" dv/dX (small strain, as section 3.1 and
+  // [reference]); "current" dv/dx (eq. 61 literally, a logarithmic strain). docs/mpm.md.
+  std::string mpm_strain = "reference";
+  double mpm_pic = 0.0;                       // PIC fraction of the particle velocity update
+                                              // (0 = FLIP as eq. 57; 1 = PIC)
   bool force_dt = false;                      // allow a step above the stable limit (studies)
   double dt = 0.0;                            // s; 0 = from CFL
   // MOL variants

@@ -1,1 +1,1 @@
-target_sources(smawave_rod PRIVATE mpm.cpp)
+target_sources(smawave_rod PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/mpm.cpp)

@@ -1,4 +1,472 @@
+// The material point method rod (paper section 2.6, eqs. 47-62); docs/mpm.md.
+//
+// run_mpm(scene): a rod of length L, fixed at x = 0 and loaded at x = L by a traction or a
+// velocity history, discretised by scene.rod.cells background cells and particles_per_cell
+// material points per cell; explicit steps in the USL, USF or MUSL order (kernel.hpp) with
+// linear, GIMP or quadratic B-spline shape functions (shape.hpp); the stress of each point from
+// the point integrator chosen by name (or an inlined Hooke law when the scene is elastic).
+// Sample: `smawave run cases/fig10.toml` with [solver] rod = "mpm".
 #include "smawave/rod/mpm.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "kernel.hpp"
 #include "smawave/core/error.hpp"
-// placeholder: implemented by the [mpm] issue
-namespace smawave { RodResult run_mpm(const Scene&) { throw InternalError("mpm solver not implemented yet"); } }
+#include "smawave/core/units.hpp"
+#include "smawave/material/model.hpp"
+#include "smawave/point/integrator.hpp"
+
+namespace smawave {
+namespace {
+
+using mpm::Particles;
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+InputError bad(const Scene& s, const std::string& key, const std::string& value,
+               const std::string& reason) {
+  return InputError(s.source, key, value, reason);
+}
+
+// The checks of a scene that only the MPM rod makes.
+void validate(const Scene& s) {
+  const auto& r = s.rod;
+  if (!(r.length > 0.0)) throw bad(s, "rod.length_m", std::to_string(r.length), "must be positive");
+  if (!(r.density > 0.0))
+    throw bad(s, "rod.density_kg_m3", std::to_string(r.density), "must be positive");
+  if (!(r.area > 0.0)) throw bad(s, "rod.area_m2", std::to_string(r.area), "must be positive");
+  if (r.cells < 1) throw bad(s, "rod.cells", std::to_string(r.cells), "must be at least 1");
+  if (r.particles_per_cell < 1 || r.particles_per_cell > 16)
+    throw bad(s, "rod.particles_per_cell", std::to_string(r.particles_per_cell),
+              "must be in 1..16");
+  if (!(r.cfl > 0.0)) throw bad(s, "rod.cfl", std::to_string(r.cfl), "must be positive");
+  if (r.cfl > 1.0 && !s.solver.force_dt)
+    throw bad(s, "rod.cfl", std::to_string(r.cfl),
+              "a CFL factor above 1 exceeds the stable step (set solver.force_dt to study it)");
+  const auto& o = s.solver;
+  if (o.mpm_update != "usl" && o.mpm_update != "usf" && o.mpm_update != "musl")
+    throw bad(s, "solver.mpm_update", o.mpm_update, "unknown update order (known: usl, usf, musl)");
+  if (o.mpm_shape != "linear" && o.mpm_shape != "gimp" && o.mpm_shape != "bspline2")
+    throw bad(s, "solver.mpm_shape", o.mpm_shape,
+              "unknown shape function (known: linear, gimp, bspline2)");
+  if (o.mpm_traction != "boundary_node" && o.mpm_traction != "layers")
+    throw bad(s, "solver.mpm_traction", o.mpm_traction,
+              "unknown traction application (known: boundary_node, layers)");
+  if (o.mpm_traction_layers < 1 || o.mpm_traction_layers > r.cells)
+    throw bad(s, "solver.mpm_traction_layers", std::to_string(o.mpm_traction_layers),
+              "must be in 1..rod.cells");
+  if (o.mpm_strain != "reference" && o.mpm_strain != "current")
+    throw bad(s, "solver.mpm_strain", o.mpm_strain, "unknown strain measure (known: reference, current)");
+  if (!(o.mpm_pic >= 0.0 && o.mpm_pic <= 1.0))
+    throw bad(s, "solver.mpm_pic", std::to_string(o.mpm_pic), "must be in [0, 1]");
+  if (o.dt < 0.0) throw bad(s, "solver.dt", std::to_string(o.dt), "must not be negative");
+  if (!(s.output.end_time > 0.0))
+    throw bad(s, "output.end_time_ms", std::to_string(s.output.end_time), "must be positive");
+  if (o.mpm_shape == "gimp" && r.particles_per_cell < 2)
+    throw bad(s, "rod.particles_per_cell", std::to_string(r.particles_per_cell),
+              "GIMP needs at least 2 particles per cell (particle size <= cell size / 2)");
+  if (s.loading.history.empty())
+    throw bad(s, "loading", "", "the loading history is empty");
+}
+
+// Linear interpolation of a particle field at reference position X (particles are ordered by
+// their reference positions X_p = (p + 1/2) dX; outside them the end values are held).
+struct ParticleSampler {
+  double dX = 1.0;
+  std::size_t n = 0;
+  double operator()(const std::vector<double>& f, double X) const {
+    if (n == 1) return f[0];
+    double s = X / dX - 0.5;
+    if (s <= 0.0) return f[0];
+    if (s >= static_cast<double>(n - 1)) return f[n - 1];
+    const std::size_t k = static_cast<std::size_t>(s);
+    const double w = s - static_cast<double>(k);
+    return (1.0 - w) * f[k] + w * f[k + 1];
+  }
+};
+
+// Hooke's law, inlined: the whole elastic scene never touches the model or an integrator.
+struct HookeLaw {
+  double E;
+  std::vector<double>& sigma;
+  void operator()(std::size_t p, double eps_dot, double dt) noexcept { sigma[p] += E * eps_dot * dt; }
+};
+
+// Every point through the point integrator; dissipation integrated with the trapezoidal rule
+// over the steps in which the point flowed.
+struct PointLaw {
+  PointIntegrator& integ;
+  const Model1D& model;
+  std::vector<State1D>& state;
+  std::vector<PointHint>& hint;
+  Particles& P;
+  bool reference_volume;
+  double dissipated = 0.0;   // J
+  double hypoelastic = 0.0;  // J
+  double E_max = 0.0;        // Pa, over the points after the step
+  void operator()(std::size_t p, double eps_dot, double dt) {
+    State1D& y = state[p];
+    const State1D y0 = y;
+    integ.advance(y, eps_dot, dt, &hint[p]);
+    if (y.eps_tr != y0.eps_tr || y.eps_p != y0.eps_p) {
+      const double vol = reference_volume ? P.V0[p] : P.V[p];
+      const double D = model.dissipation_rate(y0, eps_dot) + model.dissipation_rate(y, eps_dot);
+      const double H = model.hypoelastic_power(y0, eps_dot) + model.hypoelastic_power(y, eps_dot);
+      dissipated += 0.5 * D * dt * vol;
+      hypoelastic += 0.5 * H * dt * vol;
+    }
+    P.sigma[p] = y.stress;
+    E_max = std::max(E_max, model.modulus(y));
+  }
+};
+
+// Collects the outputs: profiles, gauges, the x-t field and the energy records.
+class Recorder {
+ public:
+  Recorder(const Scene& s, const Particles& P) : s_(s), P_(P) {
+    smp_.n = P.size();
+    smp_.dX = s.rod.length / static_cast<double>(P.size());
+    for (double x : s.output.gauges) {
+      GaugeSeries g;
+      g.x = x;
+      gauges_.push_back(std::move(g));
+    }
+    const std::size_t nx = static_cast<std::size_t>(std::min(s.rod.cells, 400));
+    xt_.x.resize(nx);
+    for (std::size_t j = 0; j < nx; ++j)
+      xt_.x[j] = (static_cast<double>(j) + 0.5) * s.rod.length / static_cast<double>(nx);
+  }
+
+  void gauge(double t) {
+    for (auto& g : gauges_) {
+      g.t.push_back(t);
+      g.stress.push_back(smp_(P_.sigma, g.x));
+      g.velocity.push_back(smp_(P_.v, g.x));
+    }
+  }
+
+  void xt(double t) {
+    xt_.t.push_back(t);
+    for (double x : xt_.x) xt_.stress.push_back(smp_(P_.sigma, x));
+  }
+
+  void profile(double t) {
+    Profile pr;
+    pr.t = t;
+    const int np = s_.output.profile_points;
+    if (np <= 0) {
+      pr.x = P_.X;
+      pr.stress = P_.sigma;
+      pr.velocity = P_.v;
+      pr.strain = P_.eps;
+    } else {
+      for (int j = 0; j < np; ++j) {
+        const double x = np == 1 ? 0.0 : s_.rod.length * j / (np - 1);
+        pr.x.push_back(x);
+        pr.stress.push_back(smp_(P_.sigma, x));
+        pr.velocity.push_back(smp_(P_.v, x));
+        pr.strain.push_back(smp_(P_.eps, x));
+      }
+    }
+    profiles_.push_back(std::move(pr));
+  }
+
+  const Scene& s_;
+  const Particles& P_;
+  ParticleSampler smp_;
+  std::vector<GaugeSeries> gauges_;
+  XTField xt_;
+  std::vector<Profile> profiles_;
+  std::vector<EnergyRecord> energy_;
+};
+
+// Times of the x-t snapshots after t = 0: multiples of xt_dt up to the end time.
+std::vector<double> xt_times(double T, double xt_dt) {
+  std::vector<double> v;
+  for (int k = 1;; ++k) {
+    const double t = k * xt_dt;
+    if (t > T * (1.0 + 1e-9)) break;
+    v.push_back(std::min(t, T));
+  }
+  return v;
+}
+
+// Event times: outputs and the history's kinks, which the steps land on exactly.
+std::vector<double> event_times(const Scene& s, const std::vector<double>& xt) {
+  const double T = s.output.end_time;
+  std::vector<double> ev(xt);
+  for (double t : s.output.profile_times)
+    if (t > 0.0 && t < T) ev.push_back(t);
+  for (double t : s.loading.history.breakpoints())
+    if (t > 0.0 && t < T) ev.push_back(t);
+  ev.push_back(T);
+  std::sort(ev.begin(), ev.end());
+  std::vector<double> out;
+  for (double t : ev)
+    if (out.empty() || t - out.back() > 1e-12 * T) out.push_back(t);
+  out.back() = T;
+  return out;
+}
+
+template <class Shape, class Law>
+RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_stiff,
+              const std::function<double()>& stored, const std::function<double()>& E_current,
+              RodResult res) {
+  const double L = s.rod.length, rho = s.rod.density, A = s.rod.area;
+  const mpm::Update order = s.solver.mpm_update == "usl"   ? mpm::Update::usl
+                            : s.solver.mpm_update == "usf" ? mpm::Update::usf
+                                                           : mpm::Update::musl;
+  const mpm::TractionMode tmode = s.solver.mpm_traction == "layers"
+                                      ? mpm::TractionMode::layers
+                                      : mpm::TractionMode::boundary_node;
+  const double layer_X0 = L - s.solver.mpm_traction_layers * G.h;
+  mpm::Kernel<Shape> kernel(P, G, order, tmode, layer_X0, s.solver.mpm_strain == "reference");
+  kernel.set_pic_fraction(s.solver.mpm_pic);
+
+  const double T = s.output.end_time;
+  const double xt_dt = s.output.xt_interval > 0.0 ? s.output.xt_interval : T / 300.0;
+  const std::vector<double> xts = xt_times(T, xt_dt);
+  const std::vector<double> events = event_times(s, xts);
+  std::size_t next_xt = 0;
+  std::vector<double> prof_t;
+  for (double t : s.output.profile_times)
+    if (t >= 0.0 && t <= T * (1.0 + 1e-12)) prof_t.push_back(std::min(t, T));
+  std::sort(prof_t.begin(), prof_t.end());
+  for (double t : s.output.profile_times)
+    if (t > T * (1.0 + 1e-12) || t < 0.0)
+      res.notes.push_back("profile time " + std::to_string(units::s_to_ms(t)) +
+                          " ms outside [0, end_time]: not written");
+
+  // Time step: CFL on the stiffest modulus (and the particle speed).
+  auto stable_dt = [&](double E, double vmax) {
+    return G.h / (units::bar_speed(E, rho) + vmax);
+  };
+  const double dt_stable0 = stable_dt(E_stiff, 0.0);
+  const double dt_user = s.solver.dt;
+  if (dt_user > 0.0 && dt_user > dt_stable0 * (1.0 + 1e-9) && !s.solver.force_dt)
+    throw InputError(s.source, "solver.dt_us", std::to_string(units::s_to_ms(dt_user) * 1e3),
+                     "above the stable step h / C = " +
+                         std::to_string(units::s_to_ms(dt_stable0) * 1e3) +
+                         " us (set solver.force_dt to study it)");
+  const double dt_nominal = dt_user > 0.0 ? dt_user : s.rod.cfl * dt_stable0;
+  const long steps_est = static_cast<long>(std::ceil(T / dt_nominal)) + 1;
+  const long gauge_every = std::max(1L, steps_est / 20000);
+
+  Recorder rec(s, P);
+  double W = 0.0;
+  auto energy = [&](double t) {
+    EnergyRecord e;
+    e.t = t;
+    e.external_work = W;
+    double K = 0.0;
+    for (std::size_t p = 0; p < P.size(); ++p) K += 0.5 * P.m[p] * P.v[p] * P.v[p];
+    e.kinetic = K;
+    e.stored = stored();
+    if constexpr (requires { law.dissipated; }) {
+      e.dissipated = law.dissipated;
+      e.hypoelastic = law.hypoelastic;
+    }
+    const double scale = std::max(std::abs(W), 1e-300);
+    e.balance_error = (W - e.kinetic - e.stored - e.dissipated - e.hypoelastic) / scale;
+    rec.energy_.push_back(e);
+  };
+
+  const double cpu0 = thread_cpu_seconds();
+  const auto wall0 = std::chrono::steady_clock::now();
+  double t = 0.0, vmax = 0.0, dt_min = 1e300, dt_max = 0.0;
+  long steps = 0;
+  std::size_t next_prof = 0, next_ev = 0;
+  rec.gauge(0.0);
+  rec.xt(0.0);
+  while (next_prof < prof_t.size() && prof_t[next_prof] <= 0.0) {
+    rec.profile(0.0);
+    energy(0.0);
+    ++next_prof;
+  }
+  const History& hist = s.loading.history;
+  const bool vel = s.loading.kind == LoadKind::velocity;
+  while (next_ev < events.size()) {
+    const double t_ev = events[next_ev];
+    const double dt_stab = stable_dt(E_current(), vmax);
+    double dt = dt_user > 0.0 ? dt_user : s.rod.cfl * dt_stab;
+    if (dt > dt_stab * (1.0 + 1e-9) && !s.solver.force_dt)
+      throw SolverError("mpm", "cfl", 0, "STEP_ABOVE_STABLE_LIMIT", t,
+                        "solver.dt exceeds h / (C + |v|max) during the run");
+    bool hit = false;
+    if (t + dt >= t_ev - 1e-9 * dt) {
+      dt = t_ev - t;
+      hit = true;
+    }
+    mpm::EndLoad load;
+    load.velocity = vel;
+    if (vel) {
+      load.v_start = hist.value(t);
+      load.v_end = hist.value(t + dt);
+    } else {
+      load.force = hist.value(t + 0.5 * dt) * A;
+    }
+    const mpm::StepReport r = kernel.step(t, dt, load, law);
+    W += r.work;
+    vmax = r.v_max;
+    t = hit ? t_ev : t + dt;
+    ++steps;
+    dt_min = std::min(dt_min, dt);
+    dt_max = std::max(dt_max, dt);
+    if (!std::isfinite(vmax) || !std::isfinite(P.sigma.back()) || !std::isfinite(P.x.back()))
+      throw SolverError("mpm", "step", 0, "NON_FINITE", t, "a particle's velocity or stress is not finite");
+    if (P.x.front() < 0.0)
+      throw SolverError("mpm", "step", 0, "PARTICLE_LEFT_ROD", t, "a particle crossed the fixed end");
+    if (hit) {
+      ++next_ev;
+      rec.gauge(t);
+      while (next_xt < xts.size() && xts[next_xt] <= t * (1.0 + 1e-12)) {
+        if (next_xt + 1 == xts.size() || xts[next_xt + 1] > t * (1.0 + 1e-12)) rec.xt(t);
+        ++next_xt;
+      }
+      while (next_prof < prof_t.size() && prof_t[next_prof] <= t * (1.0 + 1e-12)) {
+        rec.profile(prof_t[next_prof]);
+        energy(prof_t[next_prof]);
+        ++next_prof;
+      }
+    } else if (steps % gauge_every == 0) {
+      rec.gauge(t);
+    }
+  }
+  // Non-finite values anywhere in the final state are a solver failure, never output.
+  for (std::size_t p = 0; p < P.size(); ++p)
+    if (!std::isfinite(P.sigma[p]) || !std::isfinite(P.v[p]))
+      throw SolverError("mpm", "step", 0, "NON_FINITE", t, "a particle's state is not finite");
+  if (rec.energy_.empty() || rec.energy_.back().t < T) energy(T);
+  const double cpu = thread_cpu_seconds() - cpu0;
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  res.profiles = std::move(rec.profiles_);
+  res.gauges = std::move(rec.gauges_);
+  res.xt = std::move(rec.xt_);
+  res.energy = std::move(rec.energy_);
+  const double np = static_cast<double>(P.size());
+  res.stats["steps"] = static_cast<double>(steps);
+  res.stats["dt_s"] = dt_nominal;
+  res.stats["dt_min_s"] = dt_min;
+  res.stats["dt_max_s"] = dt_max;
+  res.stats["dt_stable_s"] = dt_stable0;
+  res.stats["particles"] = np;
+  res.stats["cells"] = s.rod.cells;
+  res.stats["particle_updates"] = np * static_cast<double>(steps);
+  res.stats["cpu_s"] = cpu;
+  res.stats["wall_s"] = wall;
+  res.stats["particle_updates_per_s"] = cpu > 0.0 ? np * static_cast<double>(steps) / cpu : 0.0;
+  res.stats["grid_nodes"] = static_cast<double>(G.size());
+  res.stats["end_position_m"] = kernel.end_position();
+  return res;
+}
+
+template <class Shape>
+RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res) {
+  const bool ref_vol = s.solver.mpm_strain == "reference";
+  auto volume = [&P, ref_vol](std::size_t p) { return ref_vol ? P.V0[p] : P.V[p]; };
+  if (s.physics.elastic()) {
+    const double E = s.material.E_A;
+    HookeLaw law{E, P.sigma};
+    res.method += "/hooke";
+    auto stored = [&] {
+      double U = 0.0;
+      for (std::size_t p = 0; p < P.size(); ++p) U += volume(p) * 0.5 * P.sigma[p] * P.sigma[p] / E;
+      return U;
+    };
+    return run<Shape>(s, P, G, law, E, stored, [E] { return E; }, std::move(res));
+  }
+  const Model1D model(s.material, s.physics);
+  auto integ = make_point_integrator(s.solver.point_integrator, model, s.solver.point);
+  res.method += "/" + std::string(integ->name());
+  std::vector<State1D> state(P.size());
+  std::vector<PointHint> hint(P.size());
+  PointLaw law{*integ, model, state, hint, P, ref_vol};
+  law.E_max = std::max(s.material.E_A, model.modulus(state[0]));
+  auto stored = [&] {
+    double U = 0.0;
+    for (std::size_t p = 0; p < P.size(); ++p) U += volume(p) * model.stored_energy(state[p]);
+    return U;
+  };
+  // The stiffest modulus: E_A initially (and E_M if a material is stiffer in martensite).
+  const double E_stiff = std::max(s.material.E_A, s.material.E_M);
+  res = run<Shape>(s, P, G, law, E_stiff, stored, [&law] { return law.E_max; }, std::move(res));
+  const PointStats& ps = integ->stats();
+  res.stats["point_calls"] = static_cast<double>(ps.calls);
+  res.stats["point_elastic_skips"] = static_cast<double>(ps.elastic_skips);
+  res.stats["point_steps"] = static_cast<double>(ps.steps);
+  res.stats["point_rhs_evals"] = static_cast<double>(ps.rhs_evals);
+  res.stats["point_jac_evals"] = static_cast<double>(ps.jac_evals);
+  res.stats["point_nonlin_iters"] = static_cast<double>(ps.nonlin_iters);
+  res.stats["point_lin_setups"] = static_cast<double>(ps.lin_setups);
+  res.stats["point_error_test_fails"] = static_cast<double>(ps.error_test_fails);
+  res.stats["point_conv_fails"] = static_cast<double>(ps.conv_fails);
+  res.stats["point_not_converged"] = static_cast<double>(ps.not_converged);
+  if (ps.not_converged > 0)
+    res.notes.push_back("point integrator: " + std::to_string(ps.not_converged) +
+                        " local iterations did not converge");
+  return res;
+}
+
+}  // namespace
+
+RodResult run_mpm(const Scene& s) {
+  validate(s);
+  const double L = s.rod.length, rho = s.rod.density, A = s.rod.area;
+  const int cells = s.rod.cells, ppc = s.rod.particles_per_cell;
+  const std::size_t n = static_cast<std::size_t>(cells) * static_cast<std::size_t>(ppc);
+  const double dX = L / static_cast<double>(n);
+
+  Particles P;
+  P.X.resize(n);
+  for (std::size_t p = 0; p < n; ++p) P.X[p] = (static_cast<double>(p) + 0.5) * dX;
+  P.x = P.X;
+  P.v.assign(n, 0.0);
+  P.m.assign(n, rho * A * dX);
+  P.V.assign(n, A * dX);
+  P.V0 = P.V;
+  P.l.assign(n, 0.5 * dX);
+  P.sigma.assign(n, 0.0);
+  P.eps.assign(n, 0.0);
+
+  mpm::Grid G;
+  G.h = L / cells;
+  G.inv_h = 1.0 / G.h;
+  G.resize(static_cast<std::size_t>(cells) + static_cast<std::size_t>(cells) / 8 + 8);
+
+  RodResult res;
+  res.solver = "mpm";
+  res.method = s.solver.mpm_update + "/" + s.solver.mpm_shape;
+  res.notes.push_back("mpm: traction at the loaded end applied as '" + s.solver.mpm_traction +
+                      "'" +
+                      (s.solver.mpm_traction == "layers"
+                           ? " over " + std::to_string(s.solver.mpm_traction_layers) + " cell layers"
+                           : std::string()) +
+                      "; strain measure '" + s.solver.mpm_strain + "'");
+  if (s.solver.mpm_shape == "linear") return dispatch_law<mpm::Linear>(s, P, G, std::move(res));
+  if (s.solver.mpm_shape == "gimp") return dispatch_law<mpm::Gimp>(s, P, G, std::move(res));
+  return dispatch_law<mpm::BSpline2>(s, P, G, std::move(res));
+}
+
+const std::vector<std::string>& mpm_update_names() {
+  static const std::vector<std::string> v = {"usl", "usf", "musl"};
+  return v;
+}
+const std::vector<std::string>& mpm_shape_names() {
+  static const std::vector<std::string> v = {"linear", "gimp", "bspline2"};
+  return v;
+}
+
+}  // namespace smawave

@@ -1,0 +1,326 @@
+#pragma once
+// The 1D MPM rod kernel (internal to src/rod/mpm): particles, background grid and one explicit
+// step in the USL, USF or MUSL order (paper section 2.6, eqs. 47-62). See docs/mpm.md.
+//
+// Per step, with weights w_ip = S_i(x_p) and gradients g_ip = dS_i/dx at the particle positions
+// of the start of the step:
+//   P2G   m_i = sum_p m_p w_ip,  p_i = sum_p m_p v_p w_ip                         (47)
+//         f_i = -sum_p V_p sigma_p g_ip + f_ext_i                                  (48), (51)
+//   grid  v_i = p_i / m_i;  v_i^L = v_i + dt f_i / m_i;  node 0 fixed (v = 0)     (57)
+//   G2P   v_p += dt sum_i w_ip (v_i^L - v_i) / dt  (FLIP);  x_p += dt sum_i w_ip v_i^L  (58), (59)
+//   strain rate  eps_dot_p = sum_i g_ip v_i^*                                       (60)-(62)
+// with v^* = v^L (USL), the velocities re-mapped from the updated particles (MUSL), or the
+// velocities of the start of the step before the forces are computed (USF). The particle
+// volume and half-length follow the stretch: V_p *= 1 + eps_dot dt.
+//
+// Strain measure (SolverOptions::mpm_strain): "reference" hands the point the engineering
+// strain rate dv/dX = (V_p / V0_p) dv/dx (the small-strain model of section 3.1 and of the
+// reference solution); "current" hands it dv/dx (eq. 61 literally, a logarithmic strain).
+// Stress is force per (constant) area in both cases.
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "shape.hpp"
+#include "smawave/core/error.hpp"
+
+namespace smawave::mpm {
+
+enum class Update { usl, usf, musl };
+enum class TractionMode { boundary_node, layers };
+
+struct Particles {
+  std::vector<double> X;      // m, reference position (from the fixed end)
+  std::vector<double> x;      // m, current position
+  std::vector<double> v;      // m/s
+  std::vector<double> m;      // kg (per unit area times area)
+  std::vector<double> V;      // m^3, current volume
+  std::vector<double> V0;     // m^3, initial volume
+  std::vector<double> l;      // m, current half-length (GIMP domain)
+  std::vector<double> sigma;  // Pa
+  std::vector<double> eps;    // strain in the chosen measure
+  std::size_t size() const noexcept { return X.size(); }
+};
+
+struct Grid {
+  double h = 0.0, inv_h = 0.0;
+  std::vector<double> m, p, f, v, vL;
+  std::size_t size() const noexcept { return m.size(); }
+  void resize(std::size_t n) {
+    m.resize(n, 0.0);
+    p.resize(n, 0.0);
+    f.resize(n, 0.0);
+    v.resize(n, 0.0);
+    vL.resize(n, 0.0);
+  }
+};
+
+// What the loaded end does in one step.
+struct EndLoad {
+  bool velocity = false;    // true: prescribed velocity; false: traction
+  double force = 0.0;       // N, traction * area (traction mode), at mid-step
+  double v_start = 0.0;     // m/s at t (velocity mode)
+  double v_end = 0.0;       // m/s at t + dt (velocity mode)
+};
+
+struct StepReport {
+  double work = 0.0;   // J, external work done in the step
+  double v_max = 0.0;  // m/s, largest particle speed after the step
+};
+
+template <class Shape>
+class Kernel {
+ public:
+  static constexpr int K = Shape::K;
+
+  Kernel(Particles& P, Grid& G, Update order, TractionMode traction, double layer_X0,
+         bool reference_strain)
+      : P_(P), G_(G), order_(order), traction_(traction), ref_strain_(reference_strain) {
+    // A rod stretched to four times its length has left any physical range of this model.
+    max_end_ = 4.0 * end_position();
+    x_min_ = 0.0;
+    x_max_ = end_position();
+    const std::size_t n = P_.size();
+    i0_.resize(n);
+    w_.resize(n * K);
+    g_.resize(n * K);
+    rate_.resize(n);
+    if (traction_ == TractionMode::layers) {
+      double M = 0.0;
+      for (std::size_t p = 0; p < n; ++p)
+        if (P_.X[p] > layer_X0) M += P_.m[p];
+      layer_share_.assign(n, 0.0);
+      layer_first_ = n - 1;
+      for (std::size_t p = n; p-- > 0;) {
+        if (!(P_.X[p] > layer_X0)) break;
+        layer_share_[p] = P_.m[p] / M;
+        layer_first_ = p;
+      }
+    }
+  }
+
+  // Current position of the loaded end (m): the right edge of the last particle.
+  double end_position() const noexcept { return P_.x.back() + P_.l.back(); }
+  // Rightmost particle edge (m): the end, unless an unstable run has disordered the particles.
+  double right_extent() const noexcept { return x_max_; }
+
+  // The grid node nearest to the loaded end (initially the last node, x = L). It always carries
+  // a good part of the last particle's mass (a weight >= 1/4 for two particles per cell), so a
+  // force or a velocity put there never meets a nearly massless node.
+  std::size_t end_node() const noexcept {
+    const std::size_t j = static_cast<std::size_t>(std::lround(end_position() * G_.inv_h));
+    return std::max<std::size_t>(j, 1);
+  }
+
+  // Nodes [0, active) can carry mass this step.
+  std::size_t active_nodes() const noexcept {
+    return static_cast<std::size_t>(std::max(x_max_, end_position()) * G_.inv_h) + 4;
+  }
+
+  // One step from t to t + dt. law(p, eps_dot, dt) updates P.sigma[p] (and any constitutive state) given the
+  // strain rate in the chosen measure.
+  template <class Law>
+  StepReport step(double t, double dt, const EndLoad& load, Law&& law) {
+    const std::size_t n = P_.size();
+    // Every particle centre must lie in [0, max_end): a particle beyond the fixed end or far beyond
+    // the loaded end (or a non-finite position) means the run has gone unstable.
+    if (!(x_min_ >= 0.0 && x_max_ < max_end_ && end_position() < max_end_))
+      throw SolverError("mpm", "step", 0, "PARTICLE_OUT_OF_RANGE", t,
+                        "a particle left [0, " + std::to_string(max_end_) +
+                            "] m (min x " + std::to_string(x_min_) + ", max x " +
+                            std::to_string(x_max_) + "): the run is unstable");
+    const std::size_t nn = active_nodes();
+    if (nn + 2 > G_.size()) G_.resize(nn + nn / 8 + 8);
+    std::fill_n(G_.m.begin(), nn, 0.0);
+    std::fill_n(G_.p.begin(), nn, 0.0);
+    std::fill_n(G_.f.begin(), nn, 0.0);
+    const bool usf = order_ == Update::usf;
+
+    // P2G: weights at the positions of the start of the step; mass, momentum (and, except
+    // for USF, the internal force with the stress of the start of the step).
+    double* gm = G_.m.data();
+    double* gp = G_.p.data();
+    double* gf = G_.f.data();
+    for (std::size_t p = 0; p < n; ++p) {
+      double* w = &w_[p * K];
+      double* g = &g_[p * K];
+      int i0 = Shape::eval(P_.x[p], P_.l[p], G_.inv_h, w, g);
+      double mass_extra = 0.0;
+      if constexpr (requires { Shape::fold_wall(w, g, &mass_extra); }) {
+        if (i0 < 0) [[unlikely]]
+          i0 = Shape::fold_wall(w, g, &mass_extra);
+      }
+      i0_[p] = i0;
+      const double mp = P_.m[p], mv = mp * P_.v[p], vs = -P_.V[p] * P_.sigma[p];
+      for (int k = 0; k < K; ++k) {
+        gm[i0 + k] += mp * w[k];
+        gp[i0 + k] += mv * w[k];
+        if (!usf) gf[i0 + k] += vs * g[k];
+      }
+      if (mass_extra != 0.0) gm[i0 + 1] += mp * mass_extra;
+    }
+    const double m_tiny = 1e-12 * P_.m[0];
+    for (std::size_t i = 0; i < nn; ++i) G_.v[i] = gm[i] > m_tiny ? gp[i] / gm[i] : 0.0;
+    G_.v[0] = 0.0;
+    if (load.velocity) constrain_end(G_.v.data(), load.v_start, nullptr);
+
+    if (usf) {
+      strain_rates(G_.v.data(), dt);
+      update_stress(dt, law);
+      for (std::size_t p = 0; p < n; ++p) {
+        const double vs = -P_.V[p] * P_.sigma[p];
+        const double* g = &g_[p * K];
+        const int i0 = i0_[p];
+        for (int k = 0; k < K; ++k) gf[i0 + k] += vs * g[k];
+      }
+    }
+
+    // External force of a traction end.
+    StepReport rep;
+    ext_lo_ = ext_hi_ = 0;
+    if (!load.velocity) add_traction(load.force);
+
+    // Grid update.
+    double* gv = G_.v.data();
+    double* gvL = G_.vL.data();
+    for (std::size_t i = 0; i < nn; ++i)
+      gvL[i] = gm[i] > m_tiny ? gv[i] + dt * gf[i] / gm[i] : 0.0;
+    gvL[0] = 0.0;
+    if (load.velocity) {
+      constrain_end(gvL, load.v_end, &rep.work);
+    } else {
+      for (std::size_t i = ext_lo_; i < ext_hi_; ++i)
+        rep.work += dt * ext_[i - ext_lo_] * 0.5 * (gv[i] + gvL[i]);
+    }
+
+    // G2P: FLIP velocity, positions with the grid velocity.
+    double vmax = 0.0, xmin = P_.x[0], xmax = 0.0;
+    for (std::size_t p = 0; p < n; ++p) {
+      const double* w = &w_[p * K];
+      const int i0 = i0_[p];
+      double dv = 0.0, vx = 0.0;
+      for (int k = 0; k < K; ++k) {
+        dv += w[k] * (gvL[i0 + k] - gv[i0 + k]);
+        vx += w[k] * gvL[i0 + k];
+      }
+      P_.v[p] = pic_ > 0.0 ? (1.0 - pic_) * (P_.v[p] + dv) + pic_ * vx : P_.v[p] + dv;
+      P_.x[p] += dt * vx;
+      vmax = std::max(vmax, std::abs(P_.v[p]));
+      xmin = std::min(xmin, P_.x[p]);
+      xmax = std::max(xmax, P_.x[p] + P_.l[p]);
+    }
+    rep.v_max = vmax;
+    x_min_ = xmin;
+    x_max_ = xmax;
+
+    if (order_ == Update::usl) {
+      strain_rates(gvL, dt);
+      update_stress(dt, law);
+    } else if (order_ == Update::musl) {
+      // Re-map the updated particle momenta with the same weights.
+      std::fill_n(gp, nn, 0.0);
+      for (std::size_t p = 0; p < n; ++p) {
+        const double* w = &w_[p * K];
+        const int i0 = i0_[p];
+        const double mv = P_.m[p] * P_.v[p];
+        for (int k = 0; k < K; ++k) gp[i0 + k] += mv * w[k];
+      }
+      for (std::size_t i = 0; i < nn; ++i) gv[i] = gm[i] > m_tiny ? gp[i] / gm[i] : 0.0;
+      gv[0] = 0.0;
+      if (load.velocity) constrain_end(gv, load.v_end, nullptr);
+      strain_rates(gv, dt);
+      update_stress(dt, law);
+    }
+    return rep;
+  }
+
+  // Particle velocity update v_p <- (1 - a) (v_p + sum w dv) + a sum w v^L: a = 0 is FLIP
+  // (eq. 57), a = 1 is PIC (strongly dissipative); a small a damps particle-level noise.
+  void set_pic_fraction(double a) noexcept { pic_ = a; }
+
+  // Strain rate (chosen measure) of the last step, per particle.
+  const std::vector<double>& rates() const noexcept { return rate_; }
+
+ private:
+  void strain_rates(const double* gv, double /*dt*/) {
+    const std::size_t n = P_.size();
+    for (std::size_t p = 0; p < n; ++p) {
+      const double* g = &g_[p * K];
+      const int i0 = i0_[p];
+      double e = 0.0;
+      for (int k = 0; k < K; ++k) e += g[k] * gv[i0 + k];
+      rate_[p] = e;
+    }
+  }
+
+  template <class Law>
+  void update_stress(double dt, Law& law) {
+    const std::size_t n = P_.size();
+    for (std::size_t p = 0; p < n; ++p) {
+      const double d = rate_[p];                       // dv/dx
+      const double e = ref_strain_ ? d * (P_.V[p] / P_.V0[p]) : d;  // measure handed on
+      rate_[p] = e;
+      law(p, e, dt);
+      P_.eps[p] += e * dt;
+      const double s = 1.0 + d * dt;
+      P_.V[p] *= s;
+      P_.l[p] *= s;
+    }
+  }
+
+  void add_traction(double F) {
+    if (F == 0.0) return;
+    if (traction_ == TractionMode::boundary_node) {
+      ext_lo_ = end_node();
+      ext_hi_ = ext_lo_ + 1;
+      ext_[0] = F;
+      G_.f[ext_lo_] += F;
+      return;
+    }
+    // Eq. (48): the load shared by the particles of the last h cell layers (by mass), mapped
+    // with their shape functions.
+    const std::size_t n = P_.size();
+    ext_lo_ = static_cast<std::size_t>(i0_[layer_first_]);
+    ext_hi_ = static_cast<std::size_t>(i0_[n - 1]) + K;
+    if (ext_hi_ - ext_lo_ > ext_.size()) ext_.resize(ext_hi_ - ext_lo_);
+    std::fill_n(ext_.begin(), ext_hi_ - ext_lo_, 0.0);
+    for (std::size_t p = layer_first_; p < n; ++p) {
+      const double fp = F * layer_share_[p];
+      const double* w = &w_[p * K];
+      const std::size_t i0 = static_cast<std::size_t>(i0_[p]);
+      for (int k = 0; k < K; ++k) ext_[i0 + k - ext_lo_] += fp * w[k];
+    }
+    for (std::size_t i = ext_lo_; i < ext_hi_; ++i) G_.f[i] += ext_[i - ext_lo_];
+  }
+
+  // Velocity end: the end node and every node beyond it move with the prescribed velocity
+  // (a rigid platen). With `work`, accumulates the reaction's work sum_i (m_i dv_i) v_mid,i (J;
+  // the reaction force on node i is m_i dv_i / dt).
+  void constrain_end(double* gv, double target, double* work) {
+    const std::size_t nn = active_nodes();
+    for (std::size_t i = end_node(); i < nn; ++i) {
+      const double dv = target - gv[i];
+      if (work) *work += G_.m[i] * dv * 0.5 * (G_.v[i] + target);
+      gv[i] = target;
+    }
+  }
+
+  Particles& P_;
+  Grid& G_;
+  double pic_ = 0.0;       // PIC fraction of the particle velocity update (0: FLIP)
+  double max_end_ = 0.0;  // m, the loaded end beyond this: SolverError
+  double x_min_ = 0.0, x_max_ = 0.0;  // m, smallest centre and largest right edge, last step
+  Update order_;
+  TractionMode traction_;
+  bool ref_strain_;
+  std::vector<int> i0_;
+  std::vector<double> w_, g_, rate_;
+  std::vector<double> layer_share_;
+  std::size_t layer_first_ = 0;
+  std::size_t ext_lo_ = 0, ext_hi_ = 0;
+  std::vector<double> ext_ = std::vector<double>(8, 0.0);  // external nodal forces [lo, hi)
+};
+
+}  // namespace smawave::mpm

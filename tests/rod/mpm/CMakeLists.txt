@@ -1,0 +1,1 @@
+smawave_add_test(test_mpm_elastic SOURCES test_mpm_elastic.cpp LABELS verification LIBS smawave_rod)

@@ -1,0 +1,61 @@
+#pragma once
+// Scenes and measurements shared by the MPM rod tests.
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include "smawave/core/result.hpp"
+#include "smawave/scene/scene.hpp"
+
+namespace smawave::test {
+
+// An elastic rod that is not NiTi: E = 100 GPa, rho = 8000 kg/m^3 (C = 3535.5 m/s), 1 m long,
+// both flows off, a step traction `load` (Pa) at x = L from t = 0.
+inline Scene elastic_rod(int cells, double end_time, double load = 100e6) {
+  Scene s;
+  s.name = "elastic-steel-like";
+  s.material.preset = "custom";
+  s.material.E_A = 100e9;
+  s.material.E_M = 100e9;
+  s.physics.transformation = false;
+  s.physics.plasticity = false;
+  s.physics.rate_dependence = false;
+  s.rod.length = 1.0;
+  s.rod.density = 8000.0;
+  s.rod.cells = cells;
+  s.rod.particles_per_cell = 2;
+  s.rod.cfl = 0.5;
+  s.loading.kind = LoadKind::traction;
+  s.loading.history = History({0.0}, {load}, false);
+  s.output.end_time = end_time;
+  s.output.plots = false;
+  return s;
+}
+
+inline double elastic_speed() { return std::sqrt(100e9 / 8000.0); }
+
+// First time the gauge's stress crosses `level` (linear interpolation between samples).
+inline std::optional<double> arrival(const GaugeSeries& g, double level) {
+  for (std::size_t k = 1; k < g.t.size(); ++k) {
+    const double a = g.stress[k - 1] - level, b = g.stress[k] - level;
+    if ((a < 0.0) != (b < 0.0) || b == 0.0) {
+      const double w = a / (a - b);
+      return g.t[k - 1] + w * (g.t[k] - g.t[k - 1]);
+    }
+  }
+  return std::nullopt;
+}
+
+// Mean of a gauge's stress over [t0, t1].
+inline double mean_stress(const GaugeSeries& g, double t0, double t1) {
+  double s = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k < g.t.size(); ++k)
+    if (g.t[k] >= t0 && g.t[k] <= t1) {
+      s += g.stress[k];
+      ++n;
+    }
+  return n ? s / n : std::nan("");
+}
+
+}  // namespace smawave::test
