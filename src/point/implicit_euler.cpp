@@ -14,7 +14,8 @@
 //  - return-map: Newton's method on them (the inverted form F_i = Z_i (g_i / (rate_ref h))^(1/n_i)
 //    once the flow is stiff, which keeps Newton monotone), then the consistent tangent.
 //  - semi-implicit: the paper's fixed-point iteration g^(k+1) = h rate_ref <F(g^(k))/Z>^n, started
-//    from delta_0 = 0 (Step 1) and stopped by eq. (46) |g^(k+1) - g^(k)| < err g^(k).
+//    from delta_0 = h lambda(y_n) (Step 1: the flow rates at the start of the step; 0 at an onset)
+//    and stopped by eq. (46) |g^(k+1) - g^(k)| < err g^(k). Both methods start from this guess.
 //    The fixed point contracts only when h dlambda/dF E < 1 (about h < 70 ns in the transforming
 //    tension state at 1000 1/s). When it does not converge within max_iters, or diverges, the
 //    step is split into two halves (recursively, at most 30 levels) and stats.not_converged is
@@ -143,8 +144,11 @@ class BackwardEuler final : public PointIntegrator {
     bool act2 = ph.plasticity && o.F2 > 0.0;
     const double gcap = p.eps_m - s.d1 * y.eps_tr;  // |eps_tr| <= eps_m  <=>  g1 <= gcap
     bool capped = false;
+    // Step 1, delta_0: the flow rates at the start of the step times h (zero at an onset).
     double g1 = 0.0, g2 = 0.0;
     if (act1 || act2) {
+      if (act1) g1 = std::min(h * m.flow_tr(y, s.th).lambda, 0.5 * gcap);
+      if (act2) g2 = h * m.flow_p(y, s.th).lambda;
       for (int pass = 0; pass < 4; ++pass) {
         if (capped) g1 = gcap;
         if (!act1 && !capped) g1 = 0.0;
@@ -191,7 +195,7 @@ class BackwardEuler final : public PointIntegrator {
         const double Fgi = i == 0 ? Fg1 : Fg2;
         const bool stiff = g > 0.0 && s.h * dlam * std::abs(Fgi) > 1.0;
         if (stiff) {
-          const double q = std::pow(g / rh, 1.0 / ni);
+          const double q = ni == 3.0 ? std::cbrt(g / rh) : std::pow(g / rh, 1.0 / ni);
           r[i] = F - Zi * q;
           J[i][0] = Fg1;
           J[i][1] = Fg2;
@@ -211,18 +215,16 @@ class BackwardEuler final : public PointIntegrator {
       if (!(std::abs(det) > 0.0) || !std::isfinite(det)) return false;
       const double dg1 = act1 ? -(J[1][1] * r[0] - J[0][1] * r[1]) / det : 0.0;
       const double dg2 = act2 ? -(J[0][0] * r[1] - J[1][0] * r[0]) / det : 0.0;
+      // Converged when the Newton correction from this state is negligible: the state o
+      // (evaluated at the current g) is then accepted without another evaluation.
+      if ((!act1 || std::abs(dg1) <= std::max(opts_.iter_tol * g1, 1e-18)) &&
+          (!act2 || std::abs(dg2) <= std::max(opts_.iter_tol * g2, 1e-18)))
+        return true;
       const double n1 = g1 + dg1, n2 = g2 + dg2;
       // keep the multipliers positive (Newton approaches from below for one flow)
       g1 = act1 ? (n1 > 0.0 ? n1 : 0.5 * g1) : g1;
       g2 = act2 ? (n2 > 0.0 ? n2 : 0.5 * g2) : g2;
       if (!std::isfinite(g1) || !std::isfinite(g2)) return false;
-      const bool c1 = !act1 || std::abs(dg1) <= std::max(opts_.iter_tol * g1, 1e-18);
-      const bool c2 = !act2 || std::abs(dg2) <= std::max(opts_.iter_tol * g2, 1e-18);
-      if (c1 && c2) {
-        s.eval(g1, g2, o);
-        ++stats_.rhs_evals;
-        return true;
-      }
     }
     return false;
   }

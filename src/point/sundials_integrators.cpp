@@ -239,7 +239,7 @@ class ArkodeDirk final : public SundialsBase {
     ARKStepGetNumNonlinSolvConvFails(a, &ncf);
     add_delta(Counters{nst, nfe + nfi, nje, nni, nls, netf, ncf});
     double h = 0.0;
-    if (ARKStepGetLastStep(a, &h) == ARK_SUCCESS && h > 0.0) last_step_ = h;
+    if (ARKStepGetCurrentStep(a, &h) == ARK_SUCCESS && h > 0.0) last_step_ = h;
   }
   void root_init(int n) override {
     check(ARKStepRootInit(mem_.get(), n, n > 0 ? roots_fn : nullptr), "ARKStepRootInit");
@@ -295,7 +295,7 @@ class ArkodeErk final : public SundialsBase {
     ERKStepGetNumErrTestFails(a, &netf);
     add_delta(Counters{nst, nfe, 0, 0, 0, netf, 0});
     double h = 0.0;
-    if (ERKStepGetLastStep(a, &h) == ARK_SUCCESS && h > 0.0) last_step_ = h;
+    if (ERKStepGetCurrentStep(a, &h) == ARK_SUCCESS && h > 0.0) last_step_ = h;
   }
   void root_init(int n) override {
     check(ERKStepRootInit(mem_.get(), n, n > 0 ? roots_fn : nullptr), "ERKStepRootInit");
@@ -354,7 +354,7 @@ class CvodeBdf final : public SundialsBase {
     CVodeGetNumNonlinSolvConvFails(c, &ncf);
     add_delta(Counters{nst, nfe, nje, nni, nls, netf, ncf});
     double h = 0.0;
-    if (CVodeGetLastStep(c, &h) == CV_SUCCESS && h > 0.0) last_step_ = h;
+    if (CVodeGetCurrentStep(c, &h) == CV_SUCCESS && h > 0.0) last_step_ = h;
   }
   void root_init(int n) override {
     check(CVodeRootInit(mem_.get(), n, n > 0 ? roots_fn : nullptr), "CVodeRootInit");
