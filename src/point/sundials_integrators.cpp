@@ -3,8 +3,10 @@
 // and cvode-bdf (CVODE BDF, dense direct, analytic Jacobian).
 //
 // Per advance(): the elastic trial first (no solver call when it stays inside both thresholds);
-// otherwise ReInit at t = 0 with the current state (memory is created once per object), initial
-// step from hint->h_last, stop time dt. Kinks of the right-hand side are located by rootfinding
+// otherwise re-initialise at t = 0 with the current state (memory is created once per object:
+// ARKStep/ERKStep ReInit on the first call and Reset after it, CVODE CVodeReInit), initial step
+// from hint->h_last (the step the controller wanted next at the end of the previous call), stop
+// time dt. Kinks of the right-hand side are located by rootfinding
 // on g = (F_tr, F_p, |eps_tr| - eps_m); at a root the solver is re-initialised at the root so no
 // step straddles the switch (one-step and multistep methods alike), |eps_tr| is snapped onto
 // eps_m at saturation, and after 20 restarts in one call rootfinding is switched off for the
@@ -165,8 +167,7 @@ class SundialsBase : public PointIntegrator {
     base_ = now;
   }
   Counters base_;
-  bool started_ = false;
-  bool use_reset_ = true;
+  bool started_ = false;  // ARKStep/ERKStep: ReInit once, then Reset (keeps counters)
 
   PointIntegratorOptions opts_;
   Context ctx_;
@@ -217,9 +218,9 @@ class ArkodeDirk final : public SundialsBase {
  private:
   void reinit(double t0, double h0, double tstop) override {
     void* a = mem_.get();
-    if (use_reset_ && started_) check(ARKStepReset(a, t0, y_.get()), "ARKStepReset");
+    if (started_) check(ARKStepReset(a, t0, y_.get()), "ARKStepReset");
     else check(ARKStepReInit(a, nullptr, rhs, t0, y_.get()), "ARKStepReInit");
-    if (!use_reset_ || !started_) base_ = {};
+    if (!started_) base_ = {};
     started_ = true;
     if (opts_.fixed_step <= 0.0) check(ARKStepSetInitStep(a, h0), "ARKStepSetInitStep");
     check(ARKStepSetStopTime(a, tstop), "ARKStepSetStopTime");
@@ -277,9 +278,9 @@ class ArkodeErk final : public SundialsBase {
  private:
   void reinit(double t0, double h0, double tstop) override {
     void* a = mem_.get();
-    if (use_reset_ && started_) check(ERKStepReset(a, t0, y_.get()), "ERKStepReset");
+    if (started_) check(ERKStepReset(a, t0, y_.get()), "ERKStepReset");
     else check(ERKStepReInit(a, rhs, t0, y_.get()), "ERKStepReInit");
-    if (!use_reset_ || !started_) base_ = {};
+    if (!started_) base_ = {};
     started_ = true;
     if (opts_.fixed_step <= 0.0) check(ERKStepSetInitStep(a, h0), "ERKStepSetInitStep");
     check(ERKStepSetStopTime(a, tstop), "ERKStepSetStopTime");
