@@ -58,7 +58,7 @@ std::vector<Plateau> plateaus(const std::vector<double>& x, const std::vector<do
   // Merge neighbours whose levels agree (a plateau split by noise).
   std::vector<Plateau> merged;
   for (const auto& p : out) {
-    if (!merged.empty() && std::abs(merged.back().level - p.level) <= tol) {
+    if (!merged.empty() && std::abs(merged.back().level - p.level) <= 2.0 * tol) {
       auto& m = merged.back();
       const double w0 = static_cast<double>(m.i1 - m.i0 + 1), w1 = static_cast<double>(p.i1 - p.i0 + 1);
       m.level = (m.level * w0 + p.level * w1) / (w0 + w1);
@@ -72,11 +72,22 @@ std::vector<Plateau> plateaus(const std::vector<double>& x, const std::vector<do
 
 }  // namespace
 
-std::vector<FrontSample> find_fronts(const std::vector<double>& x, const std::vector<double>& s, double peak,
+std::vector<FrontSample> find_fronts(const std::vector<double>& x, const std::vector<double>& raw, double peak,
                                      const FrontOptions& opt) {
   std::vector<FrontSample> out;
   if (x.size() < 3 || peak <= 0) return out;
   const double L = x.back() - x.front();
+  // Moving average over +-smooth_frac L: MPM and unlimited schemes ring behind a front, and a
+  // plateau is a plateau of the mean stress, not of the ringing.
+  const double dx = L / static_cast<double>(x.size() - 1);
+  const auto w = static_cast<std::ptrdiff_t>(std::floor(opt.smooth_frac * L / dx));
+  std::vector<double> s(raw.size());
+  const auto n = static_cast<std::ptrdiff_t>(raw.size());
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    double sum = 0;
+    for (std::ptrdiff_t k = i - w; k <= i + w; ++k) sum += raw[static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(k, 0, n - 1))];
+    s[static_cast<std::size_t>(i)] = sum / static_cast<double>(2 * w + 1);
+  }
   const auto pl = plateaus(x, s, opt.plateau_rel_tol * peak, opt.min_plateau_frac * L);
   for (std::size_t k = 0; k + 1 < pl.size(); ++k) {
     const Plateau& a = pl[k];
@@ -121,6 +132,25 @@ struct Track {
   std::size_t last = 0;  // snapshot index of the last sample
   bool open = true;
 };
+
+// Least squares, then again without the samples whose residual exceeds 3 times the median
+// absolute residual (a front caught mid-formation at birth, or a ringing plateau split).
+LineFit robust_fit(const std::vector<double>& t, const std::vector<double>& x) {
+  LineFit f = fit_line(t, x);
+  if (t.size() < 6) return f;
+  std::vector<double> r(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) r[i] = std::abs(x[i] - (f.c0 + f.c1 * t[i]));
+  std::vector<double> sorted = r;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+  const double med = sorted[sorted.size() / 2];
+  std::vector<double> tt, xx;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (r[i] <= 3.0 * med + 1e-12) {
+      tt.push_back(t[i]);
+      xx.push_back(x[i]);
+    }
+  return tt.size() >= 4 && tt.size() < t.size() ? fit_line(tt, xx) : f;
+}
 
 }  // namespace
 
@@ -185,10 +215,38 @@ std::vector<Wave> measure_waves(const XTField& xt, const Scene& scene, const Fro
       if (tr.open && it > tr.last + 2) tr.open = false;
   }
 
+  // A front that the linking lost for a moment (ringing near the wall, a plateau briefly too
+  // short) comes back as a new track on the same line: join such pieces.
+  std::sort(tracks.begin(), tracks.end(), [](const Track& a, const Track& b) { return a.t.front() < b.t.front(); });
+  for (std::size_t a = 0; a < tracks.size(); ++a) {
+    if (tracks[a].t.size() < 2) continue;
+    for (std::size_t b = a + 1; b < tracks.size(); ++b) {
+      Track& A = tracks[a];
+      Track& B = tracks[b];
+      if (B.t.empty() || B.t.front() < A.t.back() - 3 * (xt.t[1] - xt.t[0])) continue;
+      const LineFit fa = fit_line(A.t, A.x);
+      const double pred = fa.c0 + fa.c1 * B.t.front();
+      if (std::abs(pred - B.x.front()) > 0.03 * scene.rod.length) continue;
+      if (std::abs(A.ahead - B.ahead) + std::abs(A.behind - B.behind) > 2 * level_tol) continue;
+      if (B.x.size() >= 2) {
+        const LineFit fb = fit_line(B.t, B.x);
+        if (fb.c1 * fa.c1 < 0) continue;
+      }
+      for (std::size_t k = 0; k < B.t.size(); ++k)
+        if (B.t[k] > A.t.back()) {
+          A.t.push_back(B.t[k]);
+          A.x.push_back(B.x[k]);
+        }
+      A.last = std::max(A.last, B.last);
+      B.t.clear();
+      B.x.clear();
+    }
+  }
+
   const double t_end = xt.t.back();
   for (const auto& tr : tracks) {
     if (static_cast<int>(tr.t.size()) < opt.min_samples) continue;
-    const LineFit fit = fit_line(tr.t, tr.x);
+    const LineFit fit = robust_fit(tr.t, tr.x);
     Wave w;
     w.speed = std::abs(fit.c1);
     w.speed_stderr = fit.c1_stderr;
@@ -241,13 +299,33 @@ Reflection measure_reflection(const XTField& xt, const std::vector<Wave>& waves,
     const double th = w.born_t + w.born_x / w.speed;
     if (th > t_hit) t_next = std::min(t_next, th);
   }
-  const double t_read = std::min(t_hit + 0.05 * scene.rod.length / c1, 0.5 * (t_hit + t_next));
-  std::size_t it = 0;
-  while (it + 1 < nt && xt.t[it] < t_read) ++it;
   r.present = true;
   r.incident = first->stress_behind;
-  r.reflected_increment = xt.at(it, iw) - r.incident;
-  r.t = xt.t[it];
+  // The increment is the jump across the first reflected front (its stress behind, at the wall
+  // side, minus its stress ahead); the wall sample itself is the noisiest point of an MPM rod.
+  const Wave* refl = nullptr;
+  for (const auto& w : waves)
+    if (w.kind.rfind("reflected_", 0) == 0 && w.born_t >= t_hit - 0.02 * scene.rod.length / c1 &&
+        (!refl || w.born_t < refl->born_t))
+      refl = &w;
+  if (refl) {
+    r.reflected_increment = refl->stress_behind - refl->stress_ahead;
+    r.t = refl->born_t;
+  } else {
+    // No reflected front was tracked: read the mean stress over the 2% of the rod next to the wall.
+    const double t_read = std::min(t_hit + 0.05 * scene.rod.length / c1, 0.5 * (t_hit + t_next));
+    std::size_t it = 0;
+    while (it + 1 < nt && xt.t[it] < t_read) ++it;
+    double sum = 0;
+    int cnt = 0;
+    for (std::size_t ix = 0; ix < nx; ++ix)
+      if (std::abs(xt.x[ix] - xt.x[iw]) <= 0.02 * scene.rod.length) {
+        sum += xt.at(it, ix);
+        ++cnt;
+      }
+    r.reflected_increment = sum / std::max(cnt, 1) - r.incident;
+    r.t = xt.t[it];
+  }
   r.eq72b = r.incident;
   double c2 = 0;
   for (const auto& w : waves)

@@ -206,7 +206,11 @@ bool run_plot_script(const std::string& script, const std::vector<std::string>& 
     note = "plot script not found: " + path.string();
     return false;
   }
-  std::string cmd = "python3 '" + path.string() + "'";
+  // Debian's python3 carries python3-matplotlib; a python3 earlier in PATH (pyenv, venv) may not.
+  std::string python = "python3";
+  if (const char* env = std::getenv("SMAWAVE_PYTHON")) python = env;
+  else if (fs::exists("/usr/bin/python3")) python = "/usr/bin/python3";
+  std::string cmd = python + " '" + path.string() + "'";
   for (const auto& a : args) cmd += " '" + a + "'";
   cmd += " 2>&1";
   std::string output;

@@ -1,7 +1,7 @@
 #pragma once
 // Front analysis shared by the MPM and MOL rods (and applicable to the reference's samples).
 //
-// Each x-t snapshot is split into stress plateaus (runs whose stress varies by less than
+// Each x-t snapshot is smoothed (moving average) and split into stress plateaus (runs whose stress varies by less than
 // plateau_rel_tol of the peak stress over at least min_plateau_frac of the rod); between two
 // plateaus lies a front, placed where the profile crosses the mid level of the two plateaus.
 // Fronts are linked across snapshots into tracks (same direction, predicted position, matching
@@ -16,9 +16,11 @@
 namespace smawave {
 
 struct FrontOptions {
-  double plateau_rel_tol = 0.01;   // stress variation inside a plateau, relative to the peak
-  double min_plateau_frac = 0.01;  // shortest plateau, as a fraction of the rod length
-  double min_jump_rel = 0.03;      // smallest jump between plateaus (relative to the peak)
+  double smooth_frac = 0.01;       // moving-average half width, as a fraction of the rod length
+  double plateau_rel_tol = 0.04;   // stress variation inside a plateau, relative to the peak;
+                                   // neighbouring plateaus within twice this are merged
+  double min_plateau_frac = 0.02;  // shortest plateau, as a fraction of the rod length
+  double min_jump_rel = 0.08;      // smallest jump between plateaus (relative to the peak)
   int min_samples = 4;             // tracks seen at fewer snapshots are not reported
 };
 
