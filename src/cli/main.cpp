@@ -2,15 +2,17 @@
 //
 //   smawave point    CASE [--out DIR] [--set KEY=VALUE]...   one material point (Fig. 8, 14, 16)
 //   smawave run      CASE [--out DIR] [--set ...] [--solver mpm|mol|reference]
-//   smawave validate [SUITE] [--out DIR] [--jobs N] [--full]
+//   smawave validate [SUITE] [--out DIR] [--jobs N] [--full] [--strict] [--set ...]
 //   smawave study    work-precision|stability CASE [--out DIR] [--jobs N] [--full]
 //   smawave keys     every case-file key with its unit
 //
 // Exit status: 0 success; 2 bad input (one line: file: key = value: reason); 3 a solver failed
-// (with the solver's own diagnosis); 4 a subcommand that is not implemented yet; 1 anything else.
+// (with the solver's own diagnosis); 4 a subcommand that is not implemented yet; 5 validate
+// --strict and an acceptance band failed; 1 anything else.
 // Nothing is written to --out unless the command succeeds.
 #include <chrono>
 #include <cstdio>
+#include <unistd.h>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -22,6 +24,7 @@
 #include "smawave/io/case.hpp"
 #include "smawave/io/commands.hpp"
 #include "smawave/io/output.hpp"
+#include "smawave/io/validate.hpp"
 #include "smawave/point/integrator.hpp"
 #include "smawave/rod/mol.hpp"
 
@@ -67,7 +70,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("-V,--version", "smawave " + io::version_string());
   app.footer(fmt::format("Point integrators ([solver] point_integrator): {}\nMOL integrators ([solver] mol_integrator): {}\n"
-                         "Exit status: 0 ok, 2 bad input, 3 solver failure, 4 not implemented yet.",
+                         "Exit status: 0 ok, 2 bad input, 3 solver failure, 4 not implemented yet, 5 validate --strict: a band failed.",
                          fmt::join(point_integrator_names(), ", "), fmt::join(mol_integrator_names(), ", ")));
 
   Common point_c, run_c, val_c, study_c;
@@ -87,6 +90,8 @@ int main(int argc, char** argv) {
   bool full = false;
   validate->add_option("-j,--jobs", jobs, "scenes run in parallel (default: all cores)");
   validate->add_flag("--full", full, "fine resolutions");
+  bool strict = false;
+  validate->add_flag("--strict", strict, "exit 5 when an acceptance band fails (default: report it, exit 0)");
 
   auto* study = app.add_subcommand("study", "work-precision and stability studies");
   std::string study_kind;
@@ -155,7 +160,39 @@ int main(int argc, char** argv) {
       finish(lc, stage, notes);
       return 0;
     }
-    if (validate->parsed()) return not_yet("smawave validate", "[validate]");
+    if (validate->parsed()) {
+      info.command = "validate";
+      const std::string suite_file =
+          val_c.input.empty() ? (io::source_dir() / "validation" / "suite.toml").string() : val_c.input;
+      const auto suite = io::load_suite(suite_file);
+      io::OutputStage stage(val_c.out.empty() ? default_out("validate", suite_file) : val_c.out);
+      io::ValidateOptions vo;
+      vo.full = full;
+      vo.jobs = jobs;
+      vo.sets = val_c.sets;
+      vo.progress = ::isatty(::fileno(stdout)) != 0;
+      vo.info = info;
+      const auto rep = io::run_validation(suite, vo, stage);
+      std::size_t ran = 0;
+      for (const auto& j : rep.jobs) ran += j.status == "ok";
+      std::printf("%zu of %zu jobs ran; acceptance bands: %d checked, %d failed\n", ran, rep.jobs.size(),
+                  rep.bands_checked, rep.bands_failed);
+      for (const auto& r : rep.rows)
+        if (r.pass && !*r.pass)
+          std::printf("  FAIL %s %s: %s (%s)\n", r.scene.c_str(), r.quantity.c_str(), r.band.c_str(), r.note.c_str());
+      info.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      io::LoadedCase suite_case;
+      suite_case.scene.name = "validate";
+      suite_case.scene.source = suite_file;
+      suite_case.resolved_toml = suite.text;
+      suite_case.resolved_json = "{}";
+      io::write_manifest(stage.file("manifest.json"), suite_case, info);
+      stage.commit();
+      for (const auto& n : rep.notes) std::fprintf(stderr, "smawave: note: %s\n", n.c_str());
+      std::printf("wrote %s (errors.csv, report.md, report.tex, figures; %.1f s)\n", stage.final_dir().c_str(),
+                  info.wall_s);
+      return strict && rep.bands_failed > 0 ? 5 : 0;
+    }
     if (study->parsed()) return not_yet("smawave study " + study_kind, "[study]");
   } catch (const InputError& e) {
     std::fprintf(stderr, "smawave: error: %s\n", e.what());

@@ -1,5 +1,5 @@
 smawave_layer(io
-  SOURCES case.cpp output.cpp commands.cpp
+  SOURCES case.cpp output.cpp commands.cpp validate.cpp
   DEPENDS analysis
   LIBS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Boost::headers CLI11::CLI11)
 execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short HEAD
