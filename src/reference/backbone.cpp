@@ -255,14 +255,21 @@ Curve driven_backbone(const Model1D& model, const PointIntegratorOptions& opts, 
   return c;
 }
 
-Curve scene_backbone(const Scene& scene, double sigma_cap, double eps_cap) {
+Curve scene_backbone(const Scene& scene, double sigma_cap, double eps_cap, double sigma_need) {
   const Model1D model(scene.material, scene.physics);
   const Thresholds th = model.thresholds(std::abs(scene.material.nominal_strain_rate));
   if (scene.solver.backbone == "rate_independent")
     return rate_independent_backbone(scene.material, scene.physics, th, sigma_cap, eps_cap);
-  if (scene.solver.backbone == "driven")
-    return driven_backbone(model, scene.solver.point, scene.material.nominal_strain_rate,
-                           sigma_cap, std::min(eps_cap, 0.15), 3000);
+  if (scene.solver.backbone == "driven") {
+    // Drive to eps = 0.15 first; if that stays below the stress the scene needs, go further.
+    double eps_max = std::min(eps_cap, 0.15);
+    for (;;) {
+      Curve c = driven_backbone(model, scene.solver.point, scene.material.nominal_strain_rate,
+                                sigma_cap, eps_max, static_cast<int>(20000 * eps_max));
+      if (c.sigma.back() >= sigma_need || eps_max >= eps_cap) return c;
+      eps_max = std::min(2.0 * eps_max, eps_cap);
+    }
+  }
   throw InputError(scene.source, "solver.backbone", scene.solver.backbone,
                    "expected \"driven\" or \"rate_independent\"");
 }

@@ -78,7 +78,7 @@ RodResult run_reference(const Scene& sc) {
   // Range of the backbone: a reflection at the fixed end can double the stress.
   const double sigma_cap = traction ? 2.5 * load_max : 1e13;
   const double eps_cap = 0.5;
-  ref::Curve dense = ref::scene_backbone(sc, sigma_cap, eps_cap);
+  ref::Curve dense = ref::scene_backbone(sc, sigma_cap, eps_cap, traction ? 1.05 * load_max : 0.0);
   if (traction && !(dense.sigma.back() > load_max))
     throw InputError(sc.source, "loading.history", std::to_string(units::Pa_to_MPa(load_max)) + " MPa",
                      "the load exceeds the largest stress of the " + sc.solver.backbone +

@@ -77,7 +77,9 @@ Curve make_polygon(const Curve& dense, int segments);
 double tangent_speed(double E_t, double density);
 
 // The backbone a scene asks for ([solver] backbone = "driven" | "rate_independent"), in the
-// loading direction (|sigma|, |eps|), up to the given stress / strain caps.
-Curve scene_backbone(const Scene& scene, double sigma_cap, double eps_cap);
+// loading direction (|sigma|, |eps|), up to the given stress / strain caps. The driven
+// backbone is driven to eps = 0.15, and further (doubling, up to eps_cap) until its stress
+// reaches sigma_need.
+Curve scene_backbone(const Scene& scene, double sigma_cap, double eps_cap, double sigma_need = 0.0);
 
 }  // namespace smawave::reference
