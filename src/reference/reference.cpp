@@ -153,12 +153,16 @@ RodResult run_reference(const Scene& sc) {
     for (double x : out.xt.x) out.xt.stress.push_back(stress(s.at(x)));
   }
 
-  // Wave table: waves carrying at least 1% of the load (the rest counted in stats).
+  // Wave table: every wave born at an end of the rod or at a load step; waves born in
+  // interactions only if they carry at least 1% of the load (the rest counted in stats).
   const double sig_scale = traction ? load_max : poly.sigma.back();
   int minor = 0;
   for (const auto& w : tr.waves) {
     const double sa = stress(w.ahead), sb = stress(w.behind);
-    if (std::abs(sb - sa) < 0.01 * sig_scale) { ++minor; continue; }
+    if (w.origin == ref::WaveRecord::Origin::interaction && std::abs(sb - sa) < 0.01 * sig_scale) {
+      ++minor;
+      continue;
+    }
     Wave wv;
     wv.kind = kind_of(w);
     wv.speed_leading = w.speed_leading;
