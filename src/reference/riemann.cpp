@@ -112,6 +112,20 @@ double bracket_width(const Curve& c, double rho, double e0, double e1, double dv
   return std::max(1e-9, std::abs(dv) / std::max(s, 1.0));
 }
 
+// Middle state next to a boundary condition bc, the waves running from the interior state s:
+// v = s.v + dir W(s.eps, eps), dir = +1 at the right end (family -1), -1 at the left end.
+State boundary_middle(const Curve& c, double rho, const State& s, const Side& bc, double dir) {
+  if (bc.kind == Side::Kind::traction) {
+    const double em = c.eps_at(bc.value);
+    return {em, s.v + dir * velocity_integral(c, rho, s.eps, em)};
+  }
+  const double target = dir * (bc.value - s.v);  // W(s.eps, em) must equal this
+  const double em = solve_increasing(
+      [&](double e) { return velocity_integral(c, rho, s.eps, e) - target; }, s.eps, s.eps,
+      bracket_width(c, rho, s.eps, s.eps, target));
+  return {em, bc.value};
+}
+
 }  // namespace
 
 std::vector<double> hull_path(const Curve& c, double ahead, double behind) {
@@ -186,30 +200,12 @@ RiemannSolution riemann_exact(const Curve& c, double rho, const Side& left, cons
     sol.right = r;
     sol.middle = {em, l.v + W(l.eps, em)};
   } else if (right.kind == K::state) {  // left boundary: family +1 only
-    const State r = right.state;
-    double em;
-    if (left.kind == K::traction) {
-      em = c.eps_at(left.value);
-    } else {
-      const double w = bracket_width(c, rho, r.eps, r.eps, r.v - left.value);
-      em = solve_increasing([&](double e) { return W(r.eps, e) - (r.v - left.value); }, r.eps,
-                            r.eps, w);
-    }
-    sol.right = r;
-    sol.middle = {em, left.kind == K::velocity ? left.value : r.v - W(r.eps, em)};
+    sol.right = right.state;
+    sol.middle = boundary_middle(c, rho, right.state, left, -1.0);
     sol.left = sol.middle;
   } else {  // right boundary: family -1 only
-    const State l = left.state;
-    double em;
-    if (right.kind == K::traction) {
-      em = c.eps_at(right.value);
-    } else {
-      const double w = bracket_width(c, rho, l.eps, l.eps, right.value - l.v);
-      em = solve_increasing([&](double e) { return l.v + W(l.eps, e) - right.value; }, l.eps,
-                            l.eps, w);
-    }
-    sol.left = l;
-    sol.middle = {em, right.kind == K::velocity ? right.value : l.v + W(l.eps, em)};
+    sol.left = left.state;
+    sol.middle = boundary_middle(c, rho, left.state, right, +1.0);
     sol.right = sol.middle;
   }
   if (!std::isfinite(sol.middle.eps) || !std::isfinite(sol.middle.v))
