@@ -184,3 +184,22 @@ BOOST_AUTO_TEST_CASE(fig10_driven_backbone_carries_1000_MPa) {
   BOOST_TEST(p->stress_behind == 1000e6, tt::tolerance(1e-9));
   BOOST_TEST(p->born_t == 0.075e-3, tt::tolerance(1e-12));
 }
+
+BOOST_AUTO_TEST_CASE(ramp_history_is_a_fine_staircase) {
+  // A ramp 0 -> 150 MPa over 0.1 ms on the elastic stage: the profile at 0.15 ms reproduces the
+  // ramp delayed by (L - x)/C1, within one step of the 50-step staircase (3 MPa).
+  Scene sc = paper_scene(12);
+  sc.loading.history = History({0.1e-3}, {150e6}, true);
+  sc.output.end_time = 0.15e-3;
+  sc.output.profile_times = {0.15e-3};
+  const RodResult r = run_reference(sc);
+  const double C1 = std::sqrt(sc.material.E_A / sc.rod.density);
+  const auto& p = r.profiles.front();
+  double worst = 0.0;
+  for (std::size_t i = 0; i < p.x.size(); ++i) {
+    const double tau = 0.15e-3 - (1.0 - p.x[i]) / C1;
+    worst = std::max(worst, std::abs(p.stress[i] - sc.loading.history.value(tau)));
+  }
+  BOOST_TEST(worst <= 3.0e6 + 1.0);
+  BOOST_TEST(worst > 0.0);  // a staircase, not the ramp itself
+}
