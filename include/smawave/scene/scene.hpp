@@ -35,14 +35,20 @@ struct SolverOptions {
   double atol = 1e-9;                         // rod-level scalar absolute tolerance (scaled)
   // MPM variants
   std::string mpm_update = "musl";            // "usl" | "usf" | "musl"
-  std::string mpm_shape = "linear";           // "linear" | "gimp" | "bspline2"
-  std::string mpm_traction = "boundary_node"; // "boundary_node" | "layers" (eq. 48)
+  // MPM defaults chosen in docs/mpm.md: GIMP (no cell-crossing noise) and the traction spread
+  // over the last cell layer as eq. (48); linear hats and the end node fail on Fig. 10.
+  std::string mpm_shape = "gimp";             // "linear" | "gimp" | "bspline2"
+  std::string mpm_traction = "layers";        // "boundary_node" | "layers" (eq. 48)
   int mpm_traction_layers = 1;                // h of eq. (48)
   // Strain rate handed to the points: "reference" dv/dX (small strain, as section 3.1 and
   // [reference]); "current" dv/dx (eq. 61 literally, a logarithmic strain). docs/mpm.md.
   std::string mpm_strain = "reference";
   double mpm_pic = 0.0;                       // PIC fraction of the particle velocity update
                                               // (0 = FLIP as eq. 57; 1 = PIC)
+  // Artificial viscosity q = rho h (c_L C + c_Q h |eps_dot|) eps_dot added to the stress in
+  // the MPM momentum balance (not in the material state); 0 = off. docs/mpm.md.
+  double mpm_viscosity_linear = 0.1;          // c_L
+  double mpm_viscosity_quadratic = 0.0;       // c_Q
   bool force_dt = false;                      // allow a step above the stable limit (studies)
   double dt = 0.0;                            // s; 0 = from CFL
   // MOL variants

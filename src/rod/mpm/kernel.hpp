@@ -41,6 +41,7 @@ struct Particles {
   std::vector<double> l;      // m, current half-length (GIMP domain)
   std::vector<double> sigma;  // Pa
   std::vector<double> eps;    // strain in the chosen measure
+  std::vector<double> q;      // Pa, artificial viscous stress (0 unless switched on)
   std::size_t size() const noexcept { return X.size(); }
 };
 
@@ -153,7 +154,7 @@ class Kernel {
           i0 = Shape::fold_wall(w, g, &mass_extra);
       }
       i0_[p] = i0;
-      const double mp = P_.m[p], mv = mp * P_.v[p], vs = -P_.V[p] * P_.sigma[p];
+      const double mp = P_.m[p], mv = mp * P_.v[p], vs = -P_.V[p] * (P_.sigma[p] + P_.q[p]);
       for (int k = 0; k < K; ++k) {
         gm[i0 + k] += mp * w[k];
         gp[i0 + k] += mv * w[k];
@@ -170,7 +171,7 @@ class Kernel {
       strain_rates(G_.v.data(), dt);
       update_stress(dt, law);
       for (std::size_t p = 0; p < n; ++p) {
-        const double vs = -P_.V[p] * P_.sigma[p];
+        const double vs = -P_.V[p] * (P_.sigma[p] + P_.q[p]);
         const double* g = &g_[p * K];
         const int i0 = i0_[p];
         for (int k = 0; k < K; ++k) gf[i0 + k] += vs * g[k];
@@ -236,6 +237,17 @@ class Kernel {
     return rep;
   }
 
+  // Artificial viscosity (von Neumann-Richtmyer with a linear term) with coefficients c_L, c_Q
+  // and the bar speed C (m/s) of the stiffest phase. Off when both are 0.
+  void set_viscosity(double cL, double cQ, double C) noexcept {
+    cL_ = cL;
+    cQ_ = cQ;
+    C_ = C;
+    visc_ = cL > 0.0 || cQ > 0.0;
+  }
+  // J, work done against the artificial viscosity so far (dissipated by it).
+  double viscous_work() const noexcept { return visc_work_; }
+
   // Particle velocity update v_p <- (1 - a) (v_p + sum w dv) + a sum w v^L: a = 0 is FLIP
   // (eq. 57), a = 1 is PIC (strongly dissipative); a small a damps particle-level noise.
   void set_pic_fraction(double a) noexcept { pic_ = a; }
@@ -264,6 +276,14 @@ class Kernel {
       rate_[p] = e;
       law(p, e, dt);
       P_.eps[p] += e * dt;
+      if (visc_) {
+        // q = rho h (c_L C + c_Q h |d|) d: resists extension and compression alike (the fronts
+        // of this rod are tension fronts), power q d V.
+        const double rho = P_.m[p] / P_.V[p];
+        const double q = rho * G_.h * (cL_ * C_ + cQ_ * G_.h * std::abs(d)) * d;
+        P_.q[p] = q;
+        visc_work_ += q * d * P_.V[p] * dt;
+      }
       const double s = 1.0 + d * dt;
       P_.V[p] *= s;
       P_.l[p] *= s;
@@ -282,8 +302,13 @@ class Kernel {
     // Eq. (48): the load shared by the particles of the last h cell layers (by mass), mapped
     // with their shape functions.
     const std::size_t n = P_.size();
-    ext_lo_ = static_cast<std::size_t>(i0_[layer_first_]);
-    ext_hi_ = static_cast<std::size_t>(i0_[n - 1]) + K;
+    int lo = i0_[layer_first_], hi = lo;
+    for (std::size_t p = layer_first_; p < n; ++p) {
+      lo = std::min(lo, i0_[p]);
+      hi = std::max(hi, i0_[p]);
+    }
+    ext_lo_ = static_cast<std::size_t>(lo);
+    ext_hi_ = static_cast<std::size_t>(hi) + K;
     if (ext_hi_ - ext_lo_ > ext_.size()) ext_.resize(ext_hi_ - ext_lo_);
     std::fill_n(ext_.begin(), ext_hi_ - ext_lo_, 0.0);
     for (std::size_t p = layer_first_; p < n; ++p) {
@@ -309,6 +334,8 @@ class Kernel {
 
   Particles& P_;
   Grid& G_;
+  bool visc_ = false;
+  double cL_ = 0.0, cQ_ = 0.0, C_ = 0.0, visc_work_ = 0.0;
   double pic_ = 0.0;       // PIC fraction of the particle velocity update (0: FLIP)
   double max_end_ = 0.0;  // m, the loaded end beyond this: SolverError
   double x_min_ = 0.0, x_max_ = 0.0;  // m, smallest centre and largest right edge, last step

@@ -68,6 +68,10 @@ void validate(const Scene& s) {
               "must be in 1..rod.cells");
   if (o.mpm_strain != "reference" && o.mpm_strain != "current")
     throw bad(s, "solver.mpm_strain", o.mpm_strain, "unknown strain measure (known: reference, current)");
+  if (!(o.mpm_viscosity_linear >= 0.0))
+    throw bad(s, "solver.mpm_viscosity_linear", std::to_string(o.mpm_viscosity_linear), "must not be negative");
+  if (!(o.mpm_viscosity_quadratic >= 0.0))
+    throw bad(s, "solver.mpm_viscosity_quadratic", std::to_string(o.mpm_viscosity_quadratic), "must not be negative");
   if (!(o.mpm_pic >= 0.0 && o.mpm_pic <= 1.0))
     throw bad(s, "solver.mpm_pic", std::to_string(o.mpm_pic), "must be in [0, 1]");
   if (o.dt < 0.0) throw bad(s, "solver.dt", std::to_string(o.dt), "must not be negative");
@@ -112,20 +116,26 @@ struct PointLaw {
   std::vector<PointHint>& hint;
   Particles& P;
   bool reference_volume;
+  std::vector<double> D_prev, H_prev;  // W/m^3, rates at the end of each point's last step
   double dissipated = 0.0;   // J
   double hypoelastic = 0.0;  // J
   double E_max = 0.0;        // Pa, over the points after the step
   void operator()(std::size_t p, double eps_dot, double dt) {
     State1D& y = state[p];
-    const State1D y0 = y;
+    const double etr = y.eps_tr, ep = y.eps_p;
     integ.advance(y, eps_dot, dt, &hint[p]);
-    if (y.eps_tr != y0.eps_tr || y.eps_p != y0.eps_p) {
+    double D = 0.0, H = 0.0;
+    if (y.eps_tr != etr || y.eps_p != ep) {
+      // Trapezoidal rule; the start values are those of the end of the point's previous step
+      // (the rates depend on eps_dot only through the thresholds, fixed at the nominal rate).
       const double vol = reference_volume ? P.V0[p] : P.V[p];
-      const double D = model.dissipation_rate(y0, eps_dot) + model.dissipation_rate(y, eps_dot);
-      const double H = model.hypoelastic_power(y0, eps_dot) + model.hypoelastic_power(y, eps_dot);
-      dissipated += 0.5 * D * dt * vol;
-      hypoelastic += 0.5 * H * dt * vol;
+      D = model.dissipation_rate(y, eps_dot);
+      H = model.hypoelastic_power(y, eps_dot);
+      dissipated += 0.5 * (D_prev[p] + D) * dt * vol;
+      hypoelastic += 0.5 * (H_prev[p] + H) * dt * vol;
     }
+    D_prev[p] = D;
+    H_prev[p] = H;
     P.sigma[p] = y.stress;
     E_max = std::max(E_max, model.modulus(y));
   }
@@ -233,7 +243,10 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
   const double layer_X0 = L - s.solver.mpm_traction_layers * G.h;
   mpm::Kernel<Shape> kernel(P, G, order, tmode, layer_X0, s.solver.mpm_strain == "reference");
   kernel.set_pic_fraction(s.solver.mpm_pic);
+  const double cL = s.solver.mpm_viscosity_linear, cQ = s.solver.mpm_viscosity_quadratic;
+  kernel.set_viscosity(cL, cQ, units::bar_speed(E_stiff, rho));
 
+  double rate_scale = 0.0;  // 1/s, largest |dv/dx| of the last step (quadratic viscosity)
   const double T = s.output.end_time;
   const double xt_dt = s.output.xt_interval > 0.0 ? s.output.xt_interval : T / 300.0;
   const std::vector<double> xts = xt_times(T, xt_dt);
@@ -249,8 +262,11 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
                           " ms outside [0, end_time]: not written");
 
   // Time step: CFL on the stiffest modulus (and the particle speed).
+  // With an artificial viscosity the limit shrinks to h / (C (sqrt(1 + a^2) + a)), a = c_L
+  // (+ the quadratic term, bounded here by c_Q times the largest strain-rate scale seen).
   auto stable_dt = [&](double E, double vmax) {
-    return G.h / (units::bar_speed(E, rho) + vmax);
+    const double a = cL + cQ * G.h * rate_scale / units::bar_speed(E, rho);
+    return G.h / (units::bar_speed(E, rho) * (std::sqrt(1.0 + a * a) + a) + vmax);
   };
   const double dt_stable0 = stable_dt(E_stiff, 0.0);
   const double dt_user = s.solver.dt;
@@ -277,6 +293,7 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
       e.dissipated = law.dissipated;
       e.hypoelastic = law.hypoelastic;
     }
+    e.dissipated += kernel.viscous_work();  // the artificial viscosity's share
     const double scale = std::max(std::abs(W), 1e-300);
     e.balance_error = (W - e.kinetic - e.stored - e.dissipated - e.hypoelastic) / scale;
     rec.energy_.push_back(e);
@@ -319,6 +336,10 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
     const mpm::StepReport r = kernel.step(t, dt, load, law);
     W += r.work;
     vmax = r.v_max;
+    if (cQ > 0.0) {
+      rate_scale = 0.0;
+      for (double e : kernel.rates()) rate_scale = std::max(rate_scale, std::abs(e));
+    }
     t = hit ? t_ev : t + dt;
     ++steps;
     dt_min = std::min(dt_min, dt);
@@ -370,6 +391,7 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
   res.stats["particle_updates_per_s"] = cpu > 0.0 ? np * static_cast<double>(steps) / cpu : 0.0;
   res.stats["grid_nodes"] = static_cast<double>(G.size());
   res.stats["end_position_m"] = kernel.end_position();
+  res.stats["viscous_dissipated_J"] = kernel.viscous_work();
   return res;
 }
 
@@ -393,7 +415,8 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
   res.method += "/" + std::string(integ->name());
   std::vector<State1D> state(P.size());
   std::vector<PointHint> hint(P.size());
-  PointLaw law{*integ, model, state, hint, P, ref_vol};
+  PointLaw law{*integ, model, state, hint, P, ref_vol, std::vector<double>(P.size(), 0.0),
+               std::vector<double>(P.size(), 0.0)};
   law.E_max = std::max(s.material.E_A, model.modulus(state[0]));
   auto stored = [&] {
     double U = 0.0;
@@ -440,6 +463,7 @@ RodResult run_mpm(const Scene& s) {
   P.l.assign(n, 0.5 * dX);
   P.sigma.assign(n, 0.0);
   P.eps.assign(n, 0.0);
+  P.q.assign(n, 0.0);
 
   mpm::Grid G;
   G.h = L / cells;
