@@ -54,6 +54,7 @@ class Tracker {
     double t;
     Ev kind;
     int a, b;  // collision: a left of b; wall / loaded_end: a
+    unsigned ga = 0, gb = 0;  // generations of the slots a, b when scheduled
     bool operator>(const Event& o) const { return t > o.t; }
   };
   static constexpr int none = -1;
@@ -79,6 +80,8 @@ class Tracker {
   const RiemannSolver& solve_;
   TrackingResult r_;
   std::vector<int> prev_, next_;
+  std::vector<unsigned> gen_;  // slot generation (slots are reused when no history is kept)
+  std::vector<int> free_;      // dead slots to reuse
   int head_ = none, tail_ = none;
   std::size_t alive_count_ = 0;
   State left_state_;
@@ -137,15 +140,16 @@ void Tracker::schedule_pair(int a, int b, double t) {
   const double s0 = F(a).front.speed, s1 = F(b).front.speed;
   if (s0 - s1 <= 1e-12 * (std::abs(s0) + std::abs(s1))) return;
   const double dt = std::max((F(b).x(t) - F(a).x(t)) / (s0 - s1), 0.0);
-  queue_.push({t + dt, Ev::collision, a, b});
+  queue_.push({t + dt, Ev::collision, a, b, gen_[a], gen_[b]});
 }
 
 void Tracker::schedule_ends(double t) {
   if (head_ != none && F(head_).front.speed < 0.0)
-    queue_.push({t + std::max(F(head_).x(t) / -F(head_).front.speed, 0.0), Ev::wall, head_, none});
+    queue_.push({t + std::max(F(head_).x(t) / -F(head_).front.speed, 0.0), Ev::wall, head_, none,
+                 gen_[head_], 0});
   if (tail_ != none && F(tail_).front.speed > 0.0)
     queue_.push({t + std::max((p_.length - F(tail_).x(t)) / F(tail_).front.speed, 0.0),
-                 Ev::loaded_end, tail_, none});
+                 Ev::loaded_end, tail_, none, gen_[tail_], 0});
 }
 
 void Tracker::splice(int first, int last, int after, const RiemannSolution& sol, double t,
@@ -208,10 +212,22 @@ void Tracker::splice(int first, int last, int after, const RiemannSolution& sol,
     tf.t0 = t;
     if (k + 1 == fr.size()) tf.front.right = sol.right;
     r_.waves[static_cast<std::size_t>(wave[k])].alive += 1;
-    r_.fronts.push_back(tf);
-    const int id = static_cast<int>(r_.fronts.size()) - 1;
-    prev_.push_back(left);
-    next_.push_back(none);
+    int id;
+    if (!free_.empty()) {
+      id = free_.back();
+      free_.pop_back();
+      r_.fronts[static_cast<std::size_t>(id)] = tf;
+      prev_[id] = left;
+      next_[id] = none;
+      ++gen_[id];
+    } else {
+      r_.fronts.push_back(tf);
+      id = static_cast<int>(r_.fronts.size()) - 1;
+      prev_.push_back(left);
+      next_.push_back(none);
+      gen_.push_back(0);
+    }
+    ++r_.fronts_born;
     if (left == none) head_ = id; else next_[left] = id;
     left = id;
     ++alive_count_;
@@ -233,6 +249,7 @@ void Tracker::splice(int first, int last, int after, const RiemannSolution& sol,
       wr.died_x = x;
     }
   }
+  if (!p_.keep_history) free_.insert(free_.end(), removed.begin(), removed.end());
   // New neighbour pairs and end events.
   const int first_new = before == none ? head_ : next_[before];
   for (int id = before == none ? first_new : before; id != none && id != beyond; id = next_[id])
@@ -270,8 +287,9 @@ TrackingResult Tracker::run() {
     // Discard events that no longer hold.
     while (!queue_.empty()) {
       const Event& e = queue_.top();
-      bool valid = alive(e.a);
-      if (valid && e.kind == Ev::collision) valid = alive(e.b) && next_[e.a] == e.b;
+      bool valid = gen_[e.a] == e.ga && alive(e.a);
+      if (valid && e.kind == Ev::collision)
+        valid = gen_[e.b] == e.gb && alive(e.b) && next_[e.a] == e.b;
       if (valid && e.kind == Ev::wall) valid = prev_[e.a] == none;
       if (valid && e.kind == Ev::loaded_end) valid = next_[e.a] == none;
       if (valid) break;

@@ -92,6 +92,7 @@ RodResult run_reference(const Scene& sc) {
   tp.traction = traction;
   history_steps(h, sgn, tp.step_times, tp.step_values);
   tp.end_time = sc.output.end_time;
+  tp.keep_history = false;  // run_reference needs the waves and snapshots, not dead fronts
   const double T = sc.output.end_time;
   // Sample times: profiles, gauges (every T/1000), x-t field (~200 rows or xt_interval).
   std::vector<double> gauge_t, xt_t;
@@ -203,7 +204,7 @@ RodResult run_reference(const Scene& sc) {
   out.stats["events"] = static_cast<double>(tr.events);
   out.stats["collisions"] = static_cast<double>(tr.collisions);
   out.stats["boundary_hits"] = static_cast<double>(tr.boundary_hits);
-  out.stats["fronts_total"] = static_cast<double>(tr.fronts.size());
+  out.stats["fronts_total"] = static_cast<double>(tr.fronts_born);
   out.stats["fronts_max_alive"] = static_cast<double>(tr.max_alive);
   out.stats["waves_total"] = static_cast<double>(tr.waves.size());
   out.stats["waves_minor"] = minor;

@@ -169,3 +169,24 @@ BOOST_AUTO_TEST_CASE(arrival_times_converge_at_first_order) {
   }
   BOOST_TEST(err.back() < 1e-3 * ref.back());
 }
+
+BOOST_AUTO_TEST_CASE(reusing_dead_front_slots_changes_nothing) {
+  const Curve poly = make_polygon(niti_backbone(), 100);
+  auto p = step_problem({0.0, 0.075e-3}, {500e6, 990e6}, 0.3e-3);
+  p.sample_times = {0.1e-3, 0.2e-3, 0.3e-3};
+  const auto full = track_fronts(poly, p);
+  p.keep_history = false;
+  const auto lean = track_fronts(poly, p);
+  BOOST_TEST(lean.events == full.events);
+  BOOST_TEST(lean.fronts_born == full.fronts_born);
+  BOOST_TEST(lean.fronts.size() < full.fronts.size());
+  BOOST_TEST_REQUIRE(lean.waves.size() == full.waves.size());
+  for (std::size_t w = 0; w < lean.waves.size(); ++w)
+    BOOST_TEST(lean.waves[w].died_t.value_or(-1.0) == full.waves[w].died_t.value_or(-1.0));
+  BOOST_TEST_REQUIRE(lean.snapshots.size() == 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    BOOST_TEST(lean.snapshots[k].x == full.snapshots[k].x, tt::per_element());
+    for (std::size_t i = 0; i < lean.snapshots[k].states.size(); ++i)
+      BOOST_TEST(lean.snapshots[k].states[i].eps == full.snapshots[k].states[i].eps);
+  }
+}

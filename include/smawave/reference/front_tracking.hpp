@@ -36,6 +36,9 @@ struct TrackingProblem {
   std::size_t max_fronts = 20000;
   bool stop_on_violation = false;   // true: throw InputError at the first violation
   double violation_tolerance = 1e-6;  // Pa relative to the largest load: smaller ones ignored
+  // true: TrackingResult::fronts keeps every front ever born (arrival_time needs it); false:
+  // the slots of dead fronts are reused (memory bounded by the fronts alive at once).
+  bool keep_history = true;
 };
 
 struct TrackedFront {
@@ -89,7 +92,8 @@ struct WallReflection {
 
 struct TrackingResult {
   std::vector<Snapshot> snapshots;    // at the sorted sample times
-  std::vector<TrackedFront> fronts;   // every front ever born
+  std::vector<TrackedFront> fronts;   // every front ever born (keep_history), else the slots
+  long fronts_born = 0;
   std::vector<WaveRecord> waves;
   WallReflection first_reflection;
   std::vector<Violation> violations;  // unloading outside an elastic stage
