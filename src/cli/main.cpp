@@ -24,6 +24,7 @@
 #include "smawave/io/case.hpp"
 #include "smawave/io/commands.hpp"
 #include "smawave/io/output.hpp"
+#include "smawave/io/study.hpp"
 #include "smawave/io/validate.hpp"
 #include "smawave/point/integrator.hpp"
 #include "smawave/rod/mol.hpp"
@@ -55,7 +56,7 @@ std::string default_out(const std::string& command, const std::string& input) {
   return "out/" + command + "/" + (stem.empty() ? command : stem);
 }
 
-int not_yet(const std::string& what, const std::string& issue) {
+[[maybe_unused]] int not_yet(const std::string& what, const std::string& issue) {
   std::fprintf(stderr, "smawave: %s is not implemented yet (issue %s); nothing was run or written\n",
                what.c_str(), issue.c_str());
   return 4;
@@ -99,6 +100,9 @@ int main(int argc, char** argv) {
   add_common(study, study_c, "CASE", true);
   study->add_option("-j,--jobs", jobs, "runs in parallel (default: all cores)");
   study->add_flag("--full", full, "the long study");
+  std::string study_level = "all";
+  study->add_option("--level", study_level, "point, rod or all (default all)")
+      ->check(CLI::IsMember({"point", "rod", "all"}));
 
   auto* keys = app.add_subcommand("keys", "list every case-file key");
 
@@ -193,7 +197,33 @@ int main(int argc, char** argv) {
                   info.wall_s);
       return strict && rep.bands_failed > 0 ? 5 : 0;
     }
-    if (study->parsed()) return not_yet("smawave study " + study_kind, "[study]");
+    if (study->parsed()) {
+      info.command = "study " + study_kind;
+      const auto lc = io::load_case(study_c.input, study_c.sets);
+      io::OutputStage stage(study_c.out.empty() ? default_out("study", study_c.input) + "/" + study_kind : study_c.out);
+      io::StudyOptions opt;
+      opt.jobs = jobs;
+      opt.full = full;
+      opt.level = study_level;
+      opt.plots = lc.scene.output.plots;
+      std::vector<std::string> notes;
+      std::size_t n = 0, failed = 0, inaccurate = 0;
+      if (study_kind == "work-precision") {
+        const auto rows = io::study_work_precision(lc, opt, stage, notes);
+        n = rows.size();
+        for (const auto& r : rows) failed += r.failed ? 1 : 0;
+      } else {
+        const auto rows = io::study_stability(lc, opt, stage, notes);
+        n = rows.size();
+        for (const auto& r : rows) {
+          failed += r.outcome == "failed" ? 1 : 0;
+          inaccurate += r.outcome == "inaccurate" ? 1 : 0;
+        }
+      }
+      std::printf("%s: %zu runs, %zu failed, %zu inaccurate\n", info.command.c_str(), n, failed, inaccurate);
+      finish(lc, stage, notes);
+      return 0;
+    }
   } catch (const InputError& e) {
     std::fprintf(stderr, "smawave: error: %s\n", e.what());
     return 2;

@@ -1,0 +1,192 @@
+#!/usr/bin/env python3
+"""Charts of `smawave study` (issue [study]).
+
+    python3 scripts/plot_study.py DIR work-precision   # reads DIR/work_precision.csv
+    python3 scripts/plot_study.py DIR stability        # reads DIR/stability.csv
+
+work-precision: work_precision_point.png (one panel per point problem: log error against log CPU
+time per point update, one line per integrator, each marker labelled with its tolerance or step),
+work_precision_rod.png (log error against log CPU time of the whole run, one line per solver,
+method and sweep) and cost_vs_size.png (CPU time against cells for the resolution sweeps, with
+the slope of the last two points in the legend).
+stability: stability_<solver>_<method>.png, one map per method (rows: swept parameter, columns:
+its values; green ok, orange inaccurate, red failed), and stability_overview.png.
+Failed runs have no error and are not drawn in the work-precision charts.
+"""
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def fnum(s):
+    try:
+        v = float(s)
+    except (TypeError, ValueError):
+        return None
+    return v if math.isfinite(v) else None
+
+
+def short(setting):
+    return setting.replace("rtol=", "").replace("cells=", "").replace("dt=", "")
+
+
+def line_series(rows, key_fields, x_field):
+    series = {}
+    for r in rows:
+        if r["outcome"] != "ok":
+            continue
+        x, y = fnum(r[x_field]), fnum(r["error"])
+        if x is None or y is None or x <= 0:
+            continue
+        key = tuple(r[k] for k in key_fields)
+        series.setdefault(key, []).append((x, max(y, 1e-16), short(r["setting"])))
+    return series
+
+
+def work_precision(d):
+    rows = read(os.path.join(d, "work_precision.csv"))
+    point = [r for r in rows if r["level"] == "point"]
+    rod = [r for r in rows if r["level"] == "rod"]
+    if point:
+        problems = sorted({r["problem"] for r in point})
+        fig, axes = plt.subplots(1, len(problems), figsize=(7 * len(problems), 5.5), squeeze=False)
+        for ax, prob in zip(axes[0], problems):
+            ser = line_series([r for r in point if r["problem"] == prob], ["method"], "cpu_per_update_s")
+            for (method,), pts in sorted(ser.items()):
+                xs = [p[0] * 1e6 for p in pts]
+                ys = [p[1] for p in pts]
+                (ln,) = ax.loglog(xs, ys, "o-", label=method, ms=4)
+                for x, y, lab in zip(xs, ys, [p[2] for p in pts]):
+                    ax.annotate(lab, (x, y), fontsize=6, color=ln.get_color(), xytext=(3, 2),
+                                textcoords="offset points")
+            ax.set_xlabel("CPU time per point update (us, best of repeats)")
+            ax.set_ylabel("max |stress error| / max |stress|")
+            ax.set_title(f"point level: {prob}")
+            ax.grid(True, which="both", alpha=0.3)
+            ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(os.path.join(d, "work_precision_point.png"), dpi=120)
+        plt.close(fig)
+    if rod:
+        fig, ax = plt.subplots(figsize=(8.5, 6))
+        ser = line_series(rod, ["solver", "method", "sweep"], "cpu_s")
+        for (solver, method, sweep), pts in sorted(ser.items()):
+            xs = [p[0] for p in pts]
+            ys = [p[1] for p in pts]
+            style = "o-" if sweep == "resolution" else "s--"
+            (ln,) = ax.loglog(xs, ys, style, label=f"{solver} {method} ({sweep})", ms=4)
+            for x, y, lab in zip(xs, ys, [p[2] for p in pts]):
+                ax.annotate(lab, (x, y), fontsize=6, color=ln.get_color(), xytext=(3, 2),
+                            textcoords="offset points")
+        ax.set_xlabel("CPU time of the run (s)")
+        ax.set_ylabel("error: max(arrival-time error, L1 profile error)")
+        ax.set_title(f"rod level: {rod[0]['problem']}")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7, ncol=2)
+        fig.tight_layout()
+        fig.savefig(os.path.join(d, "work_precision_rod.png"), dpi=120)
+        plt.close(fig)
+
+        fig, ax = plt.subplots(figsize=(8, 6))
+        groups = {}
+        for r in rod:
+            if r["sweep"] != "resolution" or r["outcome"] != "ok":
+                continue
+            c, t = fnum(r["cells"]), fnum(r["cpu_s"])
+            if c and t and t > 0:
+                groups.setdefault((r["solver"], r["method"]), []).append((c, t))
+        for (solver, method), pts in sorted(groups.items()):
+            pts.sort()
+            xs = [p[0] for p in pts]
+            ys = [p[1] for p in pts]
+            slope = ""
+            if len(pts) >= 2 and ys[-2] > 0:
+                slope = f", slope {math.log(ys[-1] / ys[-2]) / math.log(xs[-1] / xs[-2]):.2f}"
+            ax.loglog(xs, ys, "o-", label=f"{solver} {method}{slope}", ms=4)
+        ax.set_xlabel("cells")
+        ax.set_ylabel("CPU time of the run (s)")
+        ax.set_title("cost against resolution (slope 2: explicit, CFL-limited steps)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(os.path.join(d, "cost_vs_size.png"), dpi=120)
+        plt.close(fig)
+
+
+COLORS = {"ok": "#2ca02c", "inaccurate": "#ff7f0e", "failed": "#d62728"}
+CODE = {"ok": "ok", "inaccurate": "inacc", "failed": "FAIL"}
+
+
+def stability_map(ax, rows, title):
+    params = []
+    for r in rows:
+        if r["parameter"] not in params:
+            params.append(r["parameter"])
+    for iy, par in enumerate(params):
+        prow = [r for r in rows if r["parameter"] == par]
+        vals = sorted({fnum(r["value"]) for r in prow if fnum(r["value"]) is not None})
+        for r in prow:
+            v = fnum(r["value"])
+            ix = vals.index(v)
+            ax.add_patch(plt.Rectangle((ix, iy), 0.95, 0.9, color=COLORS.get(r["outcome"], "grey")))
+            err = fnum(r["error"])
+            txt = f"{v:g}\n{CODE.get(r['outcome'], '?')}"
+            if err is not None:
+                txt += f"\n{err:.1e}"
+            ax.text(ix + 0.47, iy + 0.45, txt, ha="center", va="center", fontsize=6)
+    ncols = max([len({r["value"] for r in rows if r["parameter"] == p}) for p in params] + [1])
+    ax.set_xlim(0, ncols)
+    ax.set_ylim(0, len(params))
+    ax.set_yticks([i + 0.45 for i in range(len(params))])
+    ax.set_yticklabels(params)
+    ax.set_xticks([])
+    ax.set_title(title, fontsize=9)
+
+
+def stability(d):
+    rows = read(os.path.join(d, "stability.csv"))
+    methods = []
+    for r in rows:
+        key = (r["solver"], r["method"])
+        if key not in methods:
+            methods.append(key)
+    for solver, method in methods:
+        sub = [r for r in rows if r["solver"] == solver and r["method"] == method]
+        nparams = len({r["parameter"] for r in sub})
+        fig, ax = plt.subplots(figsize=(9, 0.9 + 0.8 * nparams))
+        stability_map(ax, sub, f"stability: {solver} {method} (green ok, orange inaccurate, red failed)")
+        fig.tight_layout()
+        fig.savefig(os.path.join(d, f"stability_{solver}_{method}.png"), dpi=110)
+        plt.close(fig)
+    if methods:
+        fig, axes = plt.subplots(len(methods), 1, figsize=(9, 1.6 * len(methods) + 1.0), squeeze=False)
+        for ax, (solver, method) in zip(axes[:, 0], methods):
+            sub = [r for r in rows if r["solver"] == solver and r["method"] == method]
+            stability_map(ax, sub, f"{solver} {method}")
+        fig.tight_layout()
+        fig.savefig(os.path.join(d, "stability_overview.png"), dpi=100)
+        plt.close(fig)
+
+
+def main():
+    if len(sys.argv) != 3 or sys.argv[2] not in ("work-precision", "stability"):
+        sys.exit("usage: plot_study.py DIR work-precision|stability")
+    if sys.argv[2] == "work-precision":
+        work_precision(sys.argv[1])
+    else:
+        stability(sys.argv[1])
+
+
+if __name__ == "__main__":
+    main()
