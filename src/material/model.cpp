@@ -71,24 +71,6 @@ Thresholds Model1D::thresholds_for(double eps_dot) const noexcept {
   return p_.rate_source == RateSource::local ? thresholds(eps_dot) : nominal_;
 }
 
-void Model1D::overstress(double F, double Z, double nexp, double rate_ref, double& lambda,
-                         double& dlambda_dF) noexcept {
-  if (!(F > 0.0)) {
-    lambda = 0.0;
-    dlambda_dF = 0.0;
-    return;
-  }
-  const double x = F / Z;
-  double xn1;  // x^(n-1)
-  if (nexp == 3.0) xn1 = x * x;
-  else if (nexp == 2.0) xn1 = x;
-  else if (nexp == 1.0) xn1 = 1.0;
-  else if (nexp == 4.0) xn1 = x * x * x;
-  else xn1 = std::pow(x, nexp - 1.0);
-  lambda = rate_ref * xn1 * x;
-  dlambda_dF = rate_ref * nexp * xn1 / Z;
-}
-
 double Model1D::F_tr(const State1D& y, const Thresholds& th) const noexcept {
   const double nn = n(y);
   return std::abs(y.stress - y.a) - ((1.0 - nn) * th.sigma_s + nn * th.sigma_f);

@@ -80,13 +80,6 @@ struct Step {
   }
 };
 
-struct Law {
-  double Z, nexp, rr;
-  void operator()(double F, double& lam, double& dlam) const noexcept {
-    Model1D::overstress(F, Z, nexp, rr, lam, dlam);
-  }
-};
-
 enum class Mode { newton, fixed_point };
 
 class BackwardEuler final : public PointIntegrator {
@@ -147,14 +140,25 @@ class BackwardEuler final : public PointIntegrator {
     // Step 1, delta_0: the flow rates at the start of the step times h (zero at an onset).
     double g1 = 0.0, g2 = 0.0;
     if (act1 || act2) {
-      if (act1) g1 = std::min(h * m.flow_tr(y, s.th).lambda, 0.5 * gcap);
-      if (act2) g2 = h * m.flow_p(y, s.th).lambda;
+      double u1 = -1.0, u2 = -1.0;  // F(y_n) / Z: the inverted-form variable of the guess
+      if (act1) {
+        const Flow f = m.flow_tr(y, s.th);
+        g1 = h * f.lambda;
+        if (g1 > 0.5 * gcap) g1 = 0.5 * gcap;
+        else if (f.lambda > 0.0 && p.n1 == 3.0) u1 = f.F / p.Z1;
+      }
+      if (act2) {
+        const Flow f = m.flow_p(y, s.th);
+        g2 = h * f.lambda;
+        if (f.lambda > 0.0 && p.n2 == 3.0) u2 = f.F / p.Z2;
+      }
       for (int pass = 0; pass < 4; ++pass) {
         if (capped) g1 = gcap;
         if (!act1 && !capped) g1 = 0.0;
         if (!act2) g2 = 0.0;
-        const bool ok = mode_ == Mode::newton ? newton(s, act1, act2, g1, g2, o)
+        const bool ok = mode_ == Mode::newton ? newton(s, act1, act2, g1, g2, o, u1, u2)
                                               : fixed_point(s, act1, act2, g1, g2, o, gcap);
+        u1 = u2 = -1.0;  // a re-solve starts from the last multipliers
         if (!ok) return false;
         if (act1 && g1 > gcap) {
           capped = true;
@@ -176,55 +180,79 @@ class BackwardEuler final : public PointIntegrator {
     return true;
   }
 
-  // Newton on r_i = g_i - h lambda_i(F_i) (or its inverted form when stiff).
-  bool newton(const Step& s, bool act1, bool act2, double& g1, double& g2, Eval& o) {
+  // Newton on r_i = g_i - h lambda_i(F_i) or, once the flow is stiff (h dlambda/dF |dF/dg| > 1),
+  // on the inverted form r_i = F_i - Z_i u_i in the variable u_i = (g_i / (rate_ref h))^(1/n_i)
+  // (= F_i / Z_i at the solution; g_i = rate_ref h u_i^n_i). u0 > 0 is a guess of u (e.g.
+  // F(y_n) / Z), <= 0 when unknown.
+  bool newton(const Step& s, bool act1, bool act2, double& g1, double& g2, Eval& o,
+              double u0_1 = -1.0, double u0_2 = -1.0) {
     const MaterialParams& p = model_.params();
-    const Law L1{p.Z1, p.n1, p.rate_ref}, L2{p.Z2, p.n2, p.rate_ref};
     const double rh = p.rate_ref * s.h;
+    const bool act[2] = {act1, act2};
+    const double Z[2] = {p.Z1, p.Z2}, ne[2] = {p.n1, p.n2};
+    double g[2] = {g1, g2};
+    double u[2] = {u0_1, u0_2};  // valid when > 0 and consistent with g
+    auto power = [](double x, double n) { return n == 3.0 ? x * x * x : std::pow(x, n); };
     for (int it = 0; it < opts_.max_iters; ++it) {
-      s.eval(g1, g2, o);
+      s.eval(g[0], g[1], o);
       ++stats_.rhs_evals;
       ++stats_.nonlin_iters;
       ++stats_.jac_evals;
-      // rows: residual and its gradient per active flow
-      double r[2] = {0.0, 0.0}, J[2][2] = {{1.0, 0.0}, {0.0, 1.0}};
-      auto row = [&](int i, double g, double F, double Fg1, double Fg2, const Law& L,
-                     double Zi, double ni) {
-        double lam, dlam;
-        L(F, lam, dlam);
-        const double Fgi = i == 0 ? Fg1 : Fg2;
-        const bool stiff = g > 0.0 && s.h * dlam * std::abs(Fgi) > 1.0;
-        if (stiff) {
-          const double q = ni == 3.0 ? std::cbrt(g / rh) : std::pow(g / rh, 1.0 / ni);
-          r[i] = F - Zi * q;
-          J[i][0] = Fg1;
-          J[i][1] = Fg2;
-          J[i][i] -= Zi * q / (ni * g);
+      const double F[2] = {o.F1, o.F2};
+      const double Fg[2][2] = {{o.F1_g1, o.F1_g2}, {o.F2_g1, o.F2_g2}};
+      double r[2] = {0.0, 0.0}, J[2][2] = {{1.0, 0.0}, {0.0, 1.0}}, c[2] = {1.0, 1.0};
+      bool stiff[2] = {false, false};
+      double dl[2] = {0.0, 0.0};
+      for (int i = 0; i < 2; ++i) {
+        if (!act[i]) continue;
+        double lam;
+        Model1D::overstress(F[i], Z[i], ne[i], p.rate_ref, lam, dl[i]);
+        stiff[i] = g[i] > 0.0 && s.h * dl[i] * std::abs(Fg[i][i]) > 1.0;
+        if (stiff[i]) {
+          if (!(u[i] > 0.0)) u[i] = ne[i] == 3.0 ? std::cbrt(g[i] / rh) : std::pow(g[i] / rh, 1.0 / ne[i]);
+          c[i] = ne[i] * g[i] / u[i];  // dg/du
+          r[i] = F[i] - Z[i] * u[i];
         } else {
-          r[i] = g - s.h * lam;
-          J[i][0] = -s.h * dlam * Fg1;
-          J[i][1] = -s.h * dlam * Fg2;
-          J[i][i] += 1.0;
+          u[i] = -1.0;
+          r[i] = g[i] - s.h * lam;
         }
-      };
-      if (act1) row(0, g1, o.F1, o.F1_g1, o.F1_g2, L1, p.Z1, p.n1);
-      if (act2) row(1, g2, o.F2, o.F2_g1, o.F2_g2, L2, p.Z2, p.n2);
-      if (!act1) { J[0][0] = 1.0; J[0][1] = 0.0; J[1][0] = 0.0; }
-      if (!act2) { J[1][1] = 1.0; J[1][0] = 0.0; J[0][1] = 0.0; }
+      }
+      for (int i = 0; i < 2; ++i) {
+        if (!act[i]) continue;
+        for (int j = 0; j < 2; ++j) {
+          if (!act[j]) { J[i][j] = i == j ? 1.0 : 0.0; continue; }
+          const double drdg = stiff[i] ? Fg[i][j] : (i == j ? 1.0 : 0.0) - s.h * dl[i] * Fg[i][j];
+          J[i][j] = drdg * c[j];
+        }
+        if (stiff[i]) J[i][i] -= Z[i];
+      }
+      if (!act[0]) { J[0][0] = 1.0; J[0][1] = 0.0; J[1][0] = 0.0; }
+      if (!act[1]) { J[1][1] = 1.0; J[1][0] = 0.0; J[0][1] = 0.0; }
       const double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
       if (!(std::abs(det) > 0.0) || !std::isfinite(det)) return false;
-      const double dg1 = act1 ? -(J[1][1] * r[0] - J[0][1] * r[1]) / det : 0.0;
-      const double dg2 = act2 ? -(J[0][0] * r[1] - J[1][0] * r[0]) / det : 0.0;
+      const double dx[2] = {act[0] ? -(J[1][1] * r[0] - J[0][1] * r[1]) / det : 0.0,
+                            act[1] ? -(J[0][0] * r[1] - J[1][0] * r[0]) / det : 0.0};
       // Converged when the Newton correction from this state is negligible: the state o
       // (evaluated at the current g) is then accepted without another evaluation.
-      if ((!act1 || std::abs(dg1) <= std::max(opts_.iter_tol * g1, 1e-18)) &&
-          (!act2 || std::abs(dg2) <= std::max(opts_.iter_tol * g2, 1e-18)))
+      bool done = true;
+      for (int i = 0; i < 2; ++i)
+        if (act[i] && std::abs(dx[i] * c[i]) > std::max(opts_.iter_tol * g[i], 1e-18)) done = false;
+      if (done) {
+        g1 = g[0];
+        g2 = g[1];
         return true;
-      const double n1 = g1 + dg1, n2 = g2 + dg2;
-      // keep the multipliers positive (Newton approaches from below for one flow)
-      g1 = act1 ? (n1 > 0.0 ? n1 : 0.5 * g1) : g1;
-      g2 = act2 ? (n2 > 0.0 ? n2 : 0.5 * g2) : g2;
-      if (!std::isfinite(g1) || !std::isfinite(g2)) return false;
+      }
+      for (int i = 0; i < 2; ++i) {
+        if (!act[i]) continue;
+        if (stiff[i]) {
+          // keep u positive (the inverted residual is monotone from either side)
+          u[i] = u[i] + dx[i] > 0.0 ? u[i] + dx[i] : 0.5 * u[i];
+          g[i] = rh * power(u[i], ne[i]);
+        } else {
+          g[i] = g[i] + dx[i] > 0.0 ? g[i] + dx[i] : 0.5 * g[i];
+        }
+        if (!std::isfinite(g[i])) return false;
+      }
     }
     return false;
   }

@@ -11,6 +11,7 @@
 // with F_tr = |sigma - a| - sigma_s(n), n = |eps_tr| / eps_m in [0, 1], and
 //      F_p  = |sigma - b| - sigma_y - R. See docs/model.md for every reading of the paper.
 #include <array>
+#include <cmath>
 #include <string_view>
 
 #include "smawave/material/params.hpp"
@@ -88,8 +89,8 @@ class Model1D {
   Flow flow_tr(const State1D& y, const Thresholds& th) const noexcept;
   Flow flow_p(const State1D& y, const Thresholds& th) const noexcept;
   // Overstress law rate_ref <F/Z>^n and its derivative (exact integer powers when n is 1..4).
-  static void overstress(double F, double Z, double nexp, double rate_ref, double& lambda,
-                         double& dlambda_dF) noexcept;
+  static inline void overstress(double F, double Z, double nexp, double rate_ref,
+                                double& lambda, double& dlambda_dF) noexcept;
   // Power lost by the hypoelastic law when E changes with n: sigma eps_dot = d(stored)/dt +
   // dissipation_rate + hypoelastic_power, hypoelastic_power = sigma^2 E'(n) n_dot / (2 E^2)
   // (<= 0 during forward transformation since E_M < E_A). See docs/model.md.
@@ -104,6 +105,24 @@ class Model1D {
   Physics phys_;
   Thresholds nominal_;  // thresholds at the nominal strain rate
 };
+
+inline void Model1D::overstress(double F, double Z, double nexp, double rate_ref,
+                                double& lambda, double& dlambda_dF) noexcept {
+  if (!(F > 0.0)) {
+    lambda = 0.0;
+    dlambda_dF = 0.0;
+    return;
+  }
+  const double x = F / Z;
+  double xn1;  // x^(n-1), exact for the integer exponents
+  if (nexp == 3.0) xn1 = x * x;
+  else if (nexp == 2.0) xn1 = x;
+  else if (nexp == 1.0) xn1 = 1.0;
+  else if (nexp == 4.0) xn1 = x * x * x;
+  else xn1 = std::pow(x, nexp - 1.0);
+  lambda = rate_ref * xn1 * x;
+  dlambda_dF = rate_ref * nexp * xn1 / Z;
+}
 
 inline bool Model1D::elastic_step(State1D& y, double eps_dot, double dt,
                                   double& E) const noexcept {
