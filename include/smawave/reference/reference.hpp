@@ -1,13 +1,30 @@
 #pragma once
-// Exact characteristic/Riemann reference for the rod (issue [reference]).
+// Exact characteristic/Riemann reference for the rod (issue [reference]); method, validity and
+// measured results in docs/reference.md.
+//
+// The rod under monotone loading is the p-system eps_t = v_x, rho v_t = sigma(eps)_x with the
+// backbone sigma(eps) of Scene.solver.backbone ("driven": the point model at the nominal strain
+// rate; "rate_independent": closed form), approximated by a polygon of
+// Scene.solver.reference_segments segments and solved exactly on it by front tracking
+// (reference/front_tracking.hpp), entropy (Liu) Riemann solutions at every event
+// (reference/riemann.hpp).
 #include "smawave/core/result.hpp"
 #include "smawave/scene/scene.hpp"
 
 namespace smawave {
 
 // Solve the scene exactly (front tracking on a piecewise-linear backbone) and sample it at the
-// scene's output times and gauges. Throws InputError/SolverError when the scene leaves the
-// reference's validity (and says where and when).
+// scene's output times and gauges. Fills, with solver = "reference":
+//  - profiles at output.profile_times on max(rod.cells, 200) points (output.profile_points if
+//    set), gauges at output.gauges every end_time / 1000, xt on 200 x 201 points (or
+//    output.xt_interval);
+//  - waves: one entry per wave (a fan of polygon fronts is one entry; speed is its
+//    stress-weighted mean, speed_leading / speed_trailing its edges), kind from the stages it
+//    spans (composite when it bridges stages, reflected_* when it moves towards x = L);
+//  - reflection: the first arrival at the fixed end, with eqs. (72b) and (74);
+//  - notes and stats: where the solution unloads outside an elastic stage (validity), counts.
+// Throws InputError for a load the backbone cannot carry, a history that changes sign, an
+// unknown backbone; SolverError when the backbone's point integration fails.
 RodResult run_reference(const Scene& scene);
 
 }  // namespace smawave
