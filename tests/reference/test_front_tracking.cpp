@@ -56,6 +56,12 @@ BOOST_AUTO_TEST_CASE(elastic_rod_one_wave_and_exact_doubling) {
   BOOST_TEST(c.sigma_at(r.snapshots[1].at(0.75).eps) == 150e6, tt::tolerance(1e-12));
   BOOST_TEST(arrival_time(r, c, 0.5, 100e6) == 0.5 / C, tt::tolerance(1e-12));
   BOOST_TEST(arrival_time(r, c, 0.25, 200e6) == 1.25 / C, tt::tolerance(1e-12));
+  BOOST_TEST(arrival_time(r, c, 0.5, 400e6) == HUGE_VAL);
+  // One signature: the tracking with the acoustic solver gives the same elastic solution.
+  const auto a = track_fronts(c, p, riemann_acoustic);
+  BOOST_TEST(a.events == r.events);
+  BOOST_TEST(c.sigma_at(a.snapshots[1].at(0.25).eps) == 300e6, tt::tolerance(1e-12));
+  BOOST_TEST(a.first_reflection.t == r.first_reflection.t, tt::tolerance(1e-12));
 }
 
 BOOST_AUTO_TEST_CASE(softening_rod_two_waves_stiffening_rod_one_shock) {
