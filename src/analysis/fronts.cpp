@@ -254,12 +254,15 @@ std::vector<Wave> measure_waves(const XTField& xt, const Scene& scene, const Fro
     // The stress ahead is the side the wave runs into.
     w.stress_ahead = reflected ? tr.behind : tr.ahead;
     w.stress_behind = reflected ? tr.ahead : tr.behind;
-    const std::string kind = stage_of_level(w.stress_behind, scene);
-    // A front that brings the material from below sigma_s to above sigma_f in one jump is composite.
-    std::string k = kind;
+    // The kind is the stage of the material inside the front (its mid level): the elastic
+    // precursor overshoots sigma_s by the overstress, so its stress behind is not a safe guide.
+    std::string k = stage_of_level(0.5 * (w.stress_ahead + w.stress_behind), scene);
+    // A front that takes the material from an austenite plateau beyond the transformation finish
+    // in one jump is composite (a shock that bridges several stages of the backbone).
     const std::string kind_ahead = stage_of_level(w.stress_ahead, scene);
-    if (kind_ahead == "austenite_elastic" && (kind == "martensite_elastic" || kind == "plastic") &&
-        std::abs(w.stress_ahead) > 0.05 * peak)
+    const std::string kind_behind = stage_of_level(w.stress_behind, scene);
+    if (kind_ahead == "austenite_elastic" && std::abs(w.stress_ahead) > 0.05 * peak &&
+        (kind_behind == "martensite_elastic" || kind_behind == "plastic"))
       k = "composite";
     w.kind = reflected ? "reflected_" + k : k;
     w.born_t = tr.t.front();
