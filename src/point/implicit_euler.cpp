@@ -11,8 +11,8 @@
 //   R = (R_n + m R1 g2) / (1 + m g2)                                              (39)
 //   sigma = sigma_n + E (de - d1 g1 - d2 g2)                                      (40b, 41c)
 // and the equations are g_i = h rate_ref <F_i / Z_i>^n_i (eqs. 44a, 45a).
-//  - return-map: Newton's method on them (the inverted form F_i = Z_i (g_i / (rate_ref h))^(1/n_i)
-//    once the flow is stiff, which keeps Newton monotone), then the consistent tangent.
+//  - return-map: Newton's method on them (once the flow is stiff, on the inverted form
+//    F_i = Z_i u_i in u_i = (g_i / (rate_ref h))^(1/n_i)), then the consistent tangent.
 //  - semi-implicit: the paper's fixed-point iteration g^(k+1) = h rate_ref <F(g^(k))/Z>^n, started
 //    from delta_0 = h lambda(y_n) (Step 1: the flow rates at the start of the step; 0 at an onset)
 //    and stopped by eq. (46) |g^(k+1) - g^(k)| < err g^(k). Both methods start from this guess.
