@@ -9,11 +9,14 @@
 
 namespace smawave::detail {
 
-// The elastic trial (Model1D::elastic_step): true when y was advanced exactly and no ODE solver
-// needs to be called.
-inline bool elastic_trial(const Model1D& m, State1D& y, double eps_dot, double dt,
-                          double& tangent) noexcept {
-  return m.elastic_step(y, eps_dot, dt, tangent);
+// Start of every advance(): counts the call and runs the elastic trial (Model1D::elastic_step).
+// True when y was advanced exactly (counted in elastic_skips) and no solver needs to be called.
+inline bool elastic_trial(const Model1D& m, PointStats& stats, State1D& y, double eps_dot,
+                          double dt, double& tangent) noexcept {
+  ++stats.calls;
+  if (!m.elastic_step(y, eps_dot, dt, tangent)) return false;
+  ++stats.elastic_skips;
+  return true;
 }
 
 inline bool finite(const State1D& y) noexcept {

@@ -92,11 +92,7 @@ class BackwardEuler final : public PointIntegrator {
   double tangent() const noexcept override { return tangent_; }
 
   void advance(State1D& y, double eps_dot, double dt, PointHint* hint) override {
-    ++stats_.calls;
-    if (elastic_trial(model_, y, eps_dot, dt, tangent_)) {
-      ++stats_.elastic_skips;
-      return;
-    }
+    if (elastic_trial(model_, stats_, y, eps_dot, dt, tangent_)) return;
     State1D w = y;
     int nsub = 1;
     if (opts_.fixed_step > 0.0) nsub = std::max(1, static_cast<int>(std::ceil(dt / opts_.fixed_step - 1e-9)));

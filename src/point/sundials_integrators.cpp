@@ -42,11 +42,7 @@ class SundialsBase : public PointIntegrator {
   double tangent() const noexcept override { return tangent_; }
 
   void advance(State1D& y, double eps_dot, double dt, PointHint* hint) final {
-    ++stats_.calls;
-    if (elastic_trial(model_, y, eps_dot, dt, tangent_)) {
-      ++stats_.elastic_skips;
-      return;
-    }
+    if (elastic_trial(model_, stats_, y, eps_dot, dt, tangent_)) return;
     State1D w = y;
     eps_dot_ = eps_dot;
     w.store(N_VGetArrayPointer(y_.get()));
