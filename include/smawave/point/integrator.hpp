@@ -7,8 +7,8 @@
 //  - If the elastic trial stays inside both thresholds, no ODE solver is called
 //    (stats().elastic_skips counts these).
 //  - SUNDIALS memory is created once per integrator object and re-initialised per call;
-//    nothing is allocated per call. `hint` (optional, per point) carries the last accepted
-//    internal step size so that the next call can start from it.
+//    nothing is allocated per call. `hint` (optional, per point) carries the next step size the
+//    controller wanted (not the last step, which was cut to hit the stop time), to start from.
 //  - A failure throws SolverError with the solver's own diagnosis.
 // An integrator object is not thread-safe: use one per thread.
 #include <memory>
@@ -48,7 +48,7 @@ struct PointIntegratorOptions {
 };
 
 struct PointHint {
-  double h_last = 0.0;  // last accepted internal step (s); 0: unknown
+  double h_last = 0.0;  // step the controller wanted next at the end of the last call (s); 0: unknown
 };
 
 class PointIntegrator {
