@@ -1,6 +1,6 @@
 #include "block_solver.hpp"
 
-#include <arkode/arkode_arkstep.h>
+#include <sundials/sundials_iterative.h>
 #include <nvector/nvector_serial.h>
 
 #include <cmath>
@@ -31,10 +31,11 @@ bool lu_factor(double* M, int* piv, int n) noexcept {
 }
 
 void lu_solve(const double* M, const int* piv, int n, double* x) noexcept {
-  for (int k = 0; k < n; ++k) {
+  // lu_factor swaps whole rows (multipliers included), so all swaps come first.
+  for (int k = 0; k < n; ++k)
     if (piv[k] != k) std::swap(x[k], x[piv[k]]);
+  for (int k = 0; k < n; ++k)
     for (int r = k + 1; r < n; ++r) x[r] -= M[r * n + k] * x[k];
-  }
   for (int k = n - 1; k >= 0; --k) {
     double s = x[k];
     for (int c = k + 1; c < n; ++c) s -= M[k * n + c] * x[c];
@@ -82,50 +83,51 @@ void BlockSolver::solve(double* x) const {
 }
 
 // ---------------------------------------------------------------------------------------------
-// SUNLinearSolver (matrix embedded) around a BlockSolver.
+// SUNLinearSolver (matrix embedded) that applies the block solve exactly. ARKODE 6.4 disables
+// lsetup for a matrix-free solver without a preconditioner setup, so the block factorisation is
+// registered as the "preconditioner" (ARKStepSetPreconditioner: ARKODE then hands it t, y and
+// gamma) and this solver's setup and solve call it: x = P^-1 b with P = I - gamma J exactly.
 namespace {
 
 struct Content {
-  BlockSolver* bs = nullptr;
-  void* arkode_mem = nullptr;
-  std::exception_ptr* err = nullptr;
+  void* P_data = nullptr;
+  SUNPSetupFn pset = nullptr;
+  SUNPSolveFn psol = nullptr;
   int last_flag = 0;
 };
 
 Content* content(SUNLinearSolver S) { return static_cast<Content*>(S->content); }
 
-SUNLinearSolver_Type ls_type(SUNLinearSolver) { return SUNLINEARSOLVER_MATRIX_EMBEDDED; }
+// Declared ITERATIVE (matrix-free): ARKODE 6.4 never calls lsetup for a MATRIX_EMBEDDED solver.
+// It "converges" in one iteration because the block solve is exact.
+SUNLinearSolver_Type ls_type(SUNLinearSolver) { return SUNLINEARSOLVER_ITERATIVE; }
+int ls_setatimes(SUNLinearSolver, void*, SUNATimesFn) { return SUNLS_SUCCESS; }  // not needed
+realtype ls_resnorm(SUNLinearSolver) { return 0.0; }
 SUNLinearSolver_ID ls_id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
 int ls_initialize(SUNLinearSolver) { return SUNLS_SUCCESS; }
 
-int ls_setup(SUNLinearSolver S, SUNMatrix) {
+int ls_setpreconditioner(SUNLinearSolver S, void* P_data, SUNPSetupFn pset, SUNPSolveFn psol) {
   Content* c = content(S);
-  try {
-    double gamma = 0.0, t = 0.0;
-    N_Vector y = nullptr;
-    if (ARKStepGetCurrentGamma(c->arkode_mem, &gamma) != ARK_SUCCESS ||
-        ARKStepGetCurrentState(c->arkode_mem, &y) != ARK_SUCCESS ||
-        ARKStepGetCurrentTime(c->arkode_mem, &t) != ARK_SUCCESS) {
-      c->last_flag = SUNLS_MEM_FAIL;
-      return SUNLS_MEM_FAIL;
-    }
-    const bool ok = c->bs->setup(t, N_VGetArrayPointer(y), gamma);
-    c->last_flag = ok ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
-    return c->last_flag;  // a singular block is recoverable: ARKStep retries with a smaller step
-  } catch (...) {
-    if (c->err) *c->err = std::current_exception();
-    c->last_flag = SUNLS_MEM_FAIL;
-    return SUNLS_MEM_FAIL;
-  }
+  c->P_data = P_data;
+  c->pset = pset;
+  c->psol = psol;
+  return SUNLS_SUCCESS;
 }
 
-int ls_solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, realtype) {
+int ls_setup(SUNLinearSolver S, SUNMatrix) {
   Content* c = content(S);
-  N_VScale(1.0, b, x);
-  c->bs->solve(N_VGetArrayPointer(x));
-  ++c->bs->solves;
-  c->last_flag = SUNLS_SUCCESS;
-  return SUNLS_SUCCESS;
+  if (!c->pset) return c->last_flag = SUNLS_MEM_NULL;
+  const int r = c->pset(c->P_data);
+  c->last_flag = r == 0 ? SUNLS_SUCCESS : (r > 0 ? SUNLS_PSET_FAIL_REC : SUNLS_PSET_FAIL_UNREC);
+  return c->last_flag;
+}
+
+int ls_solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, realtype tol) {
+  Content* c = content(S);
+  if (!c->psol) return c->last_flag = SUNLS_MEM_NULL;
+  const int r = c->psol(c->P_data, b, x, tol, SUN_PREC_LEFT);
+  c->last_flag = r == 0 ? SUNLS_SUCCESS : (r > 0 ? SUNLS_PSOLVE_FAIL_REC : SUNLS_PSOLVE_FAIL_UNREC);
+  return c->last_flag;
 }
 
 int ls_numiters(SUNLinearSolver) { return 1; }  // one direct block sweep per solve
@@ -141,26 +143,22 @@ int ls_free(SUNLinearSolver S) {
 
 }  // namespace
 
-SUNLinearSolver make_block_linear_solver(SUNContext ctx, BlockSolver* bs, std::exception_ptr* err) {
+SUNLinearSolver make_block_linear_solver(SUNContext ctx) {
   SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
   if (!S) return nullptr;
   S->ops->gettype = ls_type;
   S->ops->getid = ls_id;
   S->ops->initialize = ls_initialize;
+  S->ops->setatimes = ls_setatimes;
+  S->ops->resnorm = ls_resnorm;
+  S->ops->setpreconditioner = ls_setpreconditioner;
   S->ops->setup = ls_setup;
   S->ops->solve = ls_solve;
   S->ops->numiters = ls_numiters;
   S->ops->lastflag = ls_lastflag;
   S->ops->free = ls_free;
-  auto* c = new Content;
-  c->bs = bs;
-  c->err = err;
-  S->content = c;
+  S->content = new Content;
   return S;
-}
-
-void set_block_linear_solver_memory(SUNLinearSolver S, void* arkode_mem) {
-  content(S)->arkode_mem = arkode_mem;
 }
 
 }  // namespace smawave::mol

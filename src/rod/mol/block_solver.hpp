@@ -3,12 +3,10 @@
 // relaxation part is block diagonal (one nblock x nblock block per cell, from Model1D's analytic
 // Jacobian; identity on the velocities, strains and energy scalars). BlockSolver factors the
 // blocks of active cells (LU with partial pivoting, nblock <= 6) and solves them in place.
-// It serves three SUNDIALS roles:
-//  - make_block_linear_solver(): a SUNLinearSolver of type MATRIX_EMBEDDED for ARKStep (imex,
-//    and the fast implicit stepper of mri); its setup asks ARKStep for gamma and the current
-//    stage state;
-//  - the block-Jacobi preconditioner of CVODE's SPGMR (bdf).
-#include <exception>
+// It is used through the preconditioner hooks (t, y, gamma from the integrator) in two ways:
+//  - imex, and the fast implicit stepper of mri: make_block_linear_solver(), a matrix-free SUNLinearSolver
+//    whose solve applies the block solve exactly (one "iteration");
+//  - bdf: the block-Jacobi preconditioner of CVODE's SPGMR.
 #include <vector>
 
 #include <sundials/sundials_linearsolver.h>
@@ -36,10 +34,8 @@ class BlockSolver {
   std::vector<unsigned char> active_;
 };
 
-// A matrix-embedded SUNLinearSolver around `bs` for the ARKStep memory `arkode_mem` (which may
-// be set after creation with set_block_linear_solver_memory, as ARKStep needs the solver first).
-// `err` receives an exception thrown inside setup (rethrown by the caller).
-SUNLinearSolver make_block_linear_solver(SUNContext ctx, BlockSolver* bs, std::exception_ptr* err);
-void set_block_linear_solver_memory(SUNLinearSolver S, void* arkode_mem);
+// A matrix-free SUNLinearSolver (type ITERATIVE) that calls the preconditioner set on it (setup = psetup,
+// solve = psolve): with the block solver as preconditioner, it is an exact block-diagonal solve.
+SUNLinearSolver make_block_linear_solver(SUNContext ctx);
 
 }  // namespace smawave::mol

@@ -51,7 +51,7 @@ int stability_cb(N_Vector, realtype, realtype* hstab, void* ud) {
   return 0;
 }
 
-int cv_psetup(realtype t, N_Vector y, N_Vector, booleantype jok, booleantype* jcur, realtype gamma,
+int block_psetup(realtype t, N_Vector y, N_Vector, booleantype jok, booleantype* jcur, realtype gamma,
               void* ud) {
   auto* c = static_cast<Callback*>(ud);
   try {
@@ -65,7 +65,7 @@ int cv_psetup(realtype t, N_Vector y, N_Vector, booleantype jok, booleantype* jc
   }
 }
 
-int cv_psolve(realtype, N_Vector, N_Vector, N_Vector r, N_Vector z, realtype, realtype, int,
+int block_psolve(realtype, N_Vector, N_Vector, N_Vector r, N_Vector z, realtype, realtype, int,
               void* ud) {
   auto* c = static_cast<Callback*>(ud);
   N_VScale(1.0, r, z);
@@ -194,7 +194,7 @@ class Imex final : public Base {
  public:
   Imex(RodSystem& sys, SUNContext ctx, N_Vector y0)
       : Base(sys, ctx, "imex"),
-        ls_(check_ptr(make_block_linear_solver(ctx, &bs_, &cb_.err), "mol-imex", "SUNLinSolNewEmpty")) {
+        ls_(check_ptr(make_block_linear_solver(ctx), "mol-imex", "SUNLinSolNewEmpty")) {
     mem_ = ArkMemory(check_ptr(ARKStepCreate(rhs_cb<&RodSystem::rhs_wave>,
                                              rhs_cb<&RodSystem::rhs_relax>, 0.0, y0, ctx),
                                "mol-imex", "ARKStepCreate"));
@@ -204,10 +204,14 @@ class Imex final : public Base {
     ck(ARKStepSetUserData(m, &cb_), F, "ARKStepSetUserData", 0.0);
     ck(ARKStepSVtolerances(m, rtol_, atol_), F, "ARKStepSVtolerances", 0.0);
     ck(ARKStepSetLinearSolver(m, ls_, nullptr), F, "ARKStepSetLinearSolver", 0.0);
-    set_block_linear_solver_memory(ls_, m);
+    ck(ARKStepSetPreconditioner(m, block_psetup, block_psolve), F, "ARKStepSetPreconditioner", 0.0);
     ck(ARKStepSetStabilityFn(m, stability_cb, &cb_), F, "ARKStepSetStabilityFn", 0.0);
     ck(ARKStepSetOrder(m, order_ > 0 ? order_ : 3), F, "ARKStepSetOrder", 0.0);
     if (!inelastic_) ck(ARKStepSetLinear(m, 0), F, "ARKStepSetLinear", 0.0);  // relax part is 0
+    // The power-law overstress <F/Z>^n is strongly nonlinear when Z is small: allow Newton more
+    // iterations and the step more convergence failures than ARKODE's defaults (3 and 10).
+    ck(ARKStepSetMaxNonlinIters(m, 8), F, "ARKStepSetMaxNonlinIters", 0.0);
+    ck(ARKStepSetMaxConvFails(m, 50), F, "ARKStepSetMaxConvFails", 0.0);
   }
   void reset(double t, N_Vector y) override {
     ck(ARKStepReset(mem_.get(), t, y), Family::arkstep, "ARKStepReset", t);
@@ -238,7 +242,7 @@ class Mri final : public Base {
  public:
   Mri(RodSystem& sys, SUNContext ctx, N_Vector y0)
       : Base(sys, ctx, "mri"),
-        ls_(check_ptr(make_block_linear_solver(ctx, &bs_, &cb_.err), "mol-mri", "SUNLinSolNewEmpty")) {
+        ls_(check_ptr(make_block_linear_solver(ctx), "mol-mri", "SUNLinSolNewEmpty")) {
     const auto F = Family::arkstep;
     inner_ = ArkMemory(check_ptr(ARKStepCreate(nullptr, rhs_cb<&RodSystem::rhs_relax>, 0.0, y0, ctx),
                                  "mol-mri", "ARKStepCreate"));
@@ -247,10 +251,12 @@ class Mri final : public Base {
     ck(ARKStepSetUserData(in, &cb_), F, "ARKStepSetUserData", 0.0);
     ck(ARKStepSVtolerances(in, rtol_, atol_), F, "ARKStepSVtolerances", 0.0);
     ck(ARKStepSetLinearSolver(in, ls_, nullptr), F, "ARKStepSetLinearSolver", 0.0);
-    set_block_linear_solver_memory(ls_, in);
+    ck(ARKStepSetPreconditioner(in, block_psetup, block_psolve), F, "ARKStepSetPreconditioner", 0.0);
     ck(ARKStepSetOrder(in, order_ > 0 ? order_ : 3), F, "ARKStepSetOrder", 0.0);
     ck(ARKStepSetMaxNumSteps(in, budget_), F, "ARKStepSetMaxNumSteps", 0.0);
     if (!inelastic_) ck(ARKStepSetLinear(in, 0), F, "ARKStepSetLinear", 0.0);
+    ck(ARKStepSetMaxNonlinIters(in, 8), F, "ARKStepSetMaxNonlinIters", 0.0);
+    ck(ARKStepSetMaxConvFails(in, 50), F, "ARKStepSetMaxConvFails", 0.0);
     MRIStepInnerStepper st = nullptr;
     ck(ARKStepCreateMRIStepInnerStepper(in, &st), F, "ARKStepCreateMRIStepInnerStepper", 0.0);
     stepper_ = std::make_unique<InnerStepper>(st);
@@ -305,8 +311,10 @@ class Bdf final : public Base {
     ck(CVodeSetUserData(m, &cb_), C, "CVodeSetUserData", 0.0);
     ck(CVodeSVtolerances(m, rtol_, atol_), C, "CVodeSVtolerances", 0.0);
     ck(CVodeSetLinearSolver(m, ls_, nullptr), C, "CVodeSetLinearSolver", 0.0);
-    if (inelastic_) ck(CVodeSetPreconditioner(m, cv_psetup, cv_psolve), C, "CVodeSetPreconditioner", 0.0);
+    if (inelastic_) ck(CVodeSetPreconditioner(m, block_psetup, block_psolve), C, "CVodeSetPreconditioner", 0.0);
     if (order_ > 0) ck(CVodeSetMaxOrd(m, order_), C, "CVodeSetMaxOrd", 0.0);
+    ck(CVodeSetMaxNonlinIters(m, 8), C, "CVodeSetMaxNonlinIters", 0.0);
+    ck(CVodeSetMaxConvFails(m, 50), C, "CVodeSetMaxConvFails", 0.0);
   }
   void reset(double t, N_Vector y) override {
     ck(CVodeReInit(mem_.get(), t, y), Family::cvode, "CVodeReInit", t);

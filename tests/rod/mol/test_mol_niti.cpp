@@ -1,0 +1,165 @@
+// MOL rod on the NiTi model: the paper's Fig. 10 scene (three-wave structure, the transformation
+// front overtaken at about 0.3 ms), the splitting the solver relies on, the layout of the ODE
+// system, and a stiff scene (Z1, Z2 100 times smaller) that explicit integration cannot afford.
+#define BOOST_TEST_MODULE mol_niti
+#include <boost/test/included/unit_test.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "smawave/core/error.hpp"
+#include "smawave/material/model.hpp"
+#include "smawave/rod/mol.hpp"
+
+using namespace smawave;
+
+namespace {
+
+// Fig. 10: 500 MPa for 0.075 ms, then 1000 MPa (tension, Table 2 thresholds at the reference
+// rate as cases/fig10_three_wave.toml), 0.3 ms.
+Scene fig10(int cells, const std::string& integ) {
+  Scene s;
+  s.name = "fig10";
+  s.material = preset("niti-tension");
+  s.physics.rate_dependence = false;
+  s.rod.cells = cells;
+  s.loading.history = History({0.0, 0.075e-3}, {500e6, 1000e6}, false);
+  s.solver.rod = "mol";
+  s.solver.mol_integrator = integ;
+  s.solver.rtol = 1e-4;
+  s.output.end_time = 0.3e-3;
+  s.output.profile_times = {0.15e-3, 0.3e-3};
+  s.output.plots = false;
+  return s;
+}
+
+// First x (from the fixed end) where row it of the x-t field reaches `level`.
+double front(const XTField& xt, std::size_t it, double level) {
+  const std::size_t nx = xt.x.size();
+  for (std::size_t i = 1; i < nx; ++i)
+    if (xt.at(it, i - 1) < level && xt.at(it, i) >= level) {
+      const double w = (level - xt.at(it, i - 1)) / (xt.at(it, i) - xt.at(it, i - 1));
+      return xt.x[i - 1] + w * (xt.x[i] - xt.x[i - 1]);
+    }
+  return std::nan("");
+}
+
+std::size_t row_at(const XTField& xt, double t) {
+  std::size_t best = 0;
+  for (std::size_t k = 0; k < xt.t.size(); ++k)
+    if (std::abs(xt.t[k] - t) < std::abs(xt.t[best] - t)) best = k;
+  return best;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(relaxation_split_is_strain_rate_free_under_the_nominal_rate) {
+  // The imex/mri splitting puts sigma_t = E(n) D in the wave part and evaluates the relaxation
+  // at D = 0: exact when rates(y, D) - rates(y, 0) = E(n) D e_sigma (RateSource::nominal).
+  const MaterialParams p = preset("niti-tension");
+  const Model1D m(p, Physics{});
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < 200; ++k) {
+    State1D y{1.2e9 * (u(rng) - 0.3), 0.05 * u(rng), 2e6 * (u(rng) - 0.5), 0.02 * u(rng),
+              2e6 * (u(rng) - 0.5), 2e8 * u(rng)};
+    const double D = 3000.0 * (u(rng) - 0.5);
+    State1D a, b;
+    m.rates(y, D, a);
+    m.rates(y, 0.0, b);
+    const auto av = a.pack(), bv = b.pack();
+    BOOST_TEST(std::abs(av[0] - bv[0] - m.modulus(y) * D) <= 1e-9 * (std::abs(av[0]) + 1.0));
+    for (int i = 1; i < 6; ++i) BOOST_TEST(av[i] == bv[i]);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(active_flows_set_the_unknowns_per_cell) {
+  Scene s = fig10(20, "imex");
+  s.output.end_time = 2e-6;
+  s.output.profile_times = {};
+  BOOST_TEST(run_mol(s).stats.at("unknowns_per_cell") == 8.0);  // sigma, 2 + 3 internal, v, eps
+  s.physics.plasticity = false;
+  BOOST_TEST(run_mol(s).stats.at("unknowns_per_cell") == 5.0);
+  s.physics.transformation = false;
+  s.physics.plasticity = true;
+  BOOST_TEST(run_mol(s).stats.at("unknowns_per_cell") == 6.0);
+}
+
+BOOST_AUTO_TEST_CASE(fig10_transformation_front_is_overtaken) {
+  const Scene s = fig10(200, "imex");
+  const RodResult r = run_mol(s);
+  BOOST_TEST(r.method == "imex/muscl-mc");
+  const XTField& xt = r.xt;
+  const double sig_s = s.material.sigma_s0_tr;  // 380 MPa: the elastic precursor's level
+  // At 0.15 ms: the elastic precursor (half of sigma_s) ahead of the transformation front
+  // (midway between sigma_s and 500 MPa), both ahead of the wave from the 1000 MPa step.
+  const std::size_t k15 = row_at(xt, 0.15e-3);
+  const double xe = front(xt, k15, 0.5 * sig_s);
+  const double xtr = front(xt, k15, 0.5 * (sig_s + 500e6));
+  const double x2 = front(xt, k15, 750e6);
+  BOOST_TEST_MESSAGE("0.15 ms: elastic front " << xe << " m, transformation front " << xtr
+                                               << " m, second wave " << x2 << " m");
+  BOOST_TEST(xe < xtr - 0.1);
+  BOOST_TEST(xtr < x2);
+  // Speeds between 0.03 and 0.07 ms (before the 1000 MPa step's waves arrive).
+  const std::size_t ka = row_at(xt, 0.03e-3), kb = row_at(xt, 0.07e-3);
+  const double ce = (front(xt, ka, 0.5 * sig_s) - front(xt, kb, 0.5 * sig_s)) / (xt.t[kb] - xt.t[ka]);
+  const double ct = (front(xt, ka, 0.5 * (sig_s + 500e6)) - front(xt, kb, 0.5 * (sig_s + 500e6))) /
+                    (xt.t[kb] - xt.t[ka]);
+  BOOST_TEST_MESSAGE("elastic front " << ce << " m/s, transformation front " << ct << " m/s");
+  BOOST_TEST(std::abs(ce / std::sqrt(s.material.E_A / s.rod.density) - 1.0) < 0.03);
+  BOOST_TEST(ct > 400.0);
+  BOOST_TEST(ct < 1200.0);
+  // Overtaking: the first time the 500 MPa plateau between the transformation front and the
+  // second wave is gone (gap below two cells).
+  const double dx = s.rod.length / s.rod.cells;
+  double t_over = std::nan("");
+  for (std::size_t k = row_at(xt, 0.08e-3); k < xt.t.size(); ++k) {
+    const double a = front(xt, k, 0.5 * (sig_s + 500e6)), b = front(xt, k, 750e6);
+    if (std::isfinite(a) && std::isfinite(b) && b - a < 2.0 * dx) { t_over = xt.t[k]; break; }
+  }
+  BOOST_TEST_MESSAGE("transformation front overtaken at t = " << t_over * 1e3 << " ms");
+  BOOST_TEST(std::isfinite(t_over));
+  BOOST_TEST(t_over > 0.2e-3);
+  BOOST_TEST(t_over < 0.4e-3);
+  // Energy audit: work = kinetic + stored + dissipated + hypoelastic, up to the scheme's
+  // numerical dissipation at the fronts.
+  const EnergyRecord& e = r.energy.back();
+  BOOST_TEST_MESSAGE("energy balance error " << e.balance_error);
+  BOOST_TEST(e.dissipated > 0.0);
+  BOOST_TEST(std::abs(e.balance_error) < 0.05);
+  BOOST_TEST(r.stats.at("block_setups") > 0.0);
+  BOOST_TEST(r.stats.at("rhs_implicit") > 0.0);
+}
+
+BOOST_AUTO_TEST_CASE(stiff_scene_needs_an_implicit_integrator) {
+  auto stiff = [](const std::string& integ) {
+    Scene s = fig10(50, integ);
+    s.material.Z1 /= 100.0;
+    s.material.Z2 /= 100.0;
+    s.rod.length = 0.2;
+    s.loading.history = History({0.0}, {800e6}, false);
+    s.solver.rtol = 1e-5;
+    s.output.end_time = 0.02e-3;
+    s.output.profile_times = {0.02e-3};
+    return s;
+  };
+  const RodResult imex = run_mol(stiff("imex"));
+  const RodResult bdf = run_mol(stiff("bdf"));
+  const double n_imex = imex.stats.at("steps"), n_bdf = bdf.stats.at("steps");
+  BOOST_TEST_MESSAGE("stiff scene: imex " << n_imex << " steps, bdf " << n_bdf << " steps");
+  // Both implicit runs see the same front.
+  const double si = imex.profiles[0].stress[25], sb = bdf.profiles[0].stress[25];
+  BOOST_TEST(std::abs(si - sb) < 0.02 * 800e6);
+  Scene e = stiff("erk");
+  e.solver.mol_max_steps = static_cast<long>(20 * n_imex);
+  try {
+    const RodResult erk = run_mol(e);
+    BOOST_TEST_MESSAGE("erk finished in " << erk.stats.at("steps") << " steps");
+    BOOST_TEST(erk.stats.at("steps") > 5.0 * n_imex);
+  } catch (const SolverError& err) {
+    BOOST_TEST_MESSAGE("erk: " << err.what());
+    BOOST_TEST(err.flag_name() == "ARK_TOO_MUCH_WORK");
+    BOOST_TEST(std::string(err.what()).find("stiff") != std::string::npos);
+  }
+}
