@@ -5,6 +5,7 @@
 #include <boost/test/included/unit_test.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <random>
 
 #include "smawave/core/error.hpp"
@@ -42,6 +43,31 @@ double front(const XTField& xt, std::size_t it, double level) {
       return xt.x[i - 1] + w * (xt.x[i] - xt.x[i - 1]);
     }
   return std::nan("");
+}
+
+// Least-squares line x(t) = x0 - speed t through the `level` crossings with t in [t0, t1]
+// (the same measurement as tests/rod/mpm/test_mpm_fig10.cpp, so the two rods compare).
+struct Line {
+  double speed = 0.0, x0 = 0.0;
+  int n = 0;
+};
+Line fit_front(const XTField& xt, double level, double t0, double t1) {
+  double St = 0, Sx = 0, Stt = 0, Stx = 0;
+  int n = 0;
+  for (std::size_t k = 0; k < xt.t.size(); ++k) {
+    const double t = xt.t[k];
+    const double x = front(xt, k, level);
+    if (t < t0 || t > t1 || !std::isfinite(x)) continue;
+    St += t; Sx += x; Stt += t * t; Stx += t * x;
+    ++n;
+  }
+  Line l;
+  l.n = n;
+  if (n < 2) return l;
+  const double slope = (n * Stx - St * Sx) / (n * Stt - St * St);
+  l.speed = -slope;
+  l.x0 = (Sx - slope * St) / n;
+  return l;
 }
 
 std::size_t row_at(const XTField& xt, double t) {
@@ -86,7 +112,8 @@ BOOST_AUTO_TEST_CASE(active_flows_set_the_unknowns_per_cell) {
 }
 
 BOOST_AUTO_TEST_CASE(fig10_transformation_front_is_overtaken) {
-  const Scene s = fig10(200, "imex");
+  Scene s = fig10(200, "imex");
+  if (const char* c = std::getenv("SMAWAVE_MOL_FIG10_CELLS")) s.rod.cells = std::atoi(c);
   const RodResult r = run_mol(s);
   BOOST_TEST(r.method == "imex/muscl-mc");
   const XTField& xt = r.xt;
@@ -118,10 +145,19 @@ BOOST_AUTO_TEST_CASE(fig10_transformation_front_is_overtaken) {
     const double a = front(xt, k, 0.5 * (sig_s + 500e6)), b = front(xt, k, 750e6);
     if (std::isfinite(a) && std::isfinite(b) && b - a < 2.0 * dx) { t_over = xt.t[k]; break; }
   }
-  BOOST_TEST_MESSAGE("transformation front overtaken at t = " << t_over * 1e3 << " ms");
+  BOOST_TEST_MESSAGE("transformation front overtaken (plateau gone) at t = " << t_over * 1e3 << " ms");
   BOOST_TEST(std::isfinite(t_over));
   BOOST_TEST(t_over > 0.2e-3);
   BOOST_TEST(t_over < 0.4e-3);
+  // Where the fitted lines of the transformation front and the second wave meet (as the MPM
+  // test measures it; MPM converges to about 0.29 ms, tests/rod/mpm/test_mpm_fig10.cpp).
+  const Line tr = fit_front(xt, 0.5 * (sig_s + 500e6), 0.1e-3, s.output.end_time);
+  const Line sw = fit_front(xt, 0.5 * (500e6 + 860e6), 0.1e-3, s.output.end_time);
+  BOOST_REQUIRE(tr.n > 10 && sw.n > 10);
+  const double t_meet = (sw.x0 - tr.x0) / (sw.speed - tr.speed);
+  BOOST_TEST_MESSAGE("fitted: transformation " << tr.speed << " m/s, second wave " << sw.speed
+                                               << " m/s, lines meet at " << t_meet * 1e3 << " ms");
+  BOOST_TEST(std::abs(t_meet / 0.29e-3 - 1.0) < 0.1);
   // Energy audit: work = kinetic + stored + dissipated + hypoelastic, up to the scheme's
   // numerical dissipation at the fronts.
   const EnergyRecord& e = r.energy.back();
