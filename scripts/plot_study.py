@@ -54,6 +54,14 @@ def line_series(rows, key_fields, x_field):
     return series
 
 
+def labelled_line(ax, xs, pts, style, label):
+    """A log-log line whose markers carry their setting (tolerance, step or cells)."""
+    ys = [p[1] for p in pts]
+    (ln,) = ax.loglog(xs, ys, style, label=label, ms=4)
+    for x, y, p in zip(xs, ys, pts):
+        ax.annotate(p[2], (x, y), fontsize=6, color=ln.get_color(), xytext=(3, 2), textcoords="offset points")
+
+
 def work_precision(d):
     rows = read(os.path.join(d, "work_precision.csv"))
     point = [r for r in rows if r["level"] == "point"]
@@ -64,12 +72,7 @@ def work_precision(d):
         for ax, prob in zip(axes[0], problems):
             ser = line_series([r for r in point if r["problem"] == prob], ["method"], "cpu_per_update_s")
             for (method,), pts in sorted(ser.items()):
-                xs = [p[0] * 1e6 for p in pts]
-                ys = [p[1] for p in pts]
-                (ln,) = ax.loglog(xs, ys, "o-", label=method, ms=4)
-                for x, y, lab in zip(xs, ys, [p[2] for p in pts]):
-                    ax.annotate(lab, (x, y), fontsize=6, color=ln.get_color(), xytext=(3, 2),
-                                textcoords="offset points")
+                labelled_line(ax, [p[0] * 1e6 for p in pts], pts, "o-", method)
             ax.set_xlabel("CPU time per point update (us, best of repeats)")
             ax.set_ylabel("max |stress error| / max |stress|")
             ax.set_title(f"point level: {prob}")
@@ -82,13 +85,8 @@ def work_precision(d):
         fig, ax = plt.subplots(figsize=(8.5, 6))
         ser = line_series(rod, ["solver", "method", "sweep"], "cpu_s")
         for (solver, method, sweep), pts in sorted(ser.items()):
-            xs = [p[0] for p in pts]
-            ys = [p[1] for p in pts]
             style = "o-" if sweep == "resolution" else "s--"
-            (ln,) = ax.loglog(xs, ys, style, label=f"{solver} {method} ({sweep})", ms=4)
-            for x, y, lab in zip(xs, ys, [p[2] for p in pts]):
-                ax.annotate(lab, (x, y), fontsize=6, color=ln.get_color(), xytext=(3, 2),
-                            textcoords="offset points")
+            labelled_line(ax, [p[0] for p in pts], pts, style, f"{solver} {method} ({sweep})")
         ax.set_xlabel("CPU time of the run (s)")
         ax.set_ylabel("error: max(arrival-time error, L1 profile error)")
         ax.set_title(f"rod level: {rod[0]['problem']}")

@@ -449,6 +449,19 @@ Scene with_mpm(Scene s, const std::string& point_integ, int cells) {
 
 bool has_rod(const Scene& s) { return !s.loading.history.empty(); }
 
+struct Levels {
+  bool point = true, rod = true;
+};
+
+// Which levels a study runs (--level), checked; a case without a [loading] history has no rod level.
+Levels levels(const LoadedCase& lc, const StudyOptions& opt, std::vector<std::string>& notes) {
+  if (opt.level != "all" && opt.level != "point" && opt.level != "rod")
+    throw InputError("", "--level", opt.level, "expected point, rod or all");
+  if (opt.level != "point" && !has_rod(lc.scene))
+    notes.push_back("study: " + lc.scene.source + " has no [loading] history: the rod level is skipped");
+  return {opt.level != "rod", opt.level != "point" && has_rod(lc.scene)};
+}
+
 std::string tol_label(double tol) { return fmt::format("rtol={:g}", tol); }
 
 std::vector<std::string> or_all(const std::vector<std::string>& given, const std::vector<std::string>& all) {
@@ -493,13 +506,8 @@ void write_stability_csv(const fs::path& file, const std::vector<StabilityRow>& 
 
 std::vector<WorkPrecisionRow> study_work_precision(const LoadedCase& lc, const StudyOptions& opt,
                                                    const OutputStage& stage, std::vector<std::string>& notes) {
-  if (opt.level != "all" && opt.level != "point" && opt.level != "rod")
-    throw InputError("", "--level", opt.level, "expected point, rod or all");
-  const bool full = opt.full;
-  const bool do_point = opt.level != "rod";
-  const bool do_rod = opt.level != "point" && has_rod(lc.scene);
-  if (opt.level != "point" && !has_rod(lc.scene))
-    notes.push_back("study: " + lc.scene.source + " has no [loading] history: the rod level is skipped");
+  const Levels lv = levels(lc, opt, notes);
+  const bool full = opt.full, do_point = lv.point, do_rod = lv.rod;
 
   const auto pmethods = or_all(opt.point_methods, point_integrator_names());
   const auto mmethods = or_all(opt.mol_methods, mol_integrator_names());
@@ -698,13 +706,8 @@ std::vector<WorkPrecisionRow> study_work_precision(const LoadedCase& lc, const S
 
 std::vector<StabilityRow> study_stability(const LoadedCase& lc, const StudyOptions& opt, const OutputStage& stage,
                                           std::vector<std::string>& notes) {
-  if (opt.level != "all" && opt.level != "point" && opt.level != "rod")
-    throw InputError("", "--level", opt.level, "expected point, rod or all");
-  const bool full = opt.full;
-  const bool do_point = opt.level != "rod";
-  const bool do_rod = opt.level != "point" && has_rod(lc.scene);
-  if (opt.level != "point" && !has_rod(lc.scene))
-    notes.push_back("study: " + lc.scene.source + " has no [loading] history: the rod level is skipped");
+  const Levels lv = levels(lc, opt, notes);
+  const bool full = opt.full, do_point = lv.point, do_rod = lv.rod;
   const bool elastic = lc.scene.physics.elastic();
   if (elastic) notes.push_back("study: the scene is elastic: the stiffness sweeps (z_scale, n) are skipped");
 

@@ -1,0 +1,140 @@
+#define BOOST_TEST_MODULE study
+// The studies of issue [study] at tiny settings: the work-precision CSV holds every point
+// integrator ([model]) and every MOL integrator ([mol]) with measured errors, and the stability
+// study classifies an explicit integrator as failed or inaccurate on the stiff scene while the
+// implicit return map stays ok; a generated setting that is bad input is a result, not a crash.
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <boost/test/unit_test.hpp>
+
+#include "smawave/io/case.hpp"
+#include "smawave/io/output.hpp"
+#include "smawave/io/study.hpp"
+#include "smawave/point/integrator.hpp"
+#include "smawave/rod/mol.hpp"
+
+using namespace smawave;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string case_path(const std::string& stem) { return std::string(SMAWAVE_SOURCE_DIR) + "/cases/" + stem + ".toml"; }
+
+fs::path temp_out(const std::string& name) {
+  return fs::temp_directory_path() / ("smawave_test_study_" + std::to_string(::getpid())) / name;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+io::StudyOptions tiny() {
+  io::StudyOptions o;
+  o.jobs = 2;
+  o.progress = false;
+  o.plots = false;
+  o.point_strain_max = 0.02;  // past the transformation start (strain ~0.007), 20 us at 1000 1/s
+  o.repeats = 1;
+  return o;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(work_precision_csv_holds_every_method) {
+  // Elastic rod (the exact reference applies), 20 cells, to 0.1 ms (the front passes 0.75 m at 0.07 ms).
+  const auto lc = io::load_case(case_path("verify_elastic"), {"rod.cells=20", "output.end_time_ms=0.1",
+                                                              "output.gauges_m=[0.75, 0.5]",
+                                                              "output.profile_times_ms=[0.1]"});
+  auto o = tiny();
+  o.tolerances = std::vector<double>{1e-4};
+  o.macro_steps = std::vector<double>{2e-7};
+  o.rod_tolerances = std::vector<double>{1e-4};
+  o.rod_cells = std::vector<int>{20};
+  o.base_cells = 20;
+  o.base_rtol = 1e-4;
+  io::OutputStage stage(temp_out("wp"));
+  std::vector<std::string> notes;
+  const auto rows = io::study_work_precision(lc, o, stage, notes);
+
+  const fs::path csv = stage.file("work_precision.csv");
+  BOOST_REQUIRE(fs::exists(csv));
+  const std::string text = slurp(csv);
+  BOOST_TEST(text.find("nan") == std::string::npos);
+  BOOST_TEST(text.rfind("level,problem,solver,method,sweep,setting,tolerance,dt_s,cells,outcome,error", 0) == 0);
+
+  std::set<std::string> point_methods, mol_methods, mpm_methods;
+  for (const auto& r : rows) {
+    (r.solver == "point" ? point_methods : r.solver == "mol" ? mol_methods : mpm_methods).insert(r.method);
+    BOOST_TEST_CONTEXT(r.solver << " " << r.method << " " << r.setting << ": " << r.message) {
+      BOOST_TEST(!r.failed);
+      BOOST_TEST(std::isfinite(r.error));
+      BOOST_TEST(r.cpu_s > 0.0);
+      BOOST_TEST(text.find("," + r.method + ",") != std::string::npos);
+    }
+  }
+  for (const auto& m : point_integrator_names()) {
+    BOOST_TEST(point_methods.count(m) == 1u, "point level lacks " << m);
+    BOOST_TEST(mpm_methods.count(m) == 1u, "MPM rod level lacks " << m);
+  }
+  for (const auto& m : mol_integrator_names()) BOOST_TEST(mol_methods.count(m) == 1u, "MOL rod level lacks " << m);
+  BOOST_TEST(point_methods.size() == 5u);
+  BOOST_TEST(mol_methods.size() == 4u);
+
+  // Two points of physics: at rtol 1e-4 the adaptive point integrators are within 1e-3 of the
+  // converged path; the 20-cell MOL rod of an elastic scene is within 20 % of the exact solution.
+  for (const auto& r : rows) {
+    if (r.level == "point" && r.sweep == "tolerance") BOOST_TEST(r.error < 1e-3, r.method);
+    if (r.solver == "mol") BOOST_TEST(r.error < 0.2, r.method << " " << r.error);
+    if (r.level == "rod") BOOST_TEST(r.reference.find("exact") != std::string::npos);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(explicit_integrator_fails_on_stiff_scene) {
+  // Z1, Z2 100 times smaller than Table 2: E dlambda/dF ~ 1.6e9 1/s, so one explicit step of
+  // 0.1 us has h lambda ~ 160, far outside any explicit stability region.
+  const auto lc = io::load_case(case_path("stiff_mol"));
+  auto o = tiny();
+  o.level = "point";
+  o.point_methods = {"arkode-erk", "return-map"};
+  o.stab_steps = std::vector<double>{1e-7, 1e-3};  // 1 ms is longer than the path: bad input
+  o.stab_z_scales = std::vector<double>{};
+  o.stab_n = std::vector<double>{};
+  o.stab_tolerances = std::vector<double>{};
+  io::OutputStage stage(temp_out("stab"));
+  std::vector<std::string> notes;
+  const auto rows = io::study_stability(lc, o, stage, notes);
+  BOOST_REQUIRE(fs::exists(stage.file("stability.csv")));
+  const std::string text = slurp(stage.file("stability.csv"));
+  BOOST_TEST(text.find("arkode-erk") != std::string::npos);
+  BOOST_TEST(text.find("nan") == std::string::npos);
+
+  int seen = 0;
+  for (const auto& r : rows) {
+    BOOST_TEST_CONTEXT(r.method << " " << r.parameter << "=" << r.value << ": " << r.outcome << " " << r.message) {
+      BOOST_TEST(r.parameter == "dt_us");
+      BOOST_TEST(!r.message.empty());
+      if (r.value > 100.0) {  // the generated step longer than the path: a failed result
+        BOOST_TEST(r.outcome == "failed");
+        BOOST_TEST(r.message.find("input") != std::string::npos);
+      } else if (r.method == "arkode-erk") {
+        BOOST_TEST((r.outcome == "failed" || r.outcome == "inaccurate"));
+        ++seen;
+      } else {
+        BOOST_TEST(r.outcome == "ok");  // backward Euler is stable at any step
+        ++seen;
+      }
+    }
+  }
+  BOOST_TEST(seen == 2);
+  BOOST_TEST(rows.size() == 4u);
+}
