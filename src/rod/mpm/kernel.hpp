@@ -168,8 +168,7 @@ class Kernel {
     if (load.velocity) constrain_end(G_.v.data(), load.v_start, nullptr);
 
     if (usf) {
-      strain_rates(G_.v.data(), dt);
-      update_stress(dt, law);
+      update_stress(G_.v.data(), dt, law);
       for (std::size_t p = 0; p < n; ++p) {
         const double vs = -P_.V[p] * (P_.sigma[p] + P_.q[p]);
         const double* g = &g_[p * K];
@@ -196,8 +195,12 @@ class Kernel {
         rep.work += dt * ext_[i - ext_lo_] * 0.5 * (gv[i] + gvL[i]);
     }
 
-    // G2P: FLIP velocity, positions with the grid velocity.
+    // G2P: FLIP velocity, positions with the grid velocity; for MUSL the updated momenta are
+    // re-mapped with the same weights in the same pass.
+    const bool musl = order_ == Update::musl;
+    if (musl) std::fill_n(gp, nn, 0.0);
     double vmax = 0.0, xmin = P_.x[0], xmax = 0.0;
+    const double pic = pic_;
     for (std::size_t p = 0; p < n; ++p) {
       const double* w = &w_[p * K];
       const int i0 = i0_[p];
@@ -206,33 +209,29 @@ class Kernel {
         dv += w[k] * (gvL[i0 + k] - gv[i0 + k]);
         vx += w[k] * gvL[i0 + k];
       }
-      P_.v[p] = pic_ > 0.0 ? (1.0 - pic_) * (P_.v[p] + dv) + pic_ * vx : P_.v[p] + dv;
-      P_.x[p] += dt * vx;
-      vmax = std::max(vmax, std::abs(P_.v[p]));
-      xmin = std::min(xmin, P_.x[p]);
-      xmax = std::max(xmax, P_.x[p] + P_.l[p]);
+      const double vp = pic > 0.0 ? (1.0 - pic) * (P_.v[p] + dv) + pic * vx : P_.v[p] + dv;
+      P_.v[p] = vp;
+      const double xp = P_.x[p] + dt * vx;
+      P_.x[p] = xp;
+      if (musl) {
+        const double mv = P_.m[p] * vp;
+        for (int k = 0; k < K; ++k) gp[i0 + k] += mv * w[k];
+      }
+      vmax = std::max(vmax, std::abs(vp));
+      xmin = std::min(xmin, xp);
+      xmax = std::max(xmax, xp + P_.l[p]);
     }
     rep.v_max = vmax;
     x_min_ = xmin;
     x_max_ = xmax;
 
     if (order_ == Update::usl) {
-      strain_rates(gvL, dt);
-      update_stress(dt, law);
-    } else if (order_ == Update::musl) {
-      // Re-map the updated particle momenta with the same weights.
-      std::fill_n(gp, nn, 0.0);
-      for (std::size_t p = 0; p < n; ++p) {
-        const double* w = &w_[p * K];
-        const int i0 = i0_[p];
-        const double mv = P_.m[p] * P_.v[p];
-        for (int k = 0; k < K; ++k) gp[i0 + k] += mv * w[k];
-      }
+      update_stress(gvL, dt, law);
+    } else if (musl) {
       for (std::size_t i = 0; i < nn; ++i) gv[i] = gm[i] > m_tiny ? gp[i] / gm[i] : 0.0;
       gv[0] = 0.0;
       if (load.velocity) constrain_end(gv, load.v_end, nullptr);
-      strain_rates(gv, dt);
-      update_stress(dt, law);
+      update_stress(gv, dt, law);
     }
     return rep;
   }
@@ -256,22 +255,16 @@ class Kernel {
   const std::vector<double>& rates() const noexcept { return rate_; }
 
  private:
-  void strain_rates(const double* gv, double /*dt*/) {
+  // Strain rate sum_i g_ip v_i from the grid velocities gv, then the constitutive update, the
+  // artificial viscosity and the particle's volume and half-length.
+  template <class Law>
+  void update_stress(const double* gv, double dt, Law& law) {
     const std::size_t n = P_.size();
     for (std::size_t p = 0; p < n; ++p) {
       const double* g = &g_[p * K];
       const int i0 = i0_[p];
-      double e = 0.0;
-      for (int k = 0; k < K; ++k) e += g[k] * gv[i0 + k];
-      rate_[p] = e;
-    }
-  }
-
-  template <class Law>
-  void update_stress(double dt, Law& law) {
-    const std::size_t n = P_.size();
-    for (std::size_t p = 0; p < n; ++p) {
-      const double d = rate_[p];                       // dv/dx
+      double d = 0.0;  // dv/dx
+      for (int k = 0; k < K; ++k) d += g[k] * gv[i0 + k];
       const double e = ref_strain_ ? d * (P_.V[p] / P_.V0[p]) : d;  // measure handed on
       rate_[p] = e;
       law(p, e, dt);

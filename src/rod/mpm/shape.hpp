@@ -34,34 +34,37 @@ struct Linear {
 struct Gimp {
   static constexpr int K = 3;
   static constexpr const char* name = "gimp";
-  // One node at signed distance xi = x - x_i (in units of h), particle half-length lh (units
-  // of h, lh <= 1/2).
-  static inline void node(double xi, double lh, double inv_h, double& w, double& g) noexcept {
-    const double a = std::abs(xi);
-    const double sgn = xi < 0.0 ? -1.0 : 1.0;
-    if (a >= 1.0 + lh) {
-      w = 0.0;
-      g = 0.0;
-    } else if (a > 1.0 - lh) {
-      const double d = 1.0 + lh - a;
-      w = d * d / (4.0 * lh);
-      g = -sgn * d / (2.0 * lh) * inv_h;
-    } else if (a > lh) {
-      w = 1.0 - a;
-      g = -sgn * inv_h;
-    } else {
-      w = 1.0 - (xi * xi + lh * lh) / (2.0 * lh);
-      g = -xi / lh * inv_h;
-    }
-  }
-  // The particle [x - l, x + l] touches at most three nodes: those of the cell of x and the
-  // nearest node of the neighbouring cell.
+  // The particle [x - l, x + l] touches at most three nodes n - 1, n, n + 1 with n the
+  // nearest node. With xi = x/h - n in [-1/2, 1/2] and lh = l/h <= 1/2, the closed forms are
+  //   S_{n+1} = xi if xi >= lh, (lh + xi)^2 / (4 lh) if |xi| < lh, else 0 (mirror for n - 1),
+  //   S_n = 1 - S_{n-1} - S_{n+1} (partition of unity), likewise for the gradients.
   static inline int eval(double x, double l, double inv_h, double* w, double* g) noexcept {
     const double s = x * inv_h;
     const double lh = l * inv_h;
-    int i0 = static_cast<int>(std::floor(s + 0.5)) - 1;  // nearest node minus one
-    if (i0 < 0) i0 = 0;  // the domain never reaches beyond x = 0 (node -1 has weight 0)
-    for (int k = 0; k < 3; ++k) node(s - (i0 + k), lh, inv_h, w[k], g[k]);
+    const double nf = std::floor(s + 0.5);
+    const double xi = s - nf;
+    const double inv4 = 0.25 / lh;
+    const double wr = xi >= lh ? xi : (xi > -lh ? (lh + xi) * (lh + xi) * inv4 : 0.0);
+    const double gr = xi >= lh ? 1.0 : (xi > -lh ? (lh + xi) * 2.0 * inv4 : 0.0);
+    const double wl = -xi >= lh ? -xi : (-xi > -lh ? (lh - xi) * (lh - xi) * inv4 : 0.0);
+    const double gl = -xi >= lh ? -1.0 : (-xi > -lh ? -(lh - xi) * 2.0 * inv4 : 0.0);
+    const int i0 = static_cast<int>(nf) - 1;
+    if (i0 < 0) {
+      // Nearest node is the fixed end: node -1 has no weight (the domain stays in x >= 0).
+      w[0] = 1.0 - wr;
+      g[0] = -gr * inv_h;
+      w[1] = wr;
+      g[1] = gr * inv_h;
+      w[2] = 0.0;
+      g[2] = 0.0;
+      return 0;
+    }
+    w[0] = wl;
+    w[1] = 1.0 - wl - wr;
+    w[2] = wr;
+    g[0] = gl * inv_h;
+    g[1] = -(gl + gr) * inv_h;
+    g[2] = gr * inv_h;
     return i0;
   }
 };
