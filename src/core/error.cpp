@@ -5,9 +5,10 @@
 namespace smawave {
 
 InputError::InputError(std::string file, std::string key, std::string value, std::string reason)
-    : std::runtime_error(fmt::format("{}: {} = {}: {}", file.empty() ? "<input>" : file,
-                                     key.empty() ? "<file>" : key, value.empty() ? "-" : value,
-                                     reason)),
+    : std::runtime_error(key.empty() ? fmt::format("{}: {}", file.empty() ? "<input>" : file, reason)
+                         : value.empty()
+                             ? fmt::format("{}: {}: {}", file.empty() ? "<input>" : file, key, reason)
+                             : fmt::format("{}: {} = {}: {}", file.empty() ? "<input>" : file, key, value, reason)),
       file_(std::move(file)), key_(std::move(key)), value_(std::move(value)),
       reason_(std::move(reason)) {}
 

@@ -165,6 +165,8 @@ void write_summary_json(const fs::path& file, const RodResult& r, const Scene& s
     json o{{"kind", w.kind},
            {"speed_m_per_s", finite(w.speed, "wave speed")},
            {"speed_stderr_m_per_s", w.speed_stderr},
+           {"speed_leading_m_per_s", w.speed_leading},
+           {"speed_trailing_m_per_s", w.speed_trailing},
            {"stress_ahead_MPa", units::Pa_to_MPa(w.stress_ahead)},
            {"stress_behind_MPa", units::Pa_to_MPa(w.stress_behind)},
            {"born_ms", units::s_to_ms(w.born_t)},

@@ -28,3 +28,9 @@ BOOST_AUTO_TEST_CASE(error_messages_are_one_line) {
   BOOST_TEST(std::string(s.what()).find("CV_CONV_FAILURE") != std::string::npos);
   BOOST_TEST(std::string(s.what()).find('\n') == std::string::npos);
 }
+
+BOOST_AUTO_TEST_CASE(error_messages_leave_out_empty_parts) {
+  BOOST_TEST(std::string(InputError("a.toml", "", "", "cannot read").what()) == "a.toml: cannot read");
+  BOOST_TEST(std::string(InputError("a.toml", "output.end_time_ms", "", "missing required key").what()) ==
+             "a.toml: output.end_time_ms: missing required key");
+}
