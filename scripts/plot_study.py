@@ -62,18 +62,52 @@ def labelled_line(ax, xs, pts, style, label):
         ax.annotate(p[2], (x, y), fontsize=6, color=ln.get_color(), xytext=(3, 2), textcoords="offset points")
 
 
+MACRO = 1e-7  # s: the rod's macro step at which the adaptive point runs are made
+
+
+def per_macro(r):
+    """CPU time per 0.1 us of path: the cost of one point update at the rod's step (a run with a
+    smaller step pays for its extra updates)."""
+    c, n, dt = fnum(r["cpu_s"]), fnum(r["updates"]), fnum(r["dt_s"])
+    if c is None or not n or not dt:
+        return None
+    return c * MACRO / (n * dt)
+
+
+def fastest(d, rows):
+    """DIR/fastest.md: the cheapest run reaching each error target, per level and problem."""
+    out = ["| level | problem | target error | fastest method (setting) | error | cost |", "|---|---|---|---|---|---|"]
+    for level, cost, unit, scale in (("point", "per_macro", "us per 0.1 us of path", 1e6), ("rod", "cpu_s", "s", 1.0)):
+        sub = [dict(r, per_macro=str(per_macro(r))) for r in rows if r["level"] == level and r["outcome"] == "ok"]
+        for prob in sorted({r["problem"] for r in sub}):
+            for target in (1e-3, 1e-6, 1e-9):
+                ok = [r for r in sub if r["problem"] == prob and fnum(r["error"]) is not None
+                      and fnum(r["error"]) <= target and fnum(r[cost]) is not None]
+                if not ok:
+                    out.append(f"| {level} | {prob} | {target:g} | not reached | | |")
+                    continue
+                b = min(ok, key=lambda r: fnum(r[cost]))
+                name = b["method"] if level == "point" else f"{b['solver']} {b['method']}"
+                out.append(f"| {level} | {prob} | {target:g} | {name} ({b['setting']}) | {fnum(b['error']):.2g} |"
+                           f" {fnum(b[cost]) * scale:.3g} {unit} |")
+    with open(os.path.join(d, "fastest.md"), "w") as f:
+        f.write("\n".join(out) + "\n")
+
+
 def work_precision(d):
     rows = read(os.path.join(d, "work_precision.csv"))
+    fastest(d, rows)
     point = [r for r in rows if r["level"] == "point"]
     rod = [r for r in rows if r["level"] == "rod"]
     if point:
         problems = sorted({r["problem"] for r in point})
         fig, axes = plt.subplots(1, len(problems), figsize=(7 * len(problems), 5.5), squeeze=False)
         for ax, prob in zip(axes[0], problems):
-            ser = line_series([r for r in point if r["problem"] == prob], ["method"], "cpu_per_update_s")
+            ser = line_series([dict(r, per_macro=str(per_macro(r))) for r in point if r["problem"] == prob],
+                              ["method"], "per_macro")
             for (method,), pts in sorted(ser.items()):
                 labelled_line(ax, [p[0] * 1e6 for p in pts], pts, "o-", method)
-            ax.set_xlabel("CPU time per point update (us, best of repeats)")
+            ax.set_xlabel("CPU time per point update at dt = 0.1 us (us; = path CPU / path length x 0.1 us)")
             ax.set_ylabel("max |stress error| / max |stress|")
             ax.set_title(f"point level: {prob}")
             ax.grid(True, which="both", alpha=0.3)
