@@ -80,7 +80,7 @@ def fastest(d, rows):
     for level, cost, unit, scale in (("point", "per_macro", "us per 0.1 us of path", 1e6), ("rod", "cpu_s", "s", 1.0)):
         sub = [dict(r, per_macro=str(per_macro(r))) for r in rows if r["level"] == level and r["outcome"] == "ok"]
         for prob in sorted({r["problem"] for r in sub}):
-            for target in (1e-3, 1e-6, 1e-9):
+            for target in ((1e-2,) if level == "rod" else ()) + (1e-3, 1e-6, 1e-9):
                 ok = [r for r in sub if r["problem"] == prob and fnum(r["error"]) is not None
                       and fnum(r["error"]) <= target and fnum(r[cost]) is not None]
                 if not ok:
