@@ -442,6 +442,9 @@ Scene with_mol(Scene s, const std::string& integ, int cells, double rtol) {
 
 Scene with_mpm(Scene s, const std::string& point_integ, int cells) {
   s.solver.rod = "mpm";
+  // The MPM rod caps its step at the x-t snapshot interval (auto: end_time / 300); the study wants
+  // the step the CFL factor gives, so the snapshots (unused here) are made sparse.
+  s.output.xt_interval = std::max(s.output.xt_interval, s.output.end_time / 15.0);
   s.solver.point_integrator = point_integ;
   s.rod.cells = cells;
   return s;
