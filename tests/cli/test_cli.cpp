@@ -87,9 +87,10 @@ BOOST_AUTO_TEST_CASE(bad_input_exit_2_one_line_nothing_written) {
     BOOST_TEST(lines(r.out) == 1, args << " printed: " << r.out);
     BOOST_TEST(!fs::exists(out), args << " wrote " << out);
   }
-  // no staging directory left behind either
-  for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))
-    BOOST_TEST(e.path().filename().string().find(".staging-") == std::string::npos);
+  // no staging directory of this --out left behind either
+  const std::string prefix = "." + out.filename().string() + ".staging-";
+  for (const auto& e : fs::directory_iterator(out.parent_path()))
+    BOOST_TEST(e.path().filename().string().rfind(prefix, 0) == std::string::npos, e.path());
 }
 
 BOOST_AUTO_TEST_CASE(syntax_error_names_file_and_line) {
