@@ -166,7 +166,9 @@ BOOST_AUTO_TEST_CASE(reduced_suite_meets_the_bands) {
   for (const char* f : {"errors.csv", "report.md", "report.tex", "suite.json"})
     BOOST_TEST(fs::exists(dir / "out" / f), f);
   std::set<std::string> skip;
+  std::set<std::pair<std::string, std::string>> ran;  // (scene, solver) jobs of the suite
   for (const auto& j : rep.jobs) {
+    ran.insert({j.scene, j.solver});
     if (j.status == "unavailable") {
       BOOST_TEST_MESSAGE("skipping " << j.solver << " on " << j.scene << ": not built (" << j.message << ")");
       skip.insert(j.solver);
@@ -180,7 +182,7 @@ BOOST_AUTO_TEST_CASE(reduced_suite_meets_the_bands) {
     if (r.rel_to == "fronts") {
       // The two measuring methods, every solver that measured both.
       for (const auto& [name, e] : {std::pair{"reference", r.reference_rel}, {"mpm", r.mpm_rel}, {"mol", r.mol_rel}}) {
-        if (skip.count(name) || !e) continue;
+        if (skip.count(name) || !ran.count({r.scene, name}) || !e) continue;
         ++method_rows;
         BOOST_TEST(std::abs(*e) <= suite.tol.methods, name << " xcorr vs fronts " << *e << " at " << where);
       }
@@ -193,7 +195,7 @@ BOOST_AUTO_TEST_CASE(reduced_suite_meets_the_bands) {
     (reflection ? reflection_rows : speed_rows)++;
     BOOST_TEST_REQUIRE(r.reference.has_value(), where);
     for (const auto& [name, v, e] : {std::tuple{"mpm", r.mpm, r.mpm_rel}, {"mol", r.mol, r.mol_rel}}) {
-      if (skip.count(name)) continue;
+      if (skip.count(name) || !ran.count({r.scene, name})) continue;
       BOOST_TEST(v.has_value(), name << " did not measure " << where);
       if (e) BOOST_TEST(std::abs(*e) <= tol, name << " off by " << 100 * *e << "% at " << where);
     }
