@@ -131,7 +131,14 @@ class Base : public Stepper {
     const int flag = a.evolve(m, tout, y, &tret, 1);  // ARK_NORMAL == CV_NORMAL == 1
     const bool budget = flag == ARK_TOO_MUCH_WORK;    // == CV_TOO_MUCH_WORK
     if (budget) a.get_steps(m, &used);
-    ck(flag, a.fam, a.evolve_name, tret, budget ? budget_detail(used) : std::string{});
+    std::string detail = budget ? budget_detail(used) : std::string{};
+    if (flag == ARK_UNREC_RHSFUNC_ERR || flag == ARK_RHSFUNC_FAIL || flag == CV_RHSFUNC_FAIL ||
+        flag == CV_UNREC_RHSFUNC_ERR)
+      detail = "the right-hand side became non-finite (an unstable step)" +
+               std::string(name_ == "erk" ? ": the constitutive relaxation is stiff for an explicit "
+                                            "method; use mol_integrator = \"imex\" or \"bdf\""
+                                          : "");
+    ck(flag, a.fam, a.evolve_name, tret, detail);
   }
   std::string budget_detail(long used) const {
     return "step budget solver.mol_max_steps = " + std::to_string(budget_) + " exhausted after " +
@@ -163,7 +170,7 @@ class Erk final : public Base {
     ck(ERKStepSetUserData(m, &cb_), Family::erkstep, "ERKStepSetUserData", 0.0);
     ck(ERKStepSVtolerances(m, rtol_, atol_), Family::erkstep, "ERKStepSVtolerances", 0.0);
     ck(ERKStepSetStabilityFn(m, stability_cb, &cb_), Family::erkstep, "ERKStepSetStabilityFn", 0.0);
-    ck(ERKStepSetOrder(m, order_ > 0 ? order_ : 3), Family::erkstep, "ERKStepSetOrder", 0.0);
+    ck(ERKStepSetOrder(m, order_ > 0 ? order_ : 5), Family::erkstep, "ERKStepSetOrder", 0.0);
   }
   void reset(double t, N_Vector y) override {
     ck(ERKStepReset(mem_.get(), t, y), Family::erkstep, "ERKStepReset", t);
@@ -206,7 +213,7 @@ class Imex final : public Base {
     ck(ARKStepSetLinearSolver(m, ls_, nullptr), F, "ARKStepSetLinearSolver", 0.0);
     ck(ARKStepSetPreconditioner(m, block_psetup, block_psolve), F, "ARKStepSetPreconditioner", 0.0);
     ck(ARKStepSetStabilityFn(m, stability_cb, &cb_), F, "ARKStepSetStabilityFn", 0.0);
-    ck(ARKStepSetOrder(m, order_ > 0 ? order_ : 3), F, "ARKStepSetOrder", 0.0);
+    ck(ARKStepSetOrder(m, order_ > 0 ? order_ : 4), F, "ARKStepSetOrder", 0.0);
     if (!inelastic_) ck(ARKStepSetLinear(m, 0), F, "ARKStepSetLinear", 0.0);  // relax part is 0
     // The power-law overstress <F/Z>^n is strongly nonlinear when Z is small: allow Newton more
     // iterations and the step more convergence failures than ARKODE's defaults (3 and 10).

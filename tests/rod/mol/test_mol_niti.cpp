@@ -195,7 +195,8 @@ BOOST_AUTO_TEST_CASE(stiff_scene_needs_an_implicit_integrator) {
     BOOST_TEST(erk.stats.at("steps") > 5.0 * n_imex);
   } catch (const SolverError& err) {
     BOOST_TEST_MESSAGE("erk: " << err.what());
-    BOOST_TEST(err.flag_name() == "ARK_TOO_MUCH_WORK");
+    // Either the step budget runs out or an unstable step overflows the right-hand side.
+    BOOST_TEST((err.flag_name() == "ARK_TOO_MUCH_WORK" || err.flag_name() == "ARK_UNREC_RHSFUNC_ERR"));
     BOOST_TEST(std::string(err.what()).find("stiff") != std::string::npos);
   }
 }
