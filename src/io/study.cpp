@@ -724,7 +724,7 @@ std::vector<StabilityRow> study_stability(const LoadedCase& lc, const StudyOptio
   const auto ns = elastic ? std::vector<double>{} : pick(opt.stab_n, {3.0, 5.0, 10.0, 20.0},
                                                          {2.0, 3.0, 4.0, 5.0, 7.0, 10.0, 15.0, 20.0, 30.0}, full);
   const auto stols = pick(opt.stab_tolerances, {1e-2, 1e-4, 1e-6, 1e-8}, {1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10}, full);
-  const int cells = opt.stab_cells > 0 ? opt.stab_cells : (full ? 200 : 100);
+  const int cells = opt.stab_cells > 0 ? opt.stab_cells : std::min(lc.scene.rod.cells, full ? 200 : 100);
   const double macro = opt.macro_step;
   const Scene base = study_scene(lc.scene);
 

@@ -70,7 +70,7 @@ struct StudyOptions {
   std::optional<std::vector<double>> stab_z_scales;      // Z1, Z2 multipliers
   std::optional<std::vector<double>> stab_n;             // n1 = n2 values
   std::optional<std::vector<double>> stab_tolerances;    // point rtol / iteration tolerance, MOL rtol
-  int stab_cells = 0;                     // rod runs; 0 = 100 (200 with full)
+  int stab_cells = 0;                     // rod runs; 0 = min(case cells, 100 (200 with full))
   long mol_step_budget = 200000;          // solver.mol_max_steps of the stability MOL runs
   long point_step_budget = 2000000;       // internal point steps along one path (study budget)
 };
