@@ -411,6 +411,15 @@ const std::vector<Key>& schema() {
                        [](S& s) -> std::string& { return s.solver.mpm_traction; }, {"boundary_node", "layers"}));
     k.push_back(integer("solver", "mpm_traction_layers", "h of eq. (48)",
                         [](S& s) -> int& { return s.solver.mpm_traction_layers; }, 1));
+    k.push_back(choice("solver", "mpm_strain", "reference (dv/dX, small strain) | current (dv/dx, eq. 61)",
+                       [](S& s) -> std::string& { return s.solver.mpm_strain; }, {"reference", "current"}));
+    k.push_back(number("solver", "mpm_pic", "-, PIC fraction of the MPM particle velocity update (0: FLIP)",
+                       [](S& s) -> double& { return s.solver.mpm_pic; }, 1.0,
+                       [](double v) { return v >= 0.0 && v <= 1.0 ? std::string{} : std::string{"must be in [0, 1]"}; }));
+    k.push_back(number("solver", "mpm_viscosity_linear", "-, linear artificial viscosity c_L of the MPM rod",
+                       [](S& s) -> double& { return s.solver.mpm_viscosity_linear; }, 1.0, nonnegative));
+    k.push_back(number("solver", "mpm_viscosity_quadratic", "-, quadratic artificial viscosity c_Q of the MPM rod",
+                       [](S& s) -> double& { return s.solver.mpm_viscosity_quadratic; }, 1.0, nonnegative));
     k.push_back(boolean("solver", "force_dt", "allow a time step above the stable limit (studies)",
                         [](S& s) -> bool& { return s.solver.force_dt; }));
     k.push_back(number("solver", "dt_us", "us, MPM time step (0: from the CFL condition)",
@@ -419,6 +428,26 @@ const std::vector<Key>& schema() {
                        [](S& s) -> std::string& { return s.solver.mol_scheme; }, {"godunov", "muscl"}));
     k.push_back(choice("solver", "mol_limiter", "minmod | mc | vanleer",
                        [](S& s) -> std::string& { return s.solver.mol_limiter; }, {"minmod", "mc", "vanleer"}));
+    k.push_back(number("solver", "mol_atol_stress_MPa", "MPa, MOL absolute tolerance on stresses (0: atol times the load)",
+                       [](S& s) -> double& { return s.solver.mol_atol_stress; }, MPa, nonnegative));
+    k.push_back(number("solver", "mol_atol_velocity_m_per_s", "m/s, MOL absolute tolerance on velocities (0: scaled atol)",
+                       [](S& s) -> double& { return s.solver.mol_atol_velocity; }, 1.0, nonnegative));
+    k.push_back(number("solver", "mol_atol_strain", "-, MOL absolute tolerance on strains (0: scaled atol)",
+                       [](S& s) -> double& { return s.solver.mol_atol_strain; }, 1.0, nonnegative));
+    k.push_back(integer("solver", "mol_order", "ARKODE method order of the MOL integrator (0: default)",
+                        [](S& s) -> int& { return s.solver.mol_order; }, 0));
+    {
+      Key ms{"solver", "mol_max_steps", Type::integer, "step budget of one MOL run", {}, {}};
+      ms.set = [](Scene& s, const toml::node& n) {
+        auto i = n.as_integer();
+        if (!i || i->get() < 1) throw KeyError{"solver.mol_max_steps", node_text(n), "must be an integer >= 1"};
+        s.solver.mol_max_steps = static_cast<long>(i->get());
+      };
+      ms.get = [](const Scene& s, toml::table& t) {
+        t.insert_or_assign("mol_max_steps", static_cast<int64_t>(s.solver.mol_max_steps));
+      };
+      k.push_back(std::move(ms));
+    }
     k.push_back(choice("solver", "backbone", "driven | rate_independent (reference)",
                        [](S& s) -> std::string& { return s.solver.backbone; }, {"driven", "rate_independent"}));
     k.push_back(integer("solver", "reference_segments", "polygon segments of the reference backbone",
