@@ -19,7 +19,10 @@
 //    The fixed point contracts only when h dlambda/dF E < 1 (about h < 70 ns in the transforming
 //    tension state at 1000 1/s). When it does not converge within max_iters, or diverges, the
 //    step is split into two halves (recursively, at most 30 levels) and stats.not_converged is
-//    incremented once per failed attempt.
+//    incremented once per failed attempt. Safeguards (rejections that split the step, never
+//    changes of an accepted solution): an iterate k > 0 with an active flow past its threshold
+//    (F_i <= 0) has overshot and would only cycle through 0; an iterate past the remaining
+//    capacity is saturation only when h lambda_1(F_1) at the capacity still exceeds it.
 // Saturation: if the transformation increment would carry |eps_tr| past eps_m, it is capped at
 // the remaining capacity g1 = eps_m - d1 eps_tr_n and the transformation equation is dropped
 // (n = 1 at the end of the step, where the flow is blocked). Active sets are checked after the
@@ -261,22 +264,39 @@ class BackwardEuler final : public PointIntegrator {
       s.eval(g1, g2, o);
       ++stats_.rhs_evals;
       ++stats_.nonlin_iters;
+      // Safeguard: an iterate (k > 0) past a threshold (F_i <= 0 with the flow on) has
+      // overshot the solution, which has F_i > 0; the iteration would only cycle through 0.
+      if (it > 0 && ((act1 && !(o.F1 > 0.0)) || (act2 && !(o.F2 > 0.0)))) return false;
       double lam, dlam, n1 = g1, n2 = g2;
       if (act1) {
         Model1D::overstress(o.F1, p.Z1, p.n1, p.rate_ref, lam, dlam);
-        // beyond the capacity the caller caps: stop iterating there
-        n1 = std::min(s.h * lam, gcap * (1.0 + 1e-12) + 1e-300);
+        n1 = s.h * lam;
       }
       if (act2) {
         Model1D::overstress(o.F2, p.Z2, p.n2, p.rate_ref, lam, dlam);
         n2 = s.h * lam;
       }
       if (!std::isfinite(n1) || !std::isfinite(n2)) return false;
+      if (act1 && n1 > gcap) {
+        // Past the remaining capacity. The point saturates within the step only if the flow
+        // at the capacity still asks for more (g1 - h lambda_1(F_1(g1)) is increasing in g1,
+        // so its root is then beyond gcap): the caller caps. Otherwise the iterate overshot
+        // (a non-contracting step, h dlambda/dF E > 1): reject it and split the step. Taking
+        // any iterate past gcap as saturation transformed the whole eps_m in one step at the
+        // onset of a steep front (the Fig. 10 precursor relaxed below sigma_s).
+        Eval oc;
+        s.eval(gcap, g2, oc);
+        ++stats_.rhs_evals;
+        Model1D::overstress(oc.F1, p.Z1, p.n1, p.rate_ref, lam, dlam);
+        if (!(s.h * lam >= gcap)) return false;
+        g1 = n1;
+        g2 = n2;
+        return true;
+      }
       const bool c1 = !act1 || (it > 0 && std::abs(n1 - g1) <= opts_.iter_tol * std::max(g1, 1e-300));
       const bool c2 = !act2 || (it > 0 && std::abs(n2 - g2) <= opts_.iter_tol * std::max(g2, 1e-300));
       g1 = n1;
       g2 = n2;
-      if (act1 && g1 > gcap) return true;  // saturates within the step: capped by the caller
       if (c1 && c2) {
         s.eval(g1, g2, o);
         ++stats_.rhs_evals;
