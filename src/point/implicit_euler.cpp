@@ -22,7 +22,8 @@
 //    incremented once per failed attempt. Safeguards (rejections that split the step, never
 //    changes of an accepted solution): an iterate k > 0 with an active flow past its threshold
 //    (F_i <= 0) has overshot and would only cycle through 0; an iterate past the remaining
-//    capacity is saturation only when h lambda_1(F_1) at the capacity still exceeds it.
+//    capacity is saturation only when h lambda_1(F_1) at the capacity still exceeds it;
+//    growing successive differences (k >= 2) end the iteration at once.
 // Saturation: if the transformation increment would carry |eps_tr| past eps_m, it is capped at
 // the remaining capacity g1 = eps_m - d1 eps_tr_n and the transformation equation is dropped
 // (n = 1 at the end of the step, where the flow is blocked). Active sets are checked after the
@@ -260,6 +261,7 @@ class BackwardEuler final : public PointIntegrator {
   bool fixed_point(const Step& s, bool act1, bool act2, double& g1, double& g2, Eval& o,
                    double gcap) {
     const MaterialParams& p = model_.params();
+    double prev_diff = 0.0;
     for (int it = 0; it < opts_.max_iters; ++it) {
       s.eval(g1, g2, o);
       ++stats_.rhs_evals;
@@ -293,6 +295,11 @@ class BackwardEuler final : public PointIntegrator {
         g2 = n2;
         return true;
       }
+      // Safeguard: successive differences that grow mean the map does not contract here
+      // (h dlambda/dF E > 1); the literal iteration would only run out of max_iters.
+      const double diff = std::abs(n1 - g1) + std::abs(n2 - g2);
+      if (it >= 2 && diff > prev_diff) return false;
+      prev_diff = diff;
       const bool c1 = !act1 || (it > 0 && std::abs(n1 - g1) <= opts_.iter_tol * std::max(g1, 1e-300));
       const bool c2 = !act2 || (it > 0 && std::abs(n2 - g2) <= opts_.iter_tol * std::max(g2, 1e-300));
       g1 = n1;
