@@ -127,7 +127,8 @@ namespace {
 
 struct Track {
   std::vector<double> t, x;
-  double ahead = 0, behind = 0;
+  std::vector<double> aheads, behinds;  // levels at each sample
+  double ahead = 0, behind = 0;         // running means, for linking
   int dir = 0;  // -1 toward the fixed end, +1 toward the loaded end, 0 unknown
   std::size_t last = 0;  // snapshot index of the last sample
   bool open = true;
@@ -199,6 +200,8 @@ std::vector<Wave> measure_waves(const XTField& xt, const Scene& scene, const Fro
         const double w = 1.0 / static_cast<double>(tr.t.size());
         tr.ahead = (1 - w) * tr.ahead + w * f.ahead;
         tr.behind = (1 - w) * tr.behind + w * f.behind;
+        tr.aheads.push_back(f.ahead);
+        tr.behinds.push_back(f.behind);
         tr.last = it;
       } else {
         Track tr;
@@ -206,6 +209,8 @@ std::vector<Wave> measure_waves(const XTField& xt, const Scene& scene, const Fro
         tr.x = {f.x};
         tr.ahead = f.ahead;
         tr.behind = f.behind;
+        tr.aheads = {f.ahead};
+        tr.behinds = {f.behind};
         tr.last = it;
         tracks.push_back(tr);
         used.push_back(true);
@@ -236,6 +241,8 @@ std::vector<Wave> measure_waves(const XTField& xt, const Scene& scene, const Fro
         if (B.t[k] > A.t.back()) {
           A.t.push_back(B.t[k]);
           A.x.push_back(B.x[k]);
+          A.aheads.push_back(B.aheads[k]);
+          A.behinds.push_back(B.behinds[k]);
         }
       A.last = std::max(A.last, B.last);
       B.t.clear();
@@ -252,8 +259,17 @@ std::vector<Wave> measure_waves(const XTField& xt, const Scene& scene, const Fro
     w.speed_stderr = fit.c1_stderr;
     const bool reflected = fit.c1 > 0;
     // The stress ahead is the side the wave runs into.
-    w.stress_ahead = reflected ? tr.behind : tr.ahead;
-    w.stress_behind = reflected ? tr.ahead : tr.behind;
+    // Levels of the mature front: the mean over the second half of its life (a front that was
+    // just born, a reflection still forming at the wall, has not reached its plateaus yet).
+    auto late_mean = [](const std::vector<double>& v) {
+      const std::size_t from = v.size() / 2;
+      double sum = 0;
+      for (std::size_t i = from; i < v.size(); ++i) sum += v[i];
+      return sum / static_cast<double>(v.size() - from);
+    };
+    const double ahead = late_mean(tr.aheads), behind = late_mean(tr.behinds);
+    w.stress_ahead = reflected ? behind : ahead;
+    w.stress_behind = reflected ? ahead : behind;
     // The kind is the stage of the material inside the front (its mid level): the elastic
     // precursor overshoots sigma_s by the overstress, so its stress behind is not a safe guide.
     std::string k = stage_of_level(0.5 * (w.stress_ahead + w.stress_behind), scene);
