@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "smawave/core/error.hpp"
 #include "smawave/core/units.hpp"
@@ -12,11 +13,6 @@ namespace smawave::mol {
 namespace {
 
 enum { S = 0, TR = 1, A = 2, P = 3, B = 4, R = 5 };
-
-double minmod(double a, double b) noexcept {
-  if (a * b <= 0.0) return 0.0;
-  return std::abs(a) < std::abs(b) ? a : b;
-}
 
 Scheme parse_scheme(const Scene& s) {
   if (s.solver.mol_scheme == "godunov") return Scheme::godunov;
@@ -83,6 +79,8 @@ RodSystem::RodSystem(const Scene& scene)
   const std::size_t n = static_cast<std::size_t>(g.cells);
   E_.assign(n, m.E_A);
   Z_.assign(n, ZA);
+  iZ_.assign(n, 1.0 / ZA);
+  izsum_.assign(n, 1.0 / (ZA + ZA));
   sL_.assign(n, 0.0); sR_.assign(n, 0.0); vL_.assign(n, 0.0); vR_.assign(n, 0.0);
   vstar_.assign(n + 1, 0.0); sstar_.assign(n + 1, 0.0);
   D_.assign(n, 0.0);
@@ -102,29 +100,96 @@ double RodSystem::load(double t) const noexcept {
   return ramp_ ? scene_.loading.history.value(t) : seg_value_;
 }
 
-double RodSystem::slope(double a, double b) const noexcept {
-  switch (limiter_) {
-    case Limiter::minmod: return minmod(a, b);
-    case Limiter::mc: {
-      if (a * b <= 0.0) return 0.0;
-      const double c = 0.5 * (a + b);
-      const double m2 = std::min(2.0 * std::abs(a), 2.0 * std::abs(b));
-      return std::copysign(std::min(std::abs(c), m2), c);
-    }
-    case Limiter::vanleer: return a * b > 0.0 ? 2.0 * a * b / (a + b) : 0.0;
-  }
-  return 0.0;
-}
-
 void RodSystem::modulus_and_impedance(const double* y) {
   if (!lay_.inelastic() || !scene_.physics.transformation) return;  // E = E_A everywhere
   const int N = lay_.cells, m = lay_.per_cell;
   const auto& p = scene_.material;
+  const double ZA = std::sqrt(rho_ * p.E_A), iZA = 1.0 / ZA;
   for (int i = 0; i < N; ++i) {
     const double n = std::clamp(std::abs(y[i * m + 1]) / p.eps_m, 0.0, 1.0);
+    if (n == 0.0) {  // untransformed (most cells ahead of the transformation front)
+      E_[i] = p.E_A; Z_[i] = ZA; iZ_[i] = iZA;
+      continue;
+    }
     const double E = (1.0 - n) * p.E_A + n * p.E_M;
     E_[i] = E;
     Z_[i] = std::sqrt(rho_ * E);
+    iZ_[i] = 1.0 / Z_[i];
+  }
+  for (int j = 1; j < N; ++j) izsum_[j] = 1.0 / (Z_[j - 1] + Z_[j]);
+}
+
+namespace {
+
+// The limiters as function objects, so that the reconstruction loop inlines one of them. They
+// are written without branches (selects), so that the loop does not mispredict at every
+// extremum of the solution.
+struct Minmod {
+  double operator()(double a, double b) const noexcept {
+    const double keep = static_cast<double>(a * b > 0.0);
+    return std::copysign(std::min(std::abs(a), std::abs(b)), a) * keep;
+  }
+};
+struct Mc {
+  double operator()(double a, double b) const noexcept {
+    const double keep = static_cast<double>(a * b > 0.0);
+    const double c = 0.5 * (a + b);
+    const double m2 = 2.0 * std::min(std::abs(a), std::abs(b));
+    return std::copysign(std::min(std::abs(c), m2), c) * keep;
+  }
+};
+struct VanLeer {
+  // 2ab/(a+b) where a, b have one sign, written as 2|a||b|/(|a|+|b|) with the sign of a.
+  double operator()(double a, double b) const noexcept {
+    const double p = std::max(a * b, 0.0);
+    const double q = std::max(std::abs(a) + std::abs(b), std::numeric_limits<double>::min());
+    return std::copysign(2.0 * p / q, a);
+  }
+};
+
+// Limited characteristic reconstruction of one cell from its neighbours (s, v) -/+.
+template <class Lim>
+inline void reconstruct_cell(const Lim& lim, double sm, double vm, double s, double v, double sp,
+                             double vp, double Z, double iZ, double& sl, double& sr, double& vl,
+                             double& vr) noexcept {
+  const double dsl = s - sm, dvl = v - vm, dsr = sp - s, dvr = vp - v;
+  const double wp = lim(dsl - Z * dvl, dsr - Z * dvr);  // w+ = sigma - Z v
+  const double wm = lim(dsl + Z * dvl, dsr + Z * dvr);  // w- = sigma + Z v
+  const double ds = 0.25 * (wp + wm);                    // half of the sigma slope
+  const double dv = 0.25 * (wm - wp) * iZ;               // half of the v slope
+  sl = s - ds; sr = s + ds;
+  vl = v - dv; vr = v + dv;
+}
+
+}  // namespace
+
+template <class Lim>
+void RodSystem::reconstruct_with(const Lim& lim, const double* y, double g) {
+  const int N = lay_.cells, m = lay_.per_cell, iv = lay_.iv;
+  double* sL = sL_.data();
+  double* sR = sR_.data();
+  double* vL = vL_.data();
+  double* vR = vR_.data();
+  const double* Z = Z_.data();
+  const double* iZ = iZ_.data();
+  // Ghosts: mirror at the fixed wall (i = 0); at the loaded end (i = N-1) mirror about the
+  // applied traction or the applied velocity.
+  {
+    const double s = y[0], v = y[iv];
+    reconstruct_cell(lim, s, -v, s, v, y[m], y[m + iv], Z[0], iZ[0], sL[0], sR[0], vL[0], vR[0]);
+  }
+  for (int i = 1; i < N - 1; ++i) {
+    const double* c = y + i * m;
+    reconstruct_cell(lim, c[-m], c[iv - m], c[0], c[iv], c[m], c[m + iv], Z[i], iZ[i], sL[i],
+                     sR[i], vL[i], vR[i]);
+  }
+  {
+    const int i = N - 1;
+    const double* c = y + i * m;
+    const double s = c[0], v = c[iv];
+    const double sp = traction_ ? 2.0 * g - s : s;
+    const double vp = traction_ ? v : 2.0 * g - v;
+    reconstruct_cell(lim, c[-m], c[iv - m], s, v, sp, vp, Z[i], iZ[i], sL[i], sR[i], vL[i], vR[i]);
   }
 }
 
@@ -137,22 +202,10 @@ void RodSystem::reconstruct(const double* y, double g) {
     }
     return;
   }
-  for (int i = 0; i < N; ++i) {
-    const double s = y[i * m], v = y[i * m + iv];
-    double sm, vm, sp, vp;  // left and right neighbours (ghosts at the ends)
-    if (i > 0) { sm = y[(i - 1) * m]; vm = y[(i - 1) * m + iv]; }
-    else { sm = s; vm = -v; }  // mirror at the fixed wall
-    if (i < N - 1) { sp = y[(i + 1) * m]; vp = y[(i + 1) * m + iv]; }
-    else if (traction_) { sp = 2.0 * g - s; vp = v; }  // mirror about the applied traction
-    else { sp = s; vp = 2.0 * g - v; }                // mirror about the applied velocity
-    const double Z = Z_[i];
-    const double dsl = s - sm, dvl = v - vm, dsr = sp - s, dvr = vp - v;
-    const double wp = slope(dsl - Z * dvl, dsr - Z * dvr);  // w+ = sigma - Z v
-    const double wm = slope(dsl + Z * dvl, dsr + Z * dvr);  // w- = sigma + Z v
-    const double ds = 0.25 * (wp + wm);                      // half of the sigma slope
-    const double dv = 0.25 * (wm - wp) / Z;                  // half of the v slope
-    sL_[i] = s - ds; sR_[i] = s + ds;
-    vL_[i] = v - dv; vR_[i] = v + dv;
+  switch (limiter_) {
+    case Limiter::minmod: reconstruct_with(Minmod{}, y, g); return;
+    case Limiter::mc: reconstruct_with(Mc{}, y, g); return;
+    case Limiter::vanleer: reconstruct_with(VanLeer{}, y, g); return;
   }
 }
 
@@ -161,34 +214,53 @@ void RodSystem::fluxes(double t, const double* y) {
   const double g = load(t);
   modulus_and_impedance(y);
   reconstruct(y, g);
+  const double* __restrict Z = Z_.data();
+  const double* __restrict izs = izsum_.data();
+  const double* __restrict sL = sL_.data();
+  const double* __restrict sR = sR_.data();
+  const double* __restrict vL = vL_.data();
+  const double* __restrict vR = vR_.data();
+  double* __restrict vs = vstar_.data();
+  double* __restrict ss = sstar_.data();
   // Fixed end: v* = 0, the left-going invariant sigma + Z v comes from cell 0.
-  vstar_[0] = 0.0;
-  sstar_[0] = sL_[0] + Z_[0] * vL_[0];
+  vs[0] = 0.0;
+  ss[0] = sL[0] + Z[0] * vL[0];
   for (int j = 1; j < N; ++j) {
-    const double ZL = Z_[j - 1], ZR = Z_[j];
-    const double sl = sR_[j - 1], vl = vR_[j - 1], sr = sL_[j], vr = vL_[j];
-    const double inv = 1.0 / (ZL + ZR);
-    vstar_[j] = (sr - sl + ZL * vl + ZR * vr) * inv;
-    sstar_[j] = (ZR * sl + ZL * sr + ZL * ZR * (vr - vl)) * inv;
+    const double ZL = Z[j - 1], ZR = Z[j];
+    const double sl = sR[j - 1], vl = vR[j - 1], sr = sL[j], vr = vL[j];
+    const double inv = izs[j];  // 1 / (ZL + ZR)
+    vs[j] = (sr - sl + ZL * vl + ZR * vr) * inv;
+    ss[j] = (ZR * sl + ZL * sr + ZL * ZR * (vr - vl)) * inv;
   }
   // Loaded end: the right-going invariant sigma - Z v comes from cell N-1.
-  const double Zl = Z_[N - 1], sl = sR_[N - 1], vl = vR_[N - 1];
-  if (traction_) { sstar_[N] = g; vstar_[N] = vl + (g - sl) / Zl; }
-  else { vstar_[N] = g; sstar_[N] = sl + Zl * (g - vl); }
+  const double Zl = Z[N - 1], sl = sR[N - 1], vl = vR[N - 1];
+  if (traction_) { ss[N] = g; vs[N] = vl + (g - sl) / Zl; }
+  else { vs[N] = g; ss[N] = sl + Zl * (g - vl); }
   const double idx = 1.0 / dx_;
-  for (int i = 0; i < N; ++i) D_[i] = (vstar_[i + 1] - vstar_[i]) * idx;
+  double* __restrict D = D_.data();
+  for (int i = 0; i < N; ++i) D[i] = (vs[i + 1] - vs[i]) * idx;
 }
 
 void RodSystem::rhs_wave(double t, const double* y, double* ydot) {
   fluxes(t, y);
   const int N = lay_.cells, m = lay_.per_cell, iv = lay_.iv, ie = lay_.ieps;
   const double a = 1.0 / (rho_ * dx_);
-  for (int i = 0; i < N; ++i) {
-    double* d = ydot + i * m;
-    for (int k = 0; k < m; ++k) d[k] = 0.0;
-    d[0] = E_[i] * D_[i];
-    d[iv] = (sstar_[i + 1] - sstar_[i]) * a;
-    if (ie >= 0) d[ie] = D_[i];
+  const double* __restrict E = E_.data();
+  const double* __restrict D = D_.data();
+  const double* __restrict ss = sstar_.data();
+  if (!lay_.inelastic()) {  // [sigma, v] per cell
+    for (int i = 0; i < N; ++i) {
+      ydot[2 * i] = E[i] * D[i];
+      ydot[2 * i + 1] = (ss[i + 1] - ss[i]) * a;
+    }
+  } else {
+    for (int i = 0; i < N; ++i) {
+      double* d = ydot + i * m;
+      for (int k = 0; k < m; ++k) d[k] = 0.0;
+      d[0] = E[i] * D[i];
+      d[iv] = (ss[i + 1] - ss[i]) * a;
+      d[ie] = D[i];
+    }
   }
   const long w = lay_.iW();
   ydot[w] = area_ * sstar_[N] * vstar_[N];

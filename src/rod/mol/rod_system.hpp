@@ -91,8 +91,9 @@ class RodSystem {
  private:
   void modulus_and_impedance(const double* y);
   void reconstruct(const double* y, double g);
+  template <class Lim>
+  void reconstruct_with(const Lim& lim, const double* y, double g);
   void fluxes(double t, const double* y);  // fills vstar_, sstar_, D_
-  double slope(double a, double b) const noexcept;
 
   Scene scene_;
   Model1D model_;
@@ -105,7 +106,7 @@ class RodSystem {
   double dx_ = 0, rho_ = 0, area_ = 1, cfl_ = 0.5, cmax_ = 0;
   double seg_value_ = 0.0;
   double stress_scale_ = 1.0;
-  std::vector<double> E_, Z_, sL_, sR_, vL_, vR_, vstar_, sstar_, D_;
+  std::vector<double> E_, Z_, iZ_, izsum_, sL_, sR_, vL_, vR_, vstar_, sstar_, D_;
 };
 
 }  // namespace smawave::mol

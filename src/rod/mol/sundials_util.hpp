@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "smawave/core/error.hpp"
+#include "fast_nvector.hpp"
 
 namespace smawave::mol {
 
@@ -69,7 +70,9 @@ class Vector {
  public:
   Vector() = default;
   Vector(sunindextype n, SUNContext ctx)
-      : v_(check_ptr(N_VNew_Serial(n, ctx), "mol", "N_VNew_Serial")) {}
+      : v_(check_ptr(N_VNew_Serial(n, ctx), "mol", "N_VNew_Serial")) {
+    use_fast_ops(v_);  // and every clone the integrators make of it
+  }
   ~Vector() { if (v_) N_VDestroy(v_); }
   Vector(Vector&& o) noexcept : v_(std::exchange(o.v_, nullptr)) {}
   Vector& operator=(Vector&& o) noexcept { std::swap(v_, o.v_); return *this; }
