@@ -43,6 +43,31 @@ void lu_solve(const double* M, const int* piv, int n, double* x) noexcept {
   }
 }
 
+// The solve with the block size known at compile time (the loops unroll: this runs once per
+// active cell and Newton iteration). n = 0 is the run-time size.
+template <int NB>
+void lu_solve(const double* M, const int* piv, int nrt, double* x) noexcept {
+  if constexpr (NB == 0) {
+    lu_solve(M, piv, nrt, x);
+  } else {
+    double xl[NB];  // a known block size works on registers, not through x
+    for (int k = 0; k < NB; ++k) xl[k] = x[k];
+    lu_solve(M, piv, NB, xl);
+    for (int k = 0; k < NB; ++k) x[k] = xl[k];
+  }
+}
+
+template <int NB>
+void solve_blocks(const double* LU, const int* piv, const unsigned char* active, int N, int nb,
+                  int m, double* x) noexcept {
+  const std::size_t b2 = static_cast<std::size_t>(nb) * nb;
+  for (int i = 0; i < N; ++i) {
+    if (!active[i]) continue;
+    lu_solve<NB>(LU + static_cast<std::size_t>(i) * b2, piv + static_cast<std::size_t>(i) * nb, nb,
+                 x + static_cast<std::size_t>(i) * m);
+  }
+}
+
 }  // namespace
 
 bool BlockSolver::setup(double t, const double* y, double gamma) {
@@ -75,10 +100,15 @@ void BlockSolver::solve(double* x) const {
   const auto& lay = sys_.layout();
   const int nb = lay.nblock, N = lay.cells, m = lay.per_cell;
   if (active_.size() != static_cast<std::size_t>(N)) return;  // no setup yet: identity
-  for (int i = 0; i < N; ++i) {
-    if (!active_[i]) continue;
-    lu_solve(LU_.data() + static_cast<std::size_t>(i) * nb * nb,
-             piv_.data() + static_cast<std::size_t>(i) * nb, nb, x + i * m);
+  const double* LU = LU_.data();
+  const int* piv = piv_.data();
+  const unsigned char* act = active_.data();
+  switch (nb) {
+    case 1: solve_blocks<1>(LU, piv, act, N, nb, m, x); break;
+    case 3: solve_blocks<3>(LU, piv, act, N, nb, m, x); break;
+    case 4: solve_blocks<4>(LU, piv, act, N, nb, m, x); break;
+    case 6: solve_blocks<6>(LU, piv, act, N, nb, m, x); break;
+    default: solve_blocks<0>(LU, piv, act, N, nb, m, x); break;
   }
 }
 

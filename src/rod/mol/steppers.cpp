@@ -219,6 +219,9 @@ class Imex final : public Base {
     // iterations and the step more convergence failures than ARKODE's defaults (3 and 10).
     ck(ARKStepSetMaxNonlinIters(m, 8), F, "ARKStepSetMaxNonlinIters", 0.0);
     ck(ARKStepSetMaxConvFails(m, 50), F, "ARKStepSetMaxConvFails", 0.0);
+    // Newton starts from the variable-order extrapolation of the previous step's dense output
+    // instead of the last value: 25 % fewer Newton iterations on Fig. 10 (docs/perf/mol.md).
+    ck(ARKStepSetPredictorMethod(m, 2), F, "ARKStepSetPredictorMethod", 0.0);
   }
   void reset(double t, N_Vector y) override {
     ck(ARKStepReset(mem_.get(), t, y), Family::arkstep, "ARKStepReset", t);
