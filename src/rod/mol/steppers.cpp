@@ -29,9 +29,17 @@ struct Callback {
 };
 
 bool all_finite(const double* v, long n) noexcept {
-  double s = 0.0;
-  for (long i = 0; i < n; ++i) s += v[i] * 0.0;  // NaN or inf poisons the sum
-  return s == 0.0;
+  // NaN or inf poisons the sums; four of them, so the adds do not wait on each other.
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  long i = 0;
+  for (; i + 4 <= n; i += 4) {
+    s0 += v[i] * 0.0;
+    s1 += v[i + 1] * 0.0;
+    s2 += v[i + 2] * 0.0;
+    s3 += v[i + 3] * 0.0;
+  }
+  for (; i < n; ++i) s0 += v[i] * 0.0;
+  return (s0 + s1) + (s2 + s3) == 0.0;
 }
 
 template <void (RodSystem::*F)(double, const double*, double*)>
