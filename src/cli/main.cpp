@@ -56,12 +56,6 @@ std::string default_out(const std::string& command, const std::string& input) {
   return "out/" + command + "/" + (stem.empty() ? command : stem);
 }
 
-[[maybe_unused]] int not_yet(const std::string& what, const std::string& issue) {
-  std::fprintf(stderr, "smawave: %s is not implemented yet (issue %s); nothing was run or written\n",
-               what.c_str(), issue.c_str());
-  return 4;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
