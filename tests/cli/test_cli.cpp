@@ -103,15 +103,13 @@ BOOST_AUTO_TEST_CASE(syntax_error_names_file_and_line) {
   fs::remove(bad);
 }
 
-BOOST_AUTO_TEST_CASE(unimplemented_subcommands_say_so) {
+BOOST_AUTO_TEST_CASE(study_subcommand_runs) {
   const fs::path out = tmpdir("study");
   const auto r = sh("study stability cases/verify_elastic.toml --out '" + out.string() + "'");
-  if (r.status == 4) {
-    BOOST_TEST(r.out.find("not implemented yet") != std::string::npos);
-    BOOST_TEST(!fs::exists(out));
-  } else {
-    BOOST_TEST(r.status == 0, r.out);
-  }
+  BOOST_TEST(r.status == 0, r.out);
+  BOOST_TEST(fs::exists(out / "stability.csv"));
+  BOOST_TEST(fs::exists(out / "manifest.json"));
+  BOOST_TEST(slurp(out / "stability.csv").find("outcome") != std::string::npos);
   fs::remove_all(out);
 }
 
