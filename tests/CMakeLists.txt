@@ -11,6 +11,9 @@ function(smawave_add_test name)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
+  if(SMAWAVE_SANITIZE)
+    math(EXPR T_TIMEOUT "${T_TIMEOUT} * 8")  # instrumented code runs several times slower
+  endif()
   set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 endfunction()

@@ -2,7 +2,7 @@
 // system, the order of convergence of both schemes, and no overshoot at a shock.
 #define BOOST_TEST_MODULE mol_elastic
 #include <boost/test/data/test_case.hpp>
-#include <boost/test/included/unit_test.hpp>
+#include <boost/test/unit_test.hpp>
 
 #include <cmath>
 

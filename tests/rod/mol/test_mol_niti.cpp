@@ -2,7 +2,7 @@
 // front overtaken at about 0.3 ms), the splitting the solver relies on, the layout of the ODE
 // system, and a stiff scene (Z1, Z2 100 times smaller) that explicit integration cannot afford.
 #define BOOST_TEST_MODULE mol_niti
-#include <boost/test/included/unit_test.hpp>
+#include <boost/test/unit_test.hpp>
 
 #include <cmath>
 #include <cstdlib>
