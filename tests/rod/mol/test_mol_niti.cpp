@@ -4,7 +4,10 @@
 #define BOOST_TEST_MODULE mol_niti
 #include <boost/test/unit_test.hpp>
 
+#include "../front_line.hpp"
+
 #include <cmath>
+#include <vector>
 #include <cstdlib>
 #include <random>
 
@@ -45,29 +48,19 @@ double front(const XTField& xt, std::size_t it, double level) {
   return std::nan("");
 }
 
-// Least-squares line x(t) = x0 - speed t through the `level` crossings with t in [t0, t1]
-// (the same measurement as tests/rod/mpm/test_mpm_fig10.cpp, so the two rods compare).
-struct Line {
-  double speed = 0.0, x0 = 0.0;
-  int n = 0;
-};
+// Line through the `level` crossings with t in [t0, t1] (the same measurement as
+// tests/rod/mpm/test_mpm_fig10.cpp, so the two rods compare).
+using smawave::test::Line;
 Line fit_front(const XTField& xt, double level, double t0, double t1) {
-  double St = 0, Sx = 0, Stt = 0, Stx = 0;
-  int n = 0;
+  std::vector<double> ts, xs;
   for (std::size_t k = 0; k < xt.t.size(); ++k) {
     const double t = xt.t[k];
     const double x = front(xt, k, level);
     if (t < t0 || t > t1 || !std::isfinite(x)) continue;
-    St += t; Sx += x; Stt += t * t; Stx += t * x;
-    ++n;
+    ts.push_back(t);
+    xs.push_back(x);
   }
-  Line l;
-  l.n = n;
-  if (n < 2) return l;
-  const double slope = (n * Stx - St * Sx) / (n * Stt - St * St);
-  l.speed = -slope;
-  l.x0 = (Sx - slope * St) / n;
-  return l;
+  return smawave::test::fit_front_line(ts, xs);
 }
 
 std::size_t row_at(const XTField& xt, double t) {

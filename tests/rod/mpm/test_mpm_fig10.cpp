@@ -5,6 +5,8 @@
 #define BOOST_TEST_MODULE mpm_fig10
 #include <boost/test/unit_test.hpp>
 
+#include "../front_line.hpp"
+
 #include <cmath>
 #include <optional>
 #include <string>
@@ -30,34 +32,20 @@ std::optional<double> front_at(const XTField& xt, std::size_t it, double level) 
   return std::nullopt;
 }
 
-struct Line {
-  double speed = 0.0;  // m/s, towards the fixed end (positive)
-  double x0 = 0.0;     // m, position at t = 0 (extrapolated)
-  int n = 0;
-};
+using smawave::test::Line;
 
 // Least-squares line x(t) = x0 - speed t over the samples with t in [t0, t1].
 Line fit_front(const XTField& xt, double level, double t0, double t1) {
-  double St = 0, Sx = 0, Stt = 0, Stx = 0;
-  int n = 0;
+  std::vector<double> ts, xs;
   for (std::size_t it = 0; it < xt.t.size(); ++it) {
     const double t = xt.t[it];
     if (t < t0 || t > t1) continue;
     const auto x = front_at(xt, it, level);
     if (!x) continue;
-    St += t;
-    Sx += *x;
-    Stt += t * t;
-    Stx += t * *x;
-    ++n;
+    ts.push_back(t);
+    xs.push_back(*x);
   }
-  Line l;
-  l.n = n;
-  if (n < 2) return l;
-  const double slope = (n * Stx - St * Sx) / (n * Stt - St * St);
-  l.speed = -slope;
-  l.x0 = (Sx - slope * St) / n;
-  return l;
+  return smawave::test::fit_front_line(ts, xs);
 }
 
 Scene fig10(int cells) {
