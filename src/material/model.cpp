@@ -180,6 +180,11 @@ Stage Model1D::stage(const State1D& y, double eps_dot) const noexcept {
   return n(y) >= 1.0 ? Stage::martensite_elastic : Stage::austenite_elastic;
 }
 
+namespace {
+// x / h for the quadratic energy terms x = q^2 / h; 0 where the modulus h is 0 (then q stays 0).
+inline double over(double x, double h) noexcept { return h > 0.0 ? x / h : 0.0; }
+}  // namespace
+
 double Model1D::dissipation_rate(const State1D& y, double eps_dot) const noexcept {
   if (phys_.elastic()) return 0.0;
   const Thresholds th = thresholds_for(eps_dot);
@@ -189,21 +194,23 @@ double Model1D::dissipation_rate(const State1D& y, double eps_dot) const noexcep
   // of eq. (12) is (sigma - a) eps_tr_dot + (k2 / H1) lambda_1 a^2 >= 0; with R = m R1 r and
   // stored R^2 / (2 m R1), eq. (25) gives (sigma - b) eps_p_dot + (k4 / H3) lambda_2 b^2
   // - R lambda_2 + R^2 lambda_2 / R1 (>= 0 because |sigma - b| > sigma_y + R when flowing).
+  // A zero hardening modulus (k1 = 0, k3 = 0, R1 = 0: a bilinear verification material) keeps
+  // its back stress or R at zero, and its term is zero, not 0/0.
   const double H1 = 1.5 * p_.k1, H3 = 1.5 * p_.k3;
   double D = 0.0;
   if (t.lambda > 0.0)
-    D += t.lambda * (std::abs(y.stress - y.a) + p_.k2 / H1 * y.a * y.a);
+    D += t.lambda * (std::abs(y.stress - y.a) + p_.k2 * over(y.a * y.a, H1));
   if (p.lambda > 0.0)
-    D += p.lambda * (std::abs(y.stress - y.b) + p_.k4 / H3 * y.b * y.b - y.R +
-                     y.R * y.R / p_.R1);
+    D += p.lambda * (std::abs(y.stress - y.b) + p_.k4 * over(y.b * y.b, H3) - y.R +
+                     over(y.R * y.R, p_.R1));
   return D;
 }
 
 double Model1D::stored_energy(const State1D& y) const noexcept {
   const double H1 = 1.5 * p_.k1, H3 = 1.5 * p_.k3;
   double U = 0.5 * y.stress * y.stress / modulus(y);
-  U += 0.5 * y.a * y.a / H1 + 0.5 * y.b * y.b / H3;
-  if (p_.m > 0.0 && p_.R1 > 0.0) U += 0.5 * y.R * y.R / (p_.m * p_.R1);
+  U += 0.5 * over(y.a * y.a, H1) + 0.5 * over(y.b * y.b, H3);
+  U += 0.5 * over(y.R * y.R, p_.m * p_.R1);
   return U;
 }
 

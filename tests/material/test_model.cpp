@@ -179,3 +179,25 @@ BOOST_AUTO_TEST_CASE(energy_balance_closes_with_hypoelastic_power) {
   }
   BOOST_TEST(checked > 5);
 }
+
+BOOST_AUTO_TEST_CASE(zero_hardening_moduli_give_finite_energies) {
+  // The bilinear verification materials set k1 = 0 (no transformation back stress); the back
+  // stress then stays 0 and its energy terms are 0, not 0/0 (a NaN here stopped every MOL
+  // integrator on verify_bilinear_* the moment the first cell transformed).
+  auto p = preset("niti-tension");
+  p.k1 = 0.0;
+  p.k3 = 0.0;
+  p.R1 = 0.0;
+  Model1D m(p, Physics{true, true, false});
+  const State1D tr{450e6, 0.01, 0.0, 0.0, 0.0, 0.0};
+  const double Dtr = m.dissipation_rate(tr, 1000.0);
+  BOOST_TEST(std::isfinite(Dtr));
+  BOOST_TEST(Dtr > 0.0);
+  const State1D pl{900e6, 0.043, 0.0, 0.001, 0.0, 0.0};
+  const double Dpl = m.dissipation_rate(pl, 1000.0);
+  BOOST_TEST(std::isfinite(Dpl));
+  BOOST_TEST(Dpl > 0.0);
+  BOOST_TEST(std::isfinite(m.stored_energy(tr)));
+  BOOST_TEST(std::isfinite(m.stored_energy(pl)));
+  BOOST_TEST(m.stored_energy(tr) == 0.5 * 450e6 * 450e6 / m.modulus(tr), tt::tolerance(1e-12));
+}
