@@ -67,6 +67,16 @@ std::vector<Plateau> plateaus(const std::vector<double>& x, const std::vector<do
       merged.push_back(p);
     }
   }
+  // A plateau's level is its median, not its mean: the greedy run takes in the foot of the
+  // smeared fronts on either side (up to tol away from the level), and the mean of those feet
+  // pulls each level toward its neighbour, shrinking every jump on a coarse or diffusive rod.
+  std::vector<double> buf;
+  for (auto& m : merged) {
+    buf.assign(s.begin() + static_cast<std::ptrdiff_t>(m.i0), s.begin() + static_cast<std::ptrdiff_t>(m.i1) + 1);
+    const auto mid = buf.begin() + static_cast<std::ptrdiff_t>(buf.size() / 2);
+    std::nth_element(buf.begin(), mid, buf.end());
+    m.level = *mid;
+  }
   return merged;
 }
 
