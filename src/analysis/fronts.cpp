@@ -58,7 +58,7 @@ std::vector<Plateau> plateaus(const std::vector<double>& x, const std::vector<do
   // Merge neighbours whose levels agree (a plateau split by noise).
   std::vector<Plateau> merged;
   for (const auto& p : out) {
-    if (!merged.empty() && std::abs(merged.back().level - p.level) <= 2.0 * tol) {
+    if (!merged.empty() && std::abs(merged.back().level - p.level) <= tol) {
       auto& m = merged.back();
       const double w0 = static_cast<double>(m.i1 - m.i0 + 1), w1 = static_cast<double>(p.i1 - p.i0 + 1);
       m.level = (m.level * w0 + p.level * w1) / (w0 + w1);
@@ -80,17 +80,12 @@ std::vector<Plateau> plateaus(const std::vector<double>& x, const std::vector<do
   return merged;
 }
 
-}  // namespace
-
-std::vector<FrontSample> find_fronts(const std::vector<double>& x, const std::vector<double>& raw, double peak,
-                                     const FrontOptions& opt) {
-  std::vector<FrontSample> out;
-  if (x.size() < 3 || peak <= 0) return out;
+// Moving average over +-frac L: MPM and unlimited schemes ring behind a front, and a plateau is
+// a plateau of the mean stress, not of the ringing.
+std::vector<double> smooth(const std::vector<double>& x, const std::vector<double>& raw, double frac) {
   const double L = x.back() - x.front();
-  // Moving average over +-smooth_frac L: MPM and unlimited schemes ring behind a front, and a
-  // plateau is a plateau of the mean stress, not of the ringing.
   const double dx = L / static_cast<double>(x.size() - 1);
-  const auto w = static_cast<std::ptrdiff_t>(std::floor(opt.smooth_frac * L / dx));
+  const auto w = static_cast<std::ptrdiff_t>(std::floor(frac * L / dx));
   std::vector<double> s(raw.size());
   const auto n = static_cast<std::ptrdiff_t>(raw.size());
   for (std::ptrdiff_t i = 0; i < n; ++i) {
@@ -98,6 +93,17 @@ std::vector<FrontSample> find_fronts(const std::vector<double>& x, const std::ve
     for (std::ptrdiff_t k = i - w; k <= i + w; ++k) sum += raw[static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(k, 0, n - 1))];
     s[static_cast<std::size_t>(i)] = sum / static_cast<double>(2 * w + 1);
   }
+  return s;
+}
+
+}  // namespace
+
+std::vector<FrontSample> find_fronts(const std::vector<double>& x, const std::vector<double>& raw, double peak,
+                                     const FrontOptions& opt) {
+  std::vector<FrontSample> out;
+  if (x.size() < 3 || peak <= 0) return out;
+  const double L = x.back() - x.front();
+  const std::vector<double> s = smooth(x, raw, opt.smooth_frac);
   const auto pl = plateaus(x, s, opt.plateau_rel_tol * peak, opt.min_plateau_frac * L);
   for (std::size_t k = 0; k + 1 < pl.size(); ++k) {
     const Plateau& a = pl[k];
@@ -330,14 +336,39 @@ Reflection measure_reflection(const XTField& xt, const std::vector<Wave>& waves,
   }
   r.present = true;
   r.incident = first->stress_behind;
-  // The increment is the jump across the first reflected front (its stress behind, at the wall
-  // side, minus its stress ahead); the wall sample itself is the noisiest point of an MPM rod.
+  // The increment is the level of the plateau that touches the wall (its median over the
+  // smoothed profile, so not the wall sample itself, the noisiest point of an MPM rod), read as
+  // late as possible before the next incident wave can arrive, minus the incident stress.
+  bool read = false;
+  {
+    const double t_read = t_next < xt.t.back() ? t_hit + 0.75 * (t_next - t_hit) : xt.t.back();
+    std::size_t it = 0;
+    while (it + 1 < nt && xt.t[it + 1] <= t_read) ++it;
+    std::vector<double> prof(nx);
+    double peak = 0;
+    for (double v : xt.stress) peak = std::max(peak, std::abs(v));
+    for (std::size_t ix = 0; ix < nx; ++ix) prof[ix] = xt.at(it, ix);
+    const FrontOptions opt;
+    if (iw == 0 && xt.t[it] > t_hit && peak > 0) {
+      const auto pl = plateaus(xt.x, smooth(xt.x, prof, opt.smooth_frac), opt.plateau_rel_tol * peak,
+                               opt.min_plateau_frac * scene.rod.length);
+      if (!pl.empty() && pl.front().i0 == 0 && std::abs(pl.front().level - r.incident) >= opt.min_jump_rel * peak) {
+        r.reflected_increment = pl.front().level - r.incident;
+        r.t = xt.t[it];
+        read = true;
+      }
+    }
+  }
+  // No plateau at the wall (yet): the jump across the first reflected front (its stress behind,
+  // at the wall side, minus its stress ahead).
   const Wave* refl = nullptr;
   for (const auto& w : waves)
     if (w.kind.rfind("reflected_", 0) == 0 && w.born_t >= t_hit - 0.02 * scene.rod.length / c1 &&
         (!refl || w.born_t < refl->born_t))
       refl = &w;
-  if (refl) {
+  if (read) {
+    // the wall plateau above
+  } else if (refl) {
     r.reflected_increment = refl->stress_behind - refl->stress_ahead;
     r.t = refl->born_t;
   } else {
@@ -360,6 +391,47 @@ Reflection measure_reflection(const XTField& xt, const std::vector<Wave>& waves,
   for (const auto& w : waves)
     if (w.kind == "transformation" || w.kind == "reflected_transformation") { c2 = w.speed; break; }
   r.eq74 = c2 > 0 ? c2 / c1 * r.incident : 0.0;
+  return r;
+}
+
+std::optional<LevelTrack> track_level(const XTField& xt, double level, double x0, double t0, double velocity,
+                                      double t1, const FrontOptions& opt) {
+  const std::size_t nt = xt.t.size(), nx = xt.x.size();
+  if (nt < 2 || nx < 3 || !(t1 > t0)) return std::nullopt;
+  const double L = xt.x.back() - xt.x.front();
+  // Skip the first tenth of the life (the wave is still forming where it is born).
+  const double from = t0 + 0.1 * (t1 - t0);
+  std::vector<double> tt, xx, prof(nx);
+  for (std::size_t it = 0; it < nt; ++it) {
+    const double t = xt.t[it];
+    if (t < from || t > t1) continue;
+    for (std::size_t ix = 0; ix < nx; ++ix) prof[ix] = xt.at(it, ix);
+    const std::vector<double> s = smooth(xt.x, prof, opt.smooth_frac);
+    // The crossing nearest the predicted position, within a window that grows with the distance
+    // travelled (the predicted speed is the key wave's, not this field's).
+    const double pred = x0 + velocity * (t - t0);
+    const double win = 0.05 * L + 0.5 * std::abs(velocity) * (t - t0);
+    double best = std::numeric_limits<double>::quiet_NaN(), best_d = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i + 1 < nx; ++i) {
+      const double a = s[i] - level, b = s[i + 1] - level;
+      if ((a < 0) == (b < 0) && a != 0.0) continue;
+      const double xc = a == b ? xt.x[i] : xt.x[i] + (xt.x[i + 1] - xt.x[i]) * a / (a - b);
+      const double d = std::abs(xc - pred);
+      if (d <= win && d < best_d) { best_d = d; best = xc; }
+    }
+    if (std::isfinite(best)) {
+      tt.push_back(t);
+      xx.push_back(best);
+    }
+  }
+  if (static_cast<int>(tt.size()) < opt.min_samples) return std::nullopt;
+  const LineFit fit = robust_fit(tt, xx);
+  // The level must move the way the key wave moves.
+  if (fit.c1 * velocity <= 0.0) return std::nullopt;
+  LevelTrack r;
+  r.speed = std::abs(fit.c1);
+  r.speed_stderr = fit.c1_stderr;
+  r.samples = static_cast<int>(tt.size());
   return r;
 }
 

@@ -8,6 +8,7 @@
 // levels), and each track's position is fitted against time by least squares (GSL gsl_fit_linear)
 // with the standard error of the slope. A track's kind follows from the stress it brings the
 // material to, against the scene's thresholds.
+#include <optional>
 #include <vector>
 
 #include "smawave/core/result.hpp"
@@ -44,6 +45,18 @@ std::vector<Wave> measure_waves(const XTField& xt, const Scene& scene, const Fro
 // Measure the reflection at the fixed end from the x-t field and the measured waves:
 // incident stress, the increment at the wall after the first reflection, eqs. (72b) and (74).
 Reflection measure_reflection(const XTField& xt, const std::vector<Wave>& waves, const Scene& scene);
+
+// Speed of one stress level's crossing, followed from (t0, x0) along x0 + velocity (t - t0) up
+// to t1 (the nearest crossing of the smoothed profile in each snapshot, robust line fit). This
+// measures a wave that has no plateau on one side (a fan, or the relaxation tail behind a viscous
+// front), which find_fronts cannot bound; nullopt when fewer than min_samples snapshots cross the
+// level near the path or the level does not move with the wave.
+struct LevelTrack {
+  double speed = 0.0, speed_stderr = 0.0;  // m/s
+  int samples = 0;
+};
+std::optional<LevelTrack> track_level(const XTField& xt, double level, double x0, double t0, double velocity,
+                                      double t1, const FrontOptions& opt = {});
 
 // Linear least-squares fit y = c0 + c1 x with the standard error of c1 (GSL).
 struct LineFit {
