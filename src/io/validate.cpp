@@ -483,13 +483,35 @@ std::vector<ErrorRow> build_rows(const Suite& suite, const std::vector<JobResult
       r.quantity = quantities[k];
       r.unit = "m/s";
       std::map<std::string, std::optional<double>> v;
+      std::vector<std::string> by_level;
+      const double mid = 0.5 * (kw.stress_ahead + kw.stress_behind);
+      // When a solver's front tracker finds no plateau-bounded front for this wave (a fan, or a
+      // viscous front whose relaxation tail leaves no plateau behind it), every solver but the
+      // exact reference is measured the same other way: the speed of the key wave's mid level.
+      bool level_all = false;
       for (const auto& s : kSolvers)
-        if (const Wave* w = wave_of(s, k)) v[s] = w->speed;
+        if (s != key_solver && sj.ok(s) && !wave_of(s, k)) level_all = true;
+      for (const auto& s : kSolvers) {
+        const Wave* w = wave_of(s, k);
+        if (w && (!level_all || s == key_solver)) {
+          v[s] = w->speed;
+        } else if (sj.ok(s)) {
+          const double t1 = kw.died_t ? *kw.died_t : T;
+          const double vel = is_reflected(kw) ? kw.speed : -kw.speed;
+          if (auto lt = track_level(sj.get(s)->result.xt, mid, kw.born_x, kw.born_t, vel, t1)) {
+            v[s] = lt->speed;
+            by_level.push_back(s);
+          }
+        }
+      }
       if (key_solver != "reference") r.note = "no reference: waves keyed on " + key_solver;
       if (kw.speed_leading > 0 && kw.speed_trailing > 0 && std::abs(kw.speed_leading - kw.speed_trailing) > 1e-6 * kw.speed)
         r.note = fmt::format("reference fan {:.0f}..{:.0f} m/s (mean shown)", kw.speed_trailing, kw.speed_leading);
       r.note += (r.note.empty() ? "" : "; ") + fmt::format("{:.0f} -> {:.0f} MPa", units::Pa_to_MPa(kw.stress_ahead),
                                                             units::Pa_to_MPa(kw.stress_behind));
+      if (!by_level.empty())
+        r.note += fmt::format("; {}: no front bounded by plateaus, speed of the {:.0f} MPa level crossing",
+                              join(by_level, ", "), units::Pa_to_MPa(mid));
       if (const PaperValue* p = paper_of(sc, r.quantity)) {
         r.paper = p->paper;
         r.bekker = p->bekker;
@@ -571,7 +593,17 @@ std::vector<ErrorRow> build_rows(const Suite& suite, const std::vector<JobResult
           r.mol = g->speed;
           r.mol_rel = e;
         }
-        b.take(s, e, tol.methods, "");
+        // A reference fan has no single speed: its table speed is the jump-weighted mean over
+        // its characteristics, the cross-correlation follows its steepest part; the two are not
+        // two measurements of one number, so no band (a fan of MPM or MOL is judged: there the
+        // front tracker did find a front).
+        const bool ref_fan = s == "reference" && w->speed_leading > 0 && w->speed_trailing > 0 &&
+                             w->speed_leading > 1.05 * w->speed_trailing;
+        if (ref_fan)
+          notes.push_back(fmt::format("reference: a fan ({:.0f}..{:.0f} m/s), no band", w->speed_trailing,
+                                      w->speed_leading));
+        else
+          b.take(s, e, tol.methods, "");
         notes.push_back(fmt::format("{}: gauges {:.3g} -> {:.3g} m", s, g->x_first, g->x_second));
       }
       if (r.mpm && r.mol) r.mpm_mol_rel = rel(*r.mpm, *r.mol);

@@ -176,10 +176,6 @@ BOOST_AUTO_TEST_CASE(reduced_suite_meets_the_bands) {
       BOOST_TEST(j.status == "ok", j.scene << "/" << j.solver << ": " << j.message);
     }
   }
-  // Deviations that are known and left open in issue [validate] (see docs/validation.md): they are
-  // measured and reported, not asserted, so that the rest of the suite keeps guarding the bands.
-  const std::set<std::tuple<std::string, std::string, std::string>> open_deviation{
-      {"verify_rate_independent", "reflected increment", "mpm"}};
   int speed_rows = 0, method_rows = 0, reflection_rows = 0;
   for (const auto& r : rep.rows) {
     const std::string where = r.scene + " " + r.quantity + ": " + r.note;
@@ -187,6 +183,8 @@ BOOST_AUTO_TEST_CASE(reduced_suite_meets_the_bands) {
       // The two measuring methods, every solver that measured both.
       for (const auto& [name, e] : {std::pair{"reference", r.reference_rel}, {"mpm", r.mpm_rel}, {"mol", r.mol_rel}}) {
         if (skip.count(name) || !ran.count({r.scene, name}) || !e) continue;
+        // A fan of the exact reference has no single speed for two methods to agree on.
+        if (std::string(name) == "reference" && r.note.find("reference: a fan") != std::string::npos) continue;
         ++method_rows;
         BOOST_TEST(std::abs(*e) <= suite.tol.methods, name << " xcorr vs fronts " << *e << " at " << where);
       }
@@ -201,10 +199,6 @@ BOOST_AUTO_TEST_CASE(reduced_suite_meets_the_bands) {
     for (const auto& [name, v, e] : {std::tuple{"mpm", r.mpm, r.mpm_rel}, {"mol", r.mol, r.mol_rel}}) {
       if (skip.count(name) || !ran.count({r.scene, name})) continue;
       BOOST_TEST(v.has_value(), name << " did not measure " << where);
-      if (open_deviation.count({r.scene, r.quantity, name})) {
-        if (e) BOOST_TEST_MESSAGE("open deviation: " << name << " off by " << 100 * *e << "% at " << where);
-        continue;
-      }
       if (e) BOOST_TEST(std::abs(*e) <= tol, name << " off by " << 100 * *e << "% at " << where);
     }
   }
