@@ -53,7 +53,7 @@ struct SolverOptions {
   double dt = 0.0;                            // s; 0 = from CFL
   // MOL variants
   std::string mol_scheme = "muscl";           // "godunov" (1st order) | "muscl" (2nd order)
-  std::string mol_limiter = "mc";             // "minmod" | "mc" | "vanleer"
+  std::string mol_limiter = "vanleer";        // "minmod" | "mc" | "vanleer" (docs/mol.md: why not mc)
   // Reference
   std::string backbone = "driven";            // "driven" | "rate_independent"
   int reference_segments = 400;               // polygon segments of the front-tracking curve

@@ -108,7 +108,7 @@ BOOST_AUTO_TEST_CASE(fig10_transformation_front_is_overtaken) {
   Scene s = fig10(200, "imex");
   if (const char* c = std::getenv("SMAWAVE_MOL_FIG10_CELLS")) s.rod.cells = std::atoi(c);
   const RodResult r = run_mol(s);
-  BOOST_TEST(r.method == "imex/muscl-mc");
+  BOOST_TEST(r.method == "imex/muscl-vanleer");
   const XTField& xt = r.xt;
   const double sig_s = s.material.sigma_s0_tr;  // 380 MPa: the elastic precursor's level
   // At 0.15 ms: the elastic precursor (half of sigma_s) ahead of the transformation front
@@ -191,5 +191,42 @@ BOOST_AUTO_TEST_CASE(stiff_scene_needs_an_implicit_integrator) {
     // Either the step budget runs out or an unstable step overflows the right-hand side.
     BOOST_TEST((err.flag_name() == "ARK_TOO_MUCH_WORK" || err.flag_name() == "ARK_UNREC_RHSFUNC_ERR"));
     BOOST_TEST(std::string(err.what()).find("stiff") != std::string::npos);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(strong_compression_precursor_sits_at_the_transformation_start) {
+  // cases/fig15_compression.toml at 200 cells: -1700 MPa on the compression material (Table 3,
+  // rate-dependent thresholds at 1000 1/s). The elastic precursor runs ahead of one composite
+  // shock and must carry sigma_s (the overstress relaxes toward it, never below). With the MC
+  // limiter the MUSCL rod put the precursor at -360 MPa instead of -505 at every resolution
+  // (200 to 2000 cells), and the composite 3.6% fast; van Leer and minmod do not
+  // (docs/mol.md, "Limiter").
+  auto scene = [](const std::string& lim) {
+    Scene s;
+    s.name = "fig15_compression";
+    s.material = preset("niti-compression");
+    s.material.nominal_strain_rate = 1000.0;
+    s.rod.cells = 200;
+    s.loading.history = History({0.0}, {-1700e6}, false);
+    s.solver.rod = "mol";
+    s.solver.mol_integrator = "bdf";
+    s.solver.mol_limiter = lim;
+    s.solver.rtol = 1e-5;
+    s.output.end_time = 0.15e-3;
+    s.output.profile_times = {0.15e-3};
+    s.output.plots = false;
+    return s;
+  };
+  const Scene probe = scene("vanleer");
+  const double sigma_s = Model1D(probe.material, probe.physics).thresholds(1000.0).sigma_s;
+  for (const std::string lim : {"vanleer", "minmod", "mc"}) {
+    const RodResult r = run_mol(scene(lim));
+    const Profile& p = r.profiles.back();
+    // The plateau between the precursor (~0.64 m at 0.15 ms) and the shock (~0.79 m): x = 0.70 m.
+    std::size_t i = 0;
+    while (i + 1 < p.x.size() && p.x[i] < 0.70) ++i;
+    BOOST_TEST_MESSAGE(lim << ": stress at x = 0.70 m, t = 0.15 ms: " << p.stress[i] / 1e6 << " MPa (sigma_s "
+                           << sigma_s / 1e6 << " MPa)");
+    if (lim != "mc") BOOST_TEST(std::abs(std::abs(p.stress[i]) - sigma_s) < 0.02 * sigma_s, lim);
   }
 }
