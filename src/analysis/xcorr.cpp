@@ -265,10 +265,41 @@ GaugeSpeed wave_speed_from_gauges(const std::vector<GaugeSeries>& gauges, const 
     return none;
   }
   std::sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) { return a.t < b.t; });
+  // The band is what each gauge reads just before and just after the wave's predicted arrival
+  // (medians over [t - 3m, t - m] and [t + m, t + 3m]), intersected over the two gauges: the
+  // wave's own levels are those of its mature track, and where it has not yet overtaken a
+  // slower wave they take in that wave's jump too (Fig. 10: the composite runs into the 500 MPa
+  // transformation plateau at the near gauges, into 381 MPa late in its life).
+  double ahead = wave.stress_ahead, behind = wave.stress_behind;
+  {
+    const double jump = behind - ahead, sgn = jump > 0 ? 1.0 : -1.0;
+    auto level = [&](const GaugeSeries& g, double ta, double tb) {
+      std::vector<double> v;
+      for (std::size_t i = 0; i < g.t.size(); ++i)
+        if (g.t[i] >= ta && g.t[i] <= tb) v.push_back(g.stress[i]);
+      if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+      const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+      std::nth_element(v.begin(), mid, v.end());
+      return *mid;
+    };
+    double pre = -sgn * std::numeric_limits<double>::infinity(), post = sgn * std::numeric_limits<double>::infinity();
+    bool ok = true;
+    for (const Hit* h : {&hits.front(), &hits.back()}) {
+      const double a = level(*h->g, h->t - 3 * margin, h->t - margin);
+      const double b = level(*h->g, h->t + margin, std::min(h->t + 3 * margin, t_end));
+      if (!std::isfinite(a) || !std::isfinite(b)) { ok = false; break; }
+      pre = sgn > 0 ? std::max(pre, a) : std::min(pre, a);
+      post = sgn > 0 ? std::min(post, b) : std::max(post, b);
+    }
+    // Keep the wave's own levels unless the gauges' band is a clear part of its jump.
+    if (ok && (post - pre) * sgn >= 0.3 * std::abs(jump) && (pre - ahead) * sgn >= 0 && (behind - post) * sgn >= 0) {
+      ahead = pre;
+      behind = post;
+    }
+  }
   // Measure only up to the wave's death (plus the margin): after an overtaking another wave
   // may cross the same band at these gauges.
-  return gauge_wave_speed(*hits.front().g, *hits.back().g, wave.stress_ahead, wave.stress_behind, band_margin,
-                          std::min(t_end, t_life + margin));
+  return gauge_wave_speed(*hits.front().g, *hits.back().g, ahead, behind, band_margin, std::min(t_end, t_life + margin));
 }
 
 }  // namespace smawave

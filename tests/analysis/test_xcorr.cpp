@@ -174,3 +174,27 @@ BOOST_AUTO_TEST_CASE(gauge_pair_from_the_wave_path) {
   BOOST_TEST(s.x_second == 0.25);
   BOOST_TEST(std::abs(s.speed / 2879.0 - 1) < 2e-3);
 }
+
+BOOST_AUTO_TEST_CASE(band_from_the_gauges_excludes_a_slower_wave_ahead) {
+  // A slow wave (380 -> 700 MPa, 500 m/s) passes both gauges before a fast one (700 -> 889 MPa,
+  // 1000 m/s, born 0.15 ms later) that will overtake it further on. The fast wave's table levels
+  // are those of its mature track, after the overtaking (380 -> 889 MPa): a band built from
+  // them takes in the slow wave's jump at these gauges. The band read off the gauges around the
+  // predicted arrivals does not.
+  const double dt = 2e-7, t_end = 0.4e-3, L = 1.0;
+  const Front el{1.0, 2879.0, 0.0, 380e6, 1.0e-6};
+  const Front slow{1.0, 500.0, 380e6, 700e6, 4.0e-6};
+  const Front fast{1.0 + 1000.0 * 0.15e-3, 1000.0, 700e6, 889e6, 4.0e-6};
+  std::vector<GaugeSeries> gs;
+  for (double x : {0.95, 0.9}) gs.push_back(gauge(x, {el, slow, fast}, dt, t_end));
+  Wave w;
+  w.kind = "composite";
+  w.speed = 1000.0;
+  w.stress_ahead = 380e6;
+  w.stress_behind = 889e6;
+  w.born_x = 1.0;
+  w.born_t = 0.15e-3;
+  const auto s = wave_speed_from_gauges(gs, w, L, t_end);
+  BOOST_REQUIRE_MESSAGE(s.ok, s.why);
+  BOOST_TEST(std::abs(s.speed / 1000.0 - 1) < 2e-3, "speed " << s.speed);
+}

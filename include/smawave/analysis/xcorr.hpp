@@ -64,7 +64,9 @@ GaugeSpeed gauge_wave_speed(const GaugeSeries& first, const GaugeSeries& second,
 
 // Picks, for the wave, the two gauges farthest apart that it crosses during its life (more than
 // edge_margin * length from either end of the rod and, if it is overtaken, before that), and
-// measures its speed there. length: rod length (m); t_end: end of the signals (s).
+// measures its speed there. The band is what the two gauges read just before and just after the
+// wave's predicted arrival (intersected), unless that is less than 30% of the wave's own jump or
+// falls outside it; then the wave's levels. length: rod length (m); t_end: end of the signals (s).
 GaugeSpeed wave_speed_from_gauges(const std::vector<GaugeSeries>& gauges, const Wave& wave,
                                   double length, double t_end, double band_margin = 0.1,
                                   double edge_margin = 0.02);
