@@ -406,7 +406,7 @@ std::optional<LevelTrack> track_level(const XTField& xt, double level, double x0
     const double t = xt.t[it];
     if (t < from || t > t1) continue;
     for (std::size_t ix = 0; ix < nx; ++ix) prof[ix] = xt.at(it, ix);
-    const std::vector<double> s = smooth(xt.x, prof, opt.smooth_frac);
+    const std::vector<double> s = smooth(xt.x, prof, opt.level_smooth_frac);
     // The crossing nearest the predicted position, within a window that grows with the distance
     // travelled (the predicted speed is the key wave's, not this field's).
     const double pred = x0 + velocity * (t - t0);

@@ -266,7 +266,7 @@ GaugeSpeed wave_speed_from_gauges(const std::vector<GaugeSeries>& gauges, const 
   }
   std::sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) { return a.t < b.t; });
   // The band is what each gauge reads just before and just after the wave's predicted arrival
-  // (medians over [t - 3m, t - m] and [t + m, t + 3m]), intersected over the two gauges: the
+  // (medians over [t - 1.5m, t - 0.5m] and [t + 0.5m, t + 1.5m]), intersected over the two gauges: the
   // wave's own levels are those of its mature track, and where it has not yet overtaken a
   // slower wave they take in that wave's jump too (Fig. 10: the composite runs into the 500 MPa
   // transformation plateau at the near gauges, into 381 MPa late in its life).
@@ -285,8 +285,8 @@ GaugeSpeed wave_speed_from_gauges(const std::vector<GaugeSeries>& gauges, const 
     double pre = -sgn * std::numeric_limits<double>::infinity(), post = sgn * std::numeric_limits<double>::infinity();
     bool ok = true;
     for (const Hit* h : {&hits.front(), &hits.back()}) {
-      const double a = level(*h->g, h->t - 3 * margin, h->t - margin);
-      const double b = level(*h->g, h->t + margin, std::min(h->t + 3 * margin, t_end));
+      const double a = level(*h->g, h->t - 1.5 * margin, h->t - 0.5 * margin);
+      const double b = level(*h->g, h->t + 0.5 * margin, std::min(h->t + 1.5 * margin, t_end));
       if (!std::isfinite(a) || !std::isfinite(b)) { ok = false; break; }
       pre = sgn > 0 ? std::max(pre, a) : std::min(pre, a);
       post = sgn > 0 ? std::min(post, b) : std::max(post, b);

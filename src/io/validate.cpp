@@ -582,7 +582,21 @@ std::vector<ErrorRow> build_rows(const Suite& suite, const std::vector<JobResult
           notes.push_back(s + ": " + g->why);
           continue;
         }
-        const double e = rel(g->speed, w->speed);
+        // Front tracking over the same window as the gauges (from the passage at the first gauge
+        // to that at the second): a wave whose speed changes in its life (the Fig. 10 composite
+        // slows as it absorbs the transformation fan) has a different mean speed over its whole
+        // track. The exact reference keeps its exact speed.
+        double fronts = w->speed;
+        if (s != "reference") {
+          const double t_a = w->born_t + std::abs(g->x_first - w->born_x) / w->speed;
+          const double vel = is_reflected(*w) ? w->speed : -w->speed;
+          FrontOptions steep;
+          steep.level_smooth_frac = 0.0025;
+          if (auto lt = track_level(sj.get(s)->result.xt, 0.5 * (w->stress_ahead + w->stress_behind), g->x_first, t_a,
+                                    vel, t_a + g->shift, steep))
+            fronts = lt->speed;
+        }
+        const double e = rel(g->speed, fronts);
         if (s == "reference") {
           r.reference = g->speed;
           r.reference_rel = e;
