@@ -6,6 +6,8 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <cerrno>
+#include <csignal>
 #include <unistd.h>
 
 #include <CLI/Version.hpp>
@@ -29,11 +31,32 @@ namespace smawave::io {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+namespace {
+
+// A run killed by a signal cannot remove its staging directory. The next stage for the same
+// --out removes those whose process (the pid in the name) no longer exists.
+void remove_stale_stages(const fs::path& parent, const std::string& name) {
+  const std::string prefix = "." + name + ".staging-";
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(parent, ec)) {
+    const std::string f = entry.path().filename().string();
+    if (f.rfind(prefix, 0) != 0 || !entry.is_directory(ec)) continue;
+    const std::string rest = f.substr(prefix.size());
+    char* end = nullptr;
+    const long pid = std::strtol(rest.c_str(), &end, 10);
+    if (end == rest.c_str() || *end != '-' || pid <= 0) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == -1 && errno == ESRCH) fs::remove_all(entry.path(), ec);
+  }
+}
+
+}  // namespace
+
 OutputStage::OutputStage(fs::path final_dir) : final_(std::move(final_dir)) {
   const fs::path parent = final_.has_parent_path() ? final_.parent_path() : fs::path(".");
   std::error_code ec;
   fs::create_directories(parent, ec);
   if (ec) throw InputError(final_.string(), "--out", final_.string(), "cannot create the parent directory: " + ec.message());
+  remove_stale_stages(parent, final_.filename().string());
   std::random_device rd;
   staging_ = parent / fmt::format(".{}.staging-{}-{:x}", final_.filename().string(), ::getpid(), rd());
   fs::create_directories(staging_, ec);

@@ -5,6 +5,12 @@
 
 #include "smawave/core/error.hpp"
 #include "smawave/io/case.hpp"
+#include "smawave/io/output.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+#include <unistd.h>
 
 using namespace smawave;
 namespace bdata = boost::unit_test::data;
@@ -148,4 +154,32 @@ BOOST_AUTO_TEST_CASE(inconsistent_values) {
 BOOST_AUTO_TEST_CASE(nearest_key) {
   BOOST_TEST(io::nearest("cels", {"cells", "cfl", "length_m"}) == "cells");
   BOOST_TEST(io::nearest("zzzzzzzz", {"cells", "cfl"}).empty());
+}
+
+// A run killed by a signal leaves its staging directory `.<out>.staging-<pid>-<hex>` beside
+// --out; the next stage for the same --out removes it when that process is gone, and leaves the
+// stages of live processes (a parallel run) alone.
+BOOST_AUTO_TEST_CASE(stale_staging_of_a_dead_process_is_removed) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::temp_directory_path() / ("smawave_stage_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root);
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  BOOST_REQUIRE(child > 0);
+  ::waitpid(child, nullptr, 0);  // `child` is now the pid of a process that no longer exists
+  const fs::path dead = root / (".out.staging-" + std::to_string(child) + "-abc");
+  const fs::path live = root / (".out.staging-" + std::to_string(::getpid()) + "-def");
+  const fs::path other = root / (".other.staging-" + std::to_string(child) + "-abc");
+  for (const auto& d : {dead, live, other}) {
+    fs::create_directories(d);
+    std::ofstream(d / "x.csv") << "1\n";
+  }
+  {
+    io::OutputStage stage(root / "out");
+    BOOST_TEST(!fs::exists(dead));
+    BOOST_TEST(fs::exists(live));
+    BOOST_TEST(fs::exists(other));
+  }
+  fs::remove_all(root);
 }
