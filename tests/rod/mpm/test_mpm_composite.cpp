@@ -1,0 +1,44 @@
+// The MPM composite shock of the rate-independent verification scene (exact reference): where
+// the ~1.9% deficit of its speed comes from (docs/validation.md, "MPM composite shocks and the
+// artificial viscosity"). The load (700 MPa) lies 30 MPa below the yield stress (730 MPa); the
+// MPM ringing behind the shock overshoots it and adds plastic strain that the exact solution
+// does not have. With plasticity off (the backbone up to 700 MPa unchanged) the composite runs at
+// the exact chord speed.
+#define BOOST_TEST_MODULE mpm_composite
+#include <boost/test/unit_test.hpp>
+
+#include <cmath>
+#include <string>
+
+#include "smawave/analysis/fronts.hpp"
+#include "smawave/io/case.hpp"
+#include "smawave/rod/run.hpp"
+
+using namespace smawave;
+
+namespace {
+
+double composite_speed(const std::vector<std::string>& sets) {
+  auto lc = io::load_case(std::string(SMAWAVE_SOURCE_DIR) + "/cases/verify_rate_independent.toml", sets);
+  lc.scene.output.plots = false;
+  const RodResult r = run_rod(lc.scene);
+  const auto waves = lc.scene.solver.rod == "reference" ? r.waves : measure_waves(r.xt, lc.scene);
+  for (const auto& w : waves)
+    if (w.kind == "composite" || w.kind == "martensite_elastic") return w.speed;
+  return std::nan("");
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(composite_shock_speed_with_and_without_a_threshold_above_the_load) {
+  const double exact = composite_speed({"solver.rod=\"reference\"", "solver.reference_segments=100"});
+  const double with_p = composite_speed({"solver.rod=\"mpm\"", "rod.cells=800"});
+  const double no_p = composite_speed({"solver.rod=\"mpm\"", "rod.cells=800", "physics.plasticity=false"});
+  BOOST_TEST_MESSAGE("composite: exact " << exact << " m/s, MPM " << with_p << " (plasticity on), " << no_p
+                                         << " (plasticity off)");
+  BOOST_REQUIRE(std::isfinite(exact));
+  // Without a threshold within reach of the ringing the MPM shock has the exact speed ...
+  BOOST_TEST(std::abs(no_p / exact - 1.0) < 0.005);
+  // ... and the exact-scene band (2%) holds with it too, at the suite's default resolution.
+  BOOST_TEST(std::abs(with_p / exact - 1.0) < 0.02);
+}
