@@ -286,6 +286,39 @@ std::vector<Wave> measure_waves(const XTField& xt, const Scene& scene, const Fro
     const double ahead = late_mean(tr.aheads), behind = late_mean(tr.behinds);
     w.stress_ahead = reflected ? behind : ahead;
     w.stress_behind = reflected ? ahead : behind;
+    // The fitted positions are then those of one fixed level, the mid level of the mature
+    // plateaus: the per-snapshot mid level moves whenever the plateau split near a smeared or
+    // ringing front changes, and a moving level is a moving position (a reflected MPM front
+    // measured 707.7 m/s where its 432 MPa level runs at 750 m/s, as MOL's does).
+    if (opt.fixed_level_refit) {
+      const double level = 0.5 * (ahead + behind);
+      std::vector<double> tt, xx, snap(nx);
+      std::size_t it = 0;
+      for (std::size_t k = 0; k < tr.t.size(); ++k) {
+        while (it < nt && xt.t[it] < tr.t[k]) ++it;
+        if (it >= nt) break;
+        for (std::size_t ix = 0; ix < nx; ++ix) snap[ix] = xt.at(it, ix);
+        const std::vector<double> sm = smooth(xt.x, snap, opt.smooth_frac);
+        double best = std::numeric_limits<double>::quiet_NaN(), best_d = 0.03 * scene.rod.length;
+        for (std::size_t i = 0; i + 1 < nx; ++i) {
+          const double a = sm[i] - level, b = sm[i + 1] - level;
+          if ((a < 0) == (b < 0) && a != 0.0) continue;
+          const double xc = a == b ? xt.x[i] : xt.x[i] + (xt.x[i + 1] - xt.x[i]) * a / (a - b);
+          if (std::abs(xc - tr.x[k]) < best_d) { best_d = std::abs(xc - tr.x[k]); best = xc; }
+        }
+        if (std::isfinite(best)) {
+          tt.push_back(tr.t[k]);
+          xx.push_back(best);
+        }
+      }
+      if (static_cast<int>(tt.size()) >= opt.min_samples && 2 * tt.size() >= tr.t.size()) {
+        const LineFit f2 = robust_fit(tt, xx);
+        if (f2.c1 * fit.c1 > 0) {
+          w.speed = std::abs(f2.c1);
+          w.speed_stderr = f2.c1_stderr;
+        }
+      }
+    }
     // The kind is the stage of the material inside the front (its mid level): the elastic
     // precursor overshoots sigma_s by the overstress, so its stress behind is not a safe guide.
     std::string k = stage_of_level(0.5 * (w.stress_ahead + w.stress_behind), scene);

@@ -420,6 +420,8 @@ const std::vector<Key>& schema() {
                        [](S& s) -> double& { return s.solver.mpm_viscosity_linear; }, 1.0, nonnegative));
     k.push_back(number("solver", "mpm_viscosity_quadratic", "-, quadratic artificial viscosity c_Q of the MPM rod",
                        [](S& s) -> double& { return s.solver.mpm_viscosity_quadratic; }, 1.0, nonnegative));
+    k.push_back(number("solver", "mpm_viscosity_extrema", "-, extra linear viscosity c_E of the MPM rod, only next to a local extremum of the grid velocity (ringing)",
+                       [](S& s) -> double& { return s.solver.mpm_viscosity_extrema; }, 1.0, nonnegative));
     k.push_back(boolean("solver", "force_dt", "allow a time step above the stable limit (studies)",
                         [](S& s) -> bool& { return s.solver.force_dt; }));
     k.push_back(number("solver", "dt_us", "us, MPM time step (0: from the CFL condition)",

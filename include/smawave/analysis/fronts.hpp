@@ -23,6 +23,7 @@ struct FrontOptions {
   double min_plateau_frac = 0.02;  // shortest plateau, as a fraction of the rod length
   double min_jump_rel = 0.08;      // smallest jump between plateaus (relative to the peak)
   int min_samples = 4;             // tracks seen at fewer snapshots are not reported
+  bool fixed_level_refit = true;   // refit each track on the crossings of its mature mid level
   double level_smooth_frac = 0.01;  // track_level's smoothing: as wide as the plateaus' for a fan
                                     // or a relaxation tail (against MPM ringing); narrower for a
                                     // steep front whose shape changes (a wide window shifts its

@@ -49,6 +49,7 @@ struct SolverOptions {
   // the MPM momentum balance (not in the material state); 0 = off. docs/mpm.md.
   double mpm_viscosity_linear = 0.1;          // c_L
   double mpm_viscosity_quadratic = 0.0;       // c_Q
+  double mpm_viscosity_extrema = 0.0;         // c_E: extra linear viscosity next to a local extremum of the grid velocity (ringing; docs/mpm.md)
   bool force_dt = false;                      // allow a step above the stable limit (studies)
   double dt = 0.0;                            // s; 0 = from CFL
   // MOL variants

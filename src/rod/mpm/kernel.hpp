@@ -238,11 +238,15 @@ class Kernel {
 
   // Artificial viscosity (von Neumann-Richtmyer with a linear term) with coefficients c_L, c_Q
   // and the bar speed C (m/s) of the stiffest phase. Off when both are 0.
-  void set_viscosity(double cL, double cQ, double C) noexcept {
+  // c_E adds a linear term only for particles whose nodes include a local extremum of the grid
+  // velocity (a new extremum is ringing: a monotone front has none), so that the ringing behind
+  // a shock is damped without smearing the fronts.
+  void set_viscosity(double cL, double cQ, double C, double cE = 0.0) noexcept {
     cL_ = cL;
     cQ_ = cQ;
+    cE_ = cE;
     C_ = C;
-    visc_ = cL > 0.0 || cQ > 0.0;
+    visc_ = cL > 0.0 || cQ > 0.0 || cE > 0.0;
   }
   // J, work done against the artificial viscosity so far (dissipated by it).
   double viscous_work() const noexcept { return visc_work_; }
@@ -260,6 +264,18 @@ class Kernel {
   template <class Law>
   void update_stress(const double* gv, double dt, Law& law) {
     const std::size_t n = P_.size();
+    if (cE_ > 0.0) {
+      // Local extrema of the grid velocity, above round-off of the largest velocity jump.
+      const std::size_t nn = G_.v.size();
+      extremum_.assign(nn, 0);
+      double dmax = 0.0;
+      for (std::size_t i = 1; i < nn; ++i) dmax = std::max(dmax, std::abs(gv[i] - gv[i - 1]));
+      const double tol = 1e-3 * dmax;
+      for (std::size_t i = 1; i + 1 < nn; ++i) {
+        const double a = gv[i] - gv[i - 1], b = gv[i + 1] - gv[i];
+        if (a * b < 0.0 && std::min(std::abs(a), std::abs(b)) > tol) extremum_[i] = 1;
+      }
+    }
     for (std::size_t p = 0; p < n; ++p) {
       const double* g = &g_[p * K];
       const int i0 = i0_[p];
@@ -273,7 +289,11 @@ class Kernel {
         // q = rho h (c_L C + c_Q h |d|) d: resists extension and compression alike (the fronts
         // of this rod are tension fronts), power q d V.
         const double rho = P_.m[p] / P_.V[p];
-        const double q = rho * G_.h * (cL_ * C_ + cQ_ * G_.h * std::abs(d)) * d;
+        double cl = cL_;
+        if (cE_ > 0.0)
+          for (int k = 0; k < K; ++k)
+            if (extremum_[static_cast<std::size_t>(i0 + k)]) { cl += cE_; break; }
+        const double q = rho * G_.h * (cl * C_ + cQ_ * G_.h * std::abs(d)) * d;
         P_.q[p] = q;
         visc_work_ += q * d * P_.V[p] * dt;
       }
@@ -328,7 +348,8 @@ class Kernel {
   Particles& P_;
   Grid& G_;
   bool visc_ = false;
-  double cL_ = 0.0, cQ_ = 0.0, C_ = 0.0, visc_work_ = 0.0;
+  double cL_ = 0.0, cQ_ = 0.0, cE_ = 0.0, C_ = 0.0, visc_work_ = 0.0;
+  std::vector<unsigned char> extremum_;  // per grid node (c_E > 0 only)
   double pic_ = 0.0;       // PIC fraction of the particle velocity update (0: FLIP)
   double max_end_ = 0.0;  // m, the loaded end beyond this: SolverError
   double x_min_ = 0.0, x_max_ = 0.0;  // m, smallest centre and largest right edge, last step

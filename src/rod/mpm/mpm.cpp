@@ -243,8 +243,9 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
   const double layer_X0 = L - s.solver.mpm_traction_layers * G.h;
   mpm::Kernel<Shape> kernel(P, G, order, tmode, layer_X0, s.solver.mpm_strain == "reference");
   kernel.set_pic_fraction(s.solver.mpm_pic);
-  const double cL = s.solver.mpm_viscosity_linear, cQ = s.solver.mpm_viscosity_quadratic;
-  kernel.set_viscosity(cL, cQ, units::bar_speed(E_stiff, rho));
+  const double cL = s.solver.mpm_viscosity_linear, cQ = s.solver.mpm_viscosity_quadratic,
+               cE = s.solver.mpm_viscosity_extrema;
+  kernel.set_viscosity(cL, cQ, units::bar_speed(E_stiff, rho), cE);
 
   double rate_scale = 0.0;  // 1/s, largest |dv/dx| of the last step (quadratic viscosity)
   const double T = s.output.end_time;
@@ -263,9 +264,10 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
 
   // Time step: CFL on the stiffest modulus (and the particle speed).
   // With an artificial viscosity the limit shrinks to h / (C (sqrt(1 + a^2) + a)), a = c_L
-  // (+ the quadratic term, bounded here by c_Q times the largest strain-rate scale seen).
+  // (+ c_E, which some particles carry, + the quadratic term, bounded here by c_Q times the
+  // largest strain-rate scale seen).
   auto stable_dt = [&](double E, double vmax) {
-    const double a = cL + cQ * G.h * rate_scale / units::bar_speed(E, rho);
+    const double a = cL + cE + cQ * G.h * rate_scale / units::bar_speed(E, rho);
     return G.h / (units::bar_speed(E, rho) * (std::sqrt(1.0 + a * a) + a) + vmax);
   };
   const double dt_stable0 = stable_dt(E_stiff, 0.0);

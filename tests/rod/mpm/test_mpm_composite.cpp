@@ -3,7 +3,7 @@
 // artificial viscosity"). The load (700 MPa) lies 30 MPa below the yield stress (730 MPa); the
 // MPM ringing behind the shock overshoots it and adds plastic strain that the exact solution
 // does not have. With plasticity off (the backbone up to 700 MPa unchanged) the composite runs at
-// the exact chord speed.
+// the exact chord speed; so does it with the extrema-switched viscosity c_E.
 #define BOOST_TEST_MODULE mpm_composite
 #include <boost/test/unit_test.hpp>
 
@@ -39,6 +39,12 @@ BOOST_AUTO_TEST_CASE(composite_shock_speed_with_and_without_a_threshold_above_th
   BOOST_REQUIRE(std::isfinite(exact));
   // Without a threshold within reach of the ringing the MPM shock has the exact speed ...
   BOOST_TEST(std::abs(no_p / exact - 1.0) < 0.005);
-  // ... and the exact-scene band (2%) holds with it too, at the suite's default resolution.
+  // ... and the exact-scene band (2%) holds with it too.
   BOOST_TEST(std::abs(with_p / exact - 1.0) < 0.02);
+  // The extrema-switched viscosity (c_E, used by the validation suite) damps the ringing where it
+  // is, next to new extrema of the grid velocity, and the shock gets its exact speed back with the
+  // plasticity on (c_E = 0: 846.1 m/s, -1.9%).
+  const double with_ce = composite_speed({"solver.rod=\"mpm\"", "rod.cells=800", "solver.mpm_viscosity_extrema=0.5"});
+  BOOST_TEST_MESSAGE("composite with c_E = 0.5: " << with_ce << " m/s");
+  BOOST_TEST(std::abs(with_ce / exact - 1.0) < 0.005);
 }
