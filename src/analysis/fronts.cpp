@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include <gsl/gsl_fit.h>
 
@@ -96,14 +97,33 @@ std::vector<double> smooth(const std::vector<double>& x, const std::vector<doubl
   return s;
 }
 
-}  // namespace
+// Snapshot it of the x-t field, smoothed over +-frac L.
+std::vector<double> smoothed_row(const XTField& xt, std::size_t it, double frac) {
+  const auto row = xt.stress.begin() + static_cast<std::ptrdiff_t>(it * xt.x.size());
+  return smooth(xt.x, std::vector<double>(row, row + static_cast<std::ptrdiff_t>(xt.x.size())), frac);
+}
 
-std::vector<FrontSample> find_fronts(const std::vector<double>& x, const std::vector<double>& raw, double peak,
-                                     const FrontOptions& opt) {
+// The crossing of `level` by the profile s(x) nearest x_pred (first of equals), with its distance;
+// NaN and infinity when s never crosses it.
+std::pair<double, double> nearest_crossing(const std::vector<double>& x, const std::vector<double>& s, double level,
+                                           double x_pred) {
+  double best = std::numeric_limits<double>::quiet_NaN(), best_d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < x.size(); ++i) {
+    const double a = s[i] - level, b = s[i + 1] - level;
+    if ((a < 0) == (b < 0) && a != 0.0) continue;
+    const double xc = a == b ? x[i] : x[i] + (x[i + 1] - x[i]) * a / (a - b);
+    const double d = std::abs(xc - x_pred);
+    if (d < best_d) { best_d = d; best = xc; }
+  }
+  return {best, best_d};
+}
+
+// find_fronts on a profile that is already smoothed.
+std::vector<FrontSample> fronts_of_smoothed(const std::vector<double>& x, const std::vector<double>& s, double peak,
+                                            const FrontOptions& opt) {
   std::vector<FrontSample> out;
   if (x.size() < 3 || peak <= 0) return out;
   const double L = x.back() - x.front();
-  const std::vector<double> s = smooth(x, raw, opt.smooth_frac);
   const auto pl = plateaus(x, s, opt.plateau_rel_tol * peak, opt.min_plateau_frac * L);
   for (std::size_t k = 0; k + 1 < pl.size(); ++k) {
     const Plateau& a = pl[k];
@@ -123,6 +143,14 @@ std::vector<FrontSample> find_fronts(const std::vector<double>& x, const std::ve
     out.push_back({xc, a.level, b.level});
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<FrontSample> find_fronts(const std::vector<double>& x, const std::vector<double>& raw, double peak,
+                                     const FrontOptions& opt) {
+  if (x.size() < 3 || peak <= 0) return {};
+  return fronts_of_smoothed(x, smooth(x, raw, opt.smooth_frac), peak, opt);
 }
 
 std::string stage_of_level(double stress, const Scene& scene) {
@@ -181,11 +209,13 @@ std::vector<Wave> measure_waves(const XTField& xt, const Scene& scene, const Fro
   const double cmax = 1.5 * units::bar_speed(std::max(scene.material.E_A, scene.material.E_M), scene.rod.density);
   const double level_tol = std::max(6.0 * opt.plateau_rel_tol, 0.08) * peak;
 
+  // Every snapshot smoothed once: the front finder and the fixed-level refit read the same rows.
+  std::vector<std::vector<double>> rows(nt);
+  for (std::size_t it = 0; it < nt; ++it) rows[it] = smoothed_row(xt, it, opt.smooth_frac);
+
   std::vector<Track> tracks;
-  std::vector<double> prof(nx);
   for (std::size_t it = 0; it < nt; ++it) {
-    for (std::size_t ix = 0; ix < nx; ++ix) prof[ix] = xt.at(it, ix);
-    const auto fronts = find_fronts(xt.x, prof, peak, opt);
+    const auto fronts = fronts_of_smoothed(xt.x, rows[it], peak, opt);
     std::vector<bool> used(tracks.size(), false);
     for (const auto& f : fronts) {
       // Best open track: levels match and the position is reachable from the last sample.
@@ -292,23 +322,15 @@ std::vector<Wave> measure_waves(const XTField& xt, const Scene& scene, const Fro
     // measured 707.7 m/s where its 432 MPa level runs at 750 m/s, as MOL's does).
     if (opt.fixed_level_refit) {
       const double level = 0.5 * (ahead + behind);
-      std::vector<double> tt, xx, snap(nx);
+      std::vector<double> tt, xx;
       std::size_t it = 0;
       for (std::size_t k = 0; k < tr.t.size(); ++k) {
         while (it < nt && xt.t[it] < tr.t[k]) ++it;
         if (it >= nt) break;
-        for (std::size_t ix = 0; ix < nx; ++ix) snap[ix] = xt.at(it, ix);
-        const std::vector<double> sm = smooth(xt.x, snap, opt.smooth_frac);
-        double best = std::numeric_limits<double>::quiet_NaN(), best_d = 0.03 * scene.rod.length;
-        for (std::size_t i = 0; i + 1 < nx; ++i) {
-          const double a = sm[i] - level, b = sm[i + 1] - level;
-          if ((a < 0) == (b < 0) && a != 0.0) continue;
-          const double xc = a == b ? xt.x[i] : xt.x[i] + (xt.x[i + 1] - xt.x[i]) * a / (a - b);
-          if (std::abs(xc - tr.x[k]) < best_d) { best_d = std::abs(xc - tr.x[k]); best = xc; }
-        }
-        if (std::isfinite(best)) {
+        const auto [xc, d] = nearest_crossing(xt.x, rows[it], level, tr.x[k]);
+        if (d < 0.03 * scene.rod.length) {
           tt.push_back(tr.t[k]);
-          xx.push_back(best);
+          xx.push_back(xc);
         }
       }
       if (static_cast<int>(tt.size()) >= opt.min_samples && 2 * tt.size() >= tr.t.size()) {
@@ -377,13 +399,11 @@ Reflection measure_reflection(const XTField& xt, const std::vector<Wave>& waves,
     const double t_read = t_next < xt.t.back() ? t_hit + 0.75 * (t_next - t_hit) : xt.t.back();
     std::size_t it = 0;
     while (it + 1 < nt && xt.t[it + 1] <= t_read) ++it;
-    std::vector<double> prof(nx);
     double peak = 0;
     for (double v : xt.stress) peak = std::max(peak, std::abs(v));
-    for (std::size_t ix = 0; ix < nx; ++ix) prof[ix] = xt.at(it, ix);
     const FrontOptions opt;
     if (iw == 0 && xt.t[it] > t_hit && peak > 0) {
-      const auto pl = plateaus(xt.x, smooth(xt.x, prof, opt.smooth_frac), opt.plateau_rel_tol * peak,
+      const auto pl = plateaus(xt.x, smoothed_row(xt, it, opt.smooth_frac), opt.plateau_rel_tol * peak,
                                opt.min_plateau_frac * scene.rod.length);
       if (!pl.empty() && pl.front().i0 == 0 && std::abs(pl.front().level - r.incident) >= opt.min_jump_rel * peak) {
         r.reflected_increment = pl.front().level - r.incident;
@@ -434,27 +454,18 @@ std::optional<LevelTrack> track_level(const XTField& xt, double level, double x0
   const double L = xt.x.back() - xt.x.front();
   // Skip the first tenth of the life (the wave is still forming where it is born).
   const double from = t0 + 0.1 * (t1 - t0);
-  std::vector<double> tt, xx, prof(nx);
+  std::vector<double> tt, xx;
   for (std::size_t it = 0; it < nt; ++it) {
     const double t = xt.t[it];
     if (t < from || t > t1) continue;
-    for (std::size_t ix = 0; ix < nx; ++ix) prof[ix] = xt.at(it, ix);
-    const std::vector<double> s = smooth(xt.x, prof, opt.level_smooth_frac);
     // The crossing nearest the predicted position, within a window that grows with the distance
     // travelled (the predicted speed is the key wave's, not this field's).
     const double pred = x0 + velocity * (t - t0);
     const double win = 0.05 * L + 0.5 * std::abs(velocity) * (t - t0);
-    double best = std::numeric_limits<double>::quiet_NaN(), best_d = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i + 1 < nx; ++i) {
-      const double a = s[i] - level, b = s[i + 1] - level;
-      if ((a < 0) == (b < 0) && a != 0.0) continue;
-      const double xc = a == b ? xt.x[i] : xt.x[i] + (xt.x[i + 1] - xt.x[i]) * a / (a - b);
-      const double d = std::abs(xc - pred);
-      if (d <= win && d < best_d) { best_d = d; best = xc; }
-    }
-    if (std::isfinite(best)) {
+    const auto [xc, d] = nearest_crossing(xt.x, smoothed_row(xt, it, opt.level_smooth_frac), level, pred);
+    if (d <= win) {
       tt.push_back(t);
-      xx.push_back(best);
+      xx.push_back(xc);
     }
   }
   if (static_cast<int>(tt.size()) < opt.min_samples) return std::nullopt;
