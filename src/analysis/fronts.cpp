@@ -10,6 +10,7 @@
 #include "smawave/core/error.hpp"
 #include "smawave/core/units.hpp"
 #include "smawave/material/model.hpp"
+#include "median.hpp"
 
 namespace smawave {
 
@@ -71,13 +72,8 @@ std::vector<Plateau> plateaus(const std::vector<double>& x, const std::vector<do
   // A plateau's level is its median, not its mean: the greedy run takes in the foot of the
   // smeared fronts on either side (up to tol away from the level), and the mean of those feet
   // pulls each level toward its neighbour, shrinking every jump on a coarse or diffusive rod.
-  std::vector<double> buf;
-  for (auto& m : merged) {
-    buf.assign(s.begin() + static_cast<std::ptrdiff_t>(m.i0), s.begin() + static_cast<std::ptrdiff_t>(m.i1) + 1);
-    const auto mid = buf.begin() + static_cast<std::ptrdiff_t>(buf.size() / 2);
-    std::nth_element(buf.begin(), mid, buf.end());
-    m.level = *mid;
-  }
+  for (auto& m : merged)
+    m.level = detail::median({s.begin() + static_cast<std::ptrdiff_t>(m.i0), s.begin() + static_cast<std::ptrdiff_t>(m.i1) + 1});
   return merged;
 }
 
@@ -185,9 +181,7 @@ LineFit robust_fit(const std::vector<double>& t, const std::vector<double>& x) {
   if (t.size() < 6) return f;
   std::vector<double> r(t.size());
   for (std::size_t i = 0; i < t.size(); ++i) r[i] = std::abs(x[i] - (f.c0 + f.c1 * t[i]));
-  std::vector<double> sorted = r;
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
-  const double med = sorted[sorted.size() / 2];
+  const double med = detail::median(r);
   std::vector<double> tt, xx;
   for (std::size_t i = 0; i < t.size(); ++i)
     if (r[i] <= 3.0 * med + 1e-12) {

@@ -9,6 +9,7 @@
 #include <fftw3.h>
 
 #include "smawave/core/error.hpp"
+#include "median.hpp"
 
 namespace smawave {
 namespace {
@@ -183,9 +184,7 @@ double median_spacing(const std::vector<double>& t) {
   std::vector<double> d;
   for (std::size_t i = 1; i < t.size(); ++i)
     if (t[i] > t[i - 1]) d.push_back(t[i] - t[i - 1]);
-  if (d.empty()) return 0.0;
-  std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
-  return d[d.size() / 2];
+  return d.empty() ? 0.0 : detail::median(std::move(d));
 }
 
 }  // namespace
@@ -277,10 +276,7 @@ GaugeSpeed wave_speed_from_gauges(const std::vector<GaugeSeries>& gauges, const 
       std::vector<double> v;
       for (std::size_t i = 0; i < g.t.size(); ++i)
         if (g.t[i] >= ta && g.t[i] <= tb) v.push_back(g.stress[i]);
-      if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-      const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-      std::nth_element(v.begin(), mid, v.end());
-      return *mid;
+      return v.empty() ? std::numeric_limits<double>::quiet_NaN() : detail::median(std::move(v));
     };
     double pre = -sgn * std::numeric_limits<double>::infinity(), post = sgn * std::numeric_limits<double>::infinity();
     bool ok = true;
