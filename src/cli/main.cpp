@@ -8,7 +8,8 @@
 //
 // Exit status: 0 success; 2 bad input (one line: file: key = value: reason); 3 a solver failed
 // (with the solver's own diagnosis); 4 a subcommand that is not implemented yet; 5 validate
-// --strict and an acceptance band failed; 1 anything else.
+// --strict and an acceptance band failed; 6 a figure failed under --strict-plots (or validate
+// --strict); 1 anything else.
 // Nothing is written to --out unless the command succeeds.
 #include <chrono>
 #include <cstdio>
@@ -34,7 +35,10 @@ namespace {
 struct Common {
   std::string input;
   std::string out;
+  bool out_given = false;
   std::vector<std::string> sets;
+  bool force = false;
+  bool strict_plots = false;
 };
 
 void add_common(CLI::App* app, Common& c, const std::string& what, bool input_required) {
@@ -42,11 +46,32 @@ void add_common(CLI::App* app, Common& c, const std::string& what, bool input_re
                               what == "SUITE" ? "suite file (default: validation/suite.toml)"
                                               : "case file (TOML), e.g. cases/fig10_three_wave.toml");
   if (input_required) opt->required();
-  app->add_option("-o,--out", c.out, "output directory (default: out/<command>/<scene>)");
+  app->add_option("-o,--out", c.out, "output directory (default: out/<command>/<scene>); an earlier smawave "
+                  "output there is replaced, any other non-empty folder is refused unless --force");
+  app->add_flag("--force", c.force, "write into a non-empty --out folder that smawave did not write");
+  app->add_flag("--strict-plots", c.strict_plots, "a figure that fails is an error (exit 6), not a warning");
   app->add_option("-s,--set", c.sets,
                   "override a case key by its dotted path, e.g. --set material.E_A_MPa=60000 (repeatable)")
       ->take_all()
       ->allow_extra_args(false);
+}
+
+// --out as given (an empty --out is bad input), or the default folder.
+std::string out_dir(const CLI::App* app, const Common& c, const std::string& fallback) {
+  if (app->count("--out") == 0) return fallback;
+  if (c.out.empty()) throw smawave::InputError("", "--out", "\"\"", "must name a folder");
+  return c.out;
+}
+
+// Figure failures: a warning each, or with strict an error (the caller exits 6, nothing written).
+bool figures_failed(bool strict) {
+  bool failed = false;
+  for (const auto& f : smawave::io::figure_log())
+    if (!f.ok) {
+      std::fprintf(stderr, "smawave: %s: %s\n", strict ? "error" : "warning", f.message.c_str());
+      failed = true;
+    }
+  return failed && strict;
 }
 
 std::string default_out(const std::string& command, const std::string& input) {
@@ -65,7 +90,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("-V,--version", "smawave " + io::version_string());
   app.footer(fmt::format("Point integrators ([solver] point_integrator): {}\nMOL integrators ([solver] mol_integrator): {}\n"
-                         "Exit status: 0 ok, 2 bad input, 3 solver failure, 4 not implemented yet, 5 validate --strict: a band failed.",
+                         "Exit status: 0 ok, 2 bad input, 3 solver failure, 4 not implemented yet, 5 validate --strict: a band failed,\n"
+                         "6 a figure failed under --strict-plots.",
                          fmt::join(point_integrator_names(), ", "), fmt::join(mol_integrator_names(), ", ")));
 
   Common point_c, run_c, val_c, study_c;
@@ -83,7 +109,7 @@ int main(int argc, char** argv) {
   add_common(validate, val_c, "SUITE", false);
   int jobs = 0;
   bool full = false;
-  validate->add_option("-j,--jobs", jobs, "scenes run in parallel (default: all cores)");
+  validate->add_option("-j,--jobs", jobs, "scenes run in parallel (default: all cores)")->check(CLI::PositiveNumber);
   validate->add_flag("--full", full, "fine resolutions");
   bool strict = false;
   validate->add_flag("--strict", strict, "exit 5 when an acceptance band fails (default: report it, exit 0)");
@@ -92,7 +118,7 @@ int main(int argc, char** argv) {
   std::string study_kind;
   study->add_option("kind", study_kind, "work-precision | stability")->required()->check(CLI::IsMember({"work-precision", "stability"}));
   add_common(study, study_c, "CASE", true);
-  study->add_option("-j,--jobs", jobs, "runs in parallel (default: all cores)");
+  study->add_option("-j,--jobs", jobs, "runs in parallel (default: all cores)")->check(CLI::PositiveNumber);
   study->add_flag("--full", full, "the long study");
   std::string study_level = "all";
   study->add_option("--level", study_level, "point, rod or all (default all)")
@@ -121,12 +147,15 @@ int main(int argc, char** argv) {
   info.start = std::chrono::system_clock::now();
   for (int i = 0; i < argc; ++i) info.argv.emplace_back(argv[i]);
   const auto t0 = std::chrono::steady_clock::now();
-  auto finish = [&](const io::LoadedCase& lc, io::OutputStage& stage, const std::vector<std::string>& notes) {
+  auto finish = [&](const io::LoadedCase& lc, io::OutputStage& stage, const std::vector<std::string>& notes,
+                    bool strict_plots) {
+    if (figures_failed(strict_plots)) return 6;
     info.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     io::write_manifest(stage.file("manifest.json"), lc, info);
     stage.commit();
     for (const auto& n : notes) std::fprintf(stderr, "smawave: note: %s\n", n.c_str());
     std::printf("wrote %s (%.2f s)\n", stage.final_dir().c_str(), info.wall_s);
+    return 0;
   };
 
   try {
@@ -139,31 +168,29 @@ int main(int argc, char** argv) {
       auto sets = point_c.sets;
       if (!point_integrator.empty()) sets.push_back("solver.point_integrator=\"" + point_integrator + "\"");
       const auto lc = io::load_case(point_c.input, sets);
-      io::OutputStage stage(point_c.out.empty() ? default_out("point", point_c.input) : point_c.out);
+      io::OutputStage stage(out_dir(point, point_c, default_out("point", point_c.input)), point_c.force);
       std::vector<std::string> notes;
       io::run_point(lc, stage, notes);
-      finish(lc, stage, notes);
-      return 0;
+      return finish(lc, stage, notes, point_c.strict_plots);
     }
     if (run->parsed()) {
       info.command = "run";
       auto sets = run_c.sets;
       if (!solver.empty()) sets.push_back("solver.rod=\"" + solver + "\"");
       const auto lc = io::load_case(run_c.input, sets);
-      io::OutputStage stage(run_c.out.empty() ? default_out("run", run_c.input) + "/" + lc.scene.solver.rod : run_c.out);
+      io::OutputStage stage(out_dir(run, run_c, default_out("run", run_c.input) + "/" + lc.scene.solver.rod), run_c.force);
       std::vector<std::string> notes;
       const auto r = io::run_scene(lc, stage, notes);
       std::printf("%s: %s (%s)\n%s", lc.scene.name.c_str(), r.solver.c_str(), r.method.c_str(),
                   io::wave_table_text(r).c_str());
-      finish(lc, stage, notes);
-      return 0;
+      return finish(lc, stage, notes, run_c.strict_plots);
     }
     if (validate->parsed()) {
       info.command = "validate";
       const std::string suite_file =
           val_c.input.empty() ? (io::source_dir() / "validation" / "suite.toml").string() : val_c.input;
       const auto suite = io::load_suite(suite_file);
-      io::OutputStage stage(val_c.out.empty() ? default_out("validate", suite_file) : val_c.out);
+      io::OutputStage stage(out_dir(validate, val_c, default_out("validate", suite_file)), val_c.force);
       io::ValidateOptions vo;
       vo.full = full;
       vo.jobs = jobs;
@@ -184,6 +211,7 @@ int main(int argc, char** argv) {
       suite_case.scene.source = suite_file;
       suite_case.resolved_toml = suite.text;
       suite_case.resolved_json = "{}";
+      if (figures_failed(strict || val_c.strict_plots)) return 6;
       io::write_manifest(stage.file("manifest.json"), suite_case, info);
       stage.commit();
       for (const auto& n : rep.notes) std::fprintf(stderr, "smawave: note: %s\n", n.c_str());
@@ -194,7 +222,7 @@ int main(int argc, char** argv) {
     if (study->parsed()) {
       info.command = "study " + study_kind;
       const auto lc = io::load_case(study_c.input, study_c.sets);
-      io::OutputStage stage(study_c.out.empty() ? default_out("study", study_c.input) + "/" + study_kind : study_c.out);
+      io::OutputStage stage(out_dir(study, study_c, default_out("study", study_c.input) + "/" + study_kind), study_c.force);
       io::StudyOptions opt;
       opt.jobs = jobs;
       opt.full = full;
@@ -215,8 +243,7 @@ int main(int argc, char** argv) {
         }
       }
       std::printf("%s: %zu runs, %zu failed, %zu inaccurate\n", info.command.c_str(), n, failed, inaccurate);
-      finish(lc, stage, notes);
-      return 0;
+      return finish(lc, stage, notes, study_c.strict_plots);
     }
   } catch (const InputError& e) {
     std::fprintf(stderr, "smawave: error: %s\n", e.what());

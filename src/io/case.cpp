@@ -7,6 +7,8 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <filesystem>
+#include <map>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -72,6 +74,45 @@ struct KeyError {
 
 namespace {
 
+// Where each key's value came from, so that a message names the file and line, or --set, and
+// shows the value as the user wrote it.
+struct Origins {
+  std::string file;
+  std::vector<std::string> lines;           // the case file's text, by line
+  std::map<std::string, std::string> sets;  // dotted key -> value text of --set
+  const toml::table* root = nullptr;
+
+  const toml::node* node(const std::string& key) const {
+    return root ? root->at_path(key).node() : nullptr;
+  }
+  std::string where(const std::string& key) const {
+    if (sets.count(key)) return "--set";
+    if (const auto* n = node(key); n && n->source().begin.line > 0)
+      return fmt::format("{}:{}", file, n->source().begin.line);
+    return file;
+  }
+  // The value as written: the --set text, or the characters of the value in the file.
+  std::string written(const std::string& key, const std::string& fallback) const {
+    if (auto it = sets.find(key); it != sets.end()) return it->second;
+    const auto* n = node(key);
+    if (!n) return fallback;
+    const auto& src = n->source();
+    const auto line = static_cast<std::size_t>(src.begin.line);
+    if (line == 0 || line > lines.size() || src.end.line != src.begin.line || src.end.column <= src.begin.column)
+      return fallback;
+    const std::string& text = lines[line - 1];
+    const auto b = static_cast<std::size_t>(src.begin.column - 1), e = static_cast<std::size_t>(src.end.column - 1);
+    return b < text.size() ? text.substr(b, std::min(e, text.size()) - b) : fallback;
+  }
+  [[noreturn]] void fail(const std::string& key, const std::string& fallback, const std::string& why) const {
+    throw InputError(where(key), key, written(key, fallback), why);
+  }
+};
+
+}  // namespace
+
+namespace {
+
 Key number(std::string tab, std::string name, std::string doc, RefD ref, double scale,
            NumCheck check = any_value) {
   Key k{tab, name, Type::number, std::move(doc), {}, {}};
@@ -98,7 +139,7 @@ Key integer(std::string tab, std::string name, std::string doc, std::function<in
     auto i = n.as_integer();
     if (!i) throw KeyError{path, node_text(n), "expected an integer"};
     if (i->get() < min_value || i->get() > 100000000)
-      throw KeyError{path, node_text(n), fmt::format("must be an integer >= {}", min_value)};
+      throw KeyError{path, node_text(n), fmt::format("must be an integer in {}..100000000", min_value)};
     ref(s) = static_cast<int>(i->get());
   };
   k.get = [ref, name](const Scene& s, toml::table& t) {
@@ -399,6 +440,8 @@ const std::vector<Key>& schema() {
                        [](S& s) -> double& { return s.solver.point.fixed_step; }, 1e-6, nonnegative));
     k.push_back(integer("solver", "max_iters", "iteration limit of semi-implicit and return-map",
                         [](S& s) -> int& { return s.solver.point.max_iters; }, 1));
+    k.push_back(integer("solver", "max_substeps", "sub-step budget per call of semi-implicit and return-map (step halvings)",
+                        [](S& s) -> int& { return s.solver.point.max_substeps; }, 1));
     k.push_back(number("solver", "iter_tol", "-, convergence tolerance (eq. 46 err; Newton)",
                        [](S& s) -> double& { return s.solver.point.iter_tol; }, 1.0, positive));
     k.push_back(boolean("solver", "rootfinding", "locate flow switching and n = 1 by rootfinding",
@@ -481,6 +524,16 @@ const std::vector<Key>& schema() {
                        [](S& s) -> double& { return s.output.xt_interval; }, 1e-3, nonnegative));
     k.push_back(boolean("output", "plots", "write PNG figures",
                         [](S& s) -> bool& { return s.output.plots; }));
+    // [limits] -- what a run may cost; raise them for a run that means it (docs/reliability.md).
+    k.push_back(number("limits", "memory_GiB", "GiB, largest estimated memory of a run (fields and solver state)",
+                       [](S& s) -> double& { return s.limits.memory_GiB; }, 1.0, positive));
+    k.push_back(number("limits", "steps", "-, largest estimated number of time steps (rod) or integrator calls (point)",
+                       [](S& s) -> double& { return s.limits.steps; }, 1.0, positive));
+    k.push_back(number("limits", "cell_steps", "-, largest estimated cells (or particles) x time steps of a rod run",
+                       [](S& s) -> double& { return s.limits.cell_steps; }, 1.0, positive));
+    k.push_back(number("limits", "budget_factor", "-, a stepping loop fails when it needs this many times its estimate",
+                       [](S& s) -> double& { return s.limits.budget_factor; }, 1.0,
+                       [](double v) { return v >= 1.0 ? std::string{} : std::string{"must be at least 1"}; }));
     return k;
   }();
   return keys;
@@ -513,9 +566,9 @@ const Key* find_key(const std::string& path) {
 }
 
 // Apply one --set override to the parsed table.
-void apply_override(toml::table& root, const std::string& spec, const std::string& file) {
+void apply_override(toml::table& root, const std::string& spec, Origins& origins) {
   const auto eq = spec.find('=');
-  const std::string where = file + " (--set)";
+  const std::string where = "--set";
   if (eq == std::string::npos || eq == 0)
     throw InputError(where, spec, "", "expected --set KEY=VALUE with a dotted key, e.g. material.E_A_MPa=60000");
   const std::string key = spec.substr(0, eq);
@@ -548,6 +601,7 @@ void apply_override(toml::table& root, const std::string& spec, const std::strin
   }
   if (parts.back().empty()) throw InputError(where, key, text, "empty component in dotted key");
   tab->insert_or_assign(parts.back(), *holder.get("v"));
+  origins.sets[key] = text;
 }
 
 }  // namespace
@@ -571,7 +625,7 @@ std::vector<std::string> known_keys() {
 
 namespace {
 
-void check_unknown_keys(const toml::table& root, const std::string& file) {
+void check_unknown_keys(const toml::table& root, const Origins& o) {
   std::vector<std::string> tables, all = known_keys();
   for (const auto& k : schema())
     if (std::find(tables.begin(), tables.end(), k.table) == tables.end()) tables.push_back(k.table);
@@ -580,15 +634,14 @@ void check_unknown_keys(const toml::table& root, const std::string& file) {
     if (std::find(meta_keys().begin(), meta_keys().end(), key) != meta_keys().end()) continue;
     if (!v.is_table()) {
       if (std::find(tables.begin(), tables.end(), key) != tables.end())
-        throw InputError(file, key, node_text(v), "expected a table [" + key + "]");
+        o.fail(key, node_text(v), "expected a table [" + key + "]");
       auto near = nearest(key, all);
       if (near.empty()) near = nearest(key, meta_keys());
-      throw InputError(file, key, node_text(v),
-                       "unknown key" + (near.empty() ? std::string{} : "; did you mean " + near + "?"));
+      o.fail(key, node_text(v), "unknown key" + (near.empty() ? std::string{} : "; did you mean " + near + "?"));
     }
     if (std::find(tables.begin(), tables.end(), key) == tables.end()) {
       const auto near = nearest(key, tables);
-      throw InputError(file, key, "{table}",
+      throw InputError(o.where(key), key, "{table}",
                        "unknown table" + (near.empty() ? std::string{} : "; did you mean [" + near + "]?"));
     }
     for (auto&& [sk, sv] : *v.as_table()) {
@@ -599,15 +652,22 @@ void check_unknown_keys(const toml::table& root, const std::string& file) {
         if (kk.table == key) same_table.push_back(kk.path());
       auto near = nearest(path, same_table);
       if (near.empty()) near = nearest(path, all);
-      throw InputError(file, path, node_text(sv),
-                       "unknown key" + (near.empty() ? std::string{} : "; did you mean " + near + "?"));
+      o.fail(path, node_text(sv), "unknown key" + (near.empty() ? std::string{} : "; did you mean " + near + "?"));
     }
   }
 }
 
-void validate(const Scene& s, const std::string& file) {
+std::string list_text(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+// Checks that involve more than one key, or one key and the solver that reads it. Every option
+// is checked here, at load, under its real key, so solvers receive values they can use.
+void validate(const Scene& s, const Origins& o) {
   auto fail = [&](const std::string& key, double v, const std::string& why) {
-    throw InputError(file, key, fmt::format("{:g}", v), why);
+    o.fail(key, fmt::format("{:g}", v), why);
   };
   const auto& m = s.material;
   if (m.sigma_f0_tr < m.sigma_s0_tr)
@@ -625,11 +685,61 @@ void validate(const Scene& s, const std::string& file) {
   for (std::size_t i = 1; i < s.output.profile_times.size(); ++i)
     if (!(s.output.profile_times[i] > s.output.profile_times[i - 1]))
       fail("output.profile_times_ms", units::s_to_ms(s.output.profile_times[i]), "times must increase strictly");
+  if (s.output.profile_points == 1)
+    fail("output.profile_points", 1, "must be 0 (one sample per cell) or at least 2");
+  // Integrator choices against their registries.
+  const auto& po = s.solver.point;
+  if (!po.butcher_table.empty()) {
+    const bool dirk = s.solver.point_integrator == "arkode-dirk", erk = s.solver.point_integrator == "arkode-erk";
+    if (!dirk && !erk)
+      o.fail("solver.butcher_table", po.butcher_table,
+             "only arkode-dirk and arkode-erk take a Butcher table (solver.point_integrator = " +
+                 s.solver.point_integrator + ")");
+    const auto& names = arkode_table_names(dirk);
+    if (std::find(names.begin(), names.end(), po.butcher_table) == names.end()) {
+      const std::string near = nearest(po.butcher_table, names);
+      o.fail("solver.butcher_table", po.butcher_table,
+             fmt::format("unknown {} table{} (known: {})", dirk ? "DIRK" : "ERK",
+                         near.empty() ? "" : "; did you mean \"" + near + "\"?", list_text(names)));
+    }
+  }
+  if (po.order != 0 && (po.order < 2 || po.order > 5)) fail("solver.order", po.order, "must be 0 (default) or 2..5");
+  if (s.solver.mol_order != 0 && (s.solver.mol_order < 2 || s.solver.mol_order > 5))
+    fail("solver.mol_order", s.solver.mol_order, "must be 0 (default) or 2..5");
+  // The point path.
+  if (s.point.control == "strain" && !(std::abs(s.point.strain_max) > 0.0))
+    fail("point.strain_max", s.point.strain_max, "must be nonzero for control = \"strain\"");
+  if (s.point.control == "stress" && !(std::abs(s.point.stress_max) > 0.0))
+    fail("point.stress_max_MPa", units::Pa_to_MPa(s.point.stress_max), "must be nonzero for control = \"stress\"");
+  // The rod solvers' own requirements.
+  const auto& r = s.rod;
+  if (s.solver.rod == "mpm") {
+    if (r.particles_per_cell > 16) fail("rod.particles_per_cell", r.particles_per_cell, "must be in 1..16");
+    if (s.solver.mpm_shape == "gimp" && r.particles_per_cell < 2)
+      fail("rod.particles_per_cell", r.particles_per_cell,
+           "GIMP (solver.mpm_shape) needs at least 2 particles per cell (particle size <= cell size / 2)");
+    if (s.solver.mpm_traction_layers > r.cells)
+      fail("solver.mpm_traction_layers", s.solver.mpm_traction_layers,
+           fmt::format("must be at most rod.cells = {}", r.cells));
+  }
+  if (s.solver.rod == "mol" && r.cells < 2) fail("rod.cells", r.cells, "the MOL rod needs at least 2 cells");
+  const auto& h = s.loading.history;
+  const std::string values_key =
+      s.loading.kind == LoadKind::traction ? "loading.values_MPa" : "loading.values_m_per_s";
+  if (s.solver.rod == "reference" && !h.empty()) {
+    if (h.max_abs() == 0.0) o.fail(values_key, "0", "the reference needs a nonzero load");
+    bool pos = false, neg = false;
+    for (double v : h.values()) (v > 0.0 ? pos : neg) |= v != 0.0;
+    if (pos && neg)
+      o.fail(values_key, "", "the reference covers monotone loading in one direction only (mixed signs)");
+  }
 }
 
-LoadedCase load_table(toml::table root, const std::string& file, const std::vector<std::string>& overrides) {
-  for (const auto& o : overrides) apply_override(root, o, file);
-  check_unknown_keys(root, file);
+LoadedCase load_table(toml::table root, Origins& origins, const std::vector<std::string>& overrides) {
+  const std::string& file = origins.file;
+  origins.root = &root;
+  for (const auto& o : overrides) apply_override(root, o, origins);
+  check_unknown_keys(root, origins);
   if (!root.get("output") || !root["output"]["end_time_ms"])
     throw InputError(file, "output.end_time_ms", "", "missing required key");
   if (!root.get("material") || !root["material"]["preset"])
@@ -653,7 +763,7 @@ LoadedCase load_table(toml::table root, const std::string& file, const std::vect
     }
   } catch (const KeyError& e) {
     g_loading = nullptr;
-    throw InputError(file, e.key, e.value, e.reason);
+    origins.fail(e.key, e.value, e.reason);
   }
   g_loading = nullptr;
   if (root.get("loading")) {
@@ -673,7 +783,7 @@ LoadedCase load_table(toml::table root, const std::string& file, const std::vect
   // solver.rtol also sets the point integrator's, unless point_rtol is given.
   if (!root.at_path("solver.point_rtol").node() && root.at_path("solver.rtol").node())
     s.solver.point.rtol = s.solver.rtol;
-  validate(s, file);
+  validate(s, origins);
 
   // The resolved scene: every schema key with its value.
   toml::table resolved;
@@ -694,6 +804,9 @@ LoadedCase load_table(toml::table root, const std::string& file, const std::vect
 }  // namespace
 
 LoadedCase load_case(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path, "", "", "is a folder, not a case file (give a .toml file, e.g. cases/fig10_three_wave.toml)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "", "cannot read the file (does it exist?)");
   std::ostringstream buf;
@@ -711,7 +824,11 @@ LoadedCase load_case_text(const std::string& text, const std::string& name,
     throw InputError(name, fmt::format("line {}, column {}", e.source().begin.line, e.source().begin.column),
                      "", fmt::format("TOML syntax error: {}", e.description()));
   }
-  return load_table(std::move(root), name, overrides);
+  Origins origins;
+  origins.file = name;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) origins.lines.push_back(line);
+  return load_table(std::move(root), origins, overrides);
 }
 
 }  // namespace smawave::io

@@ -4,10 +4,12 @@
 #include <fstream>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "smawave/analysis/fronts.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/core/units.hpp"
+#include "smawave/io/budget.hpp"
 #include "smawave/rod/run.hpp"
 
 #if __has_include("smawave/point/driver.hpp")
@@ -21,6 +23,7 @@ RodResult run_scene(const LoadedCase& lc, const OutputStage& stage, std::vector<
   const Scene& s = lc.scene;
   if (s.loading.history.empty())
     throw InputError(s.source, "loading.times_ms", "", "missing required key (a rod scene needs a [loading] history)");
+  check_budget(s, RunKind::rod);
   const auto t0 = std::chrono::steady_clock::now();
   RodResult r = run_rod(s);
   const double cpu = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -34,15 +37,15 @@ RodResult run_scene(const LoadedCase& lc, const OutputStage& stage, std::vector<
   for (const auto& n : r.notes) notes.push_back(n);
   if (s.output.plots) {
     std::string note;
-    if (!run_plot_script("plot_run.py", {stage.dir().string(), s.name + " (" + r.solver + ")"}, note))
-      notes.push_back(note);
+    run_plot_script("plot_run.py", {stage.dir().string(), s.name + " (" + r.solver + ")"}, note);  // recorded in figure_log()
   }
   return r;
 }
 
-void run_point(const LoadedCase& lc, const OutputStage& stage, std::vector<std::string>& notes) {
+void run_point(const LoadedCase& lc, const OutputStage& stage, std::vector<std::string>& /*notes*/) {
 #ifdef SMAWAVE_HAVE_POINT_DRIVER
   const Scene& s = lc.scene;
+  check_budget(s, RunKind::point);
   Model1D model(s.material, s.physics);
   auto integ = make_point_integrator(s.solver.point_integrator, model, s.solver.point);
   PointPath path;
@@ -54,29 +57,33 @@ void run_point(const LoadedCase& lc, const OutputStage& stage, std::vector<std::
   path.samples = s.point.samples;
   const auto rows = drive_point(model, *integ, path, s.rod.density);
   std::ofstream out(stage.file("point.csv"));
-  if (!out) throw InputError(stage.file("point.csv").string(), "--out", "", "cannot write the file");
+  if (!out) throw InputError("", "--out", stage.final_dir().string(), "cannot write point.csv");
   out << "time_s,strain,stress_MPa,eps_tr,eps_p,n,R_MPa,stage,speed_m_per_s\n";
   for (const auto& r : rows)
-    out << fmt::format("{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.6g},{:.6g},{},{:.6g}\n", r.t, r.strain,
-                       units::Pa_to_MPa(r.stress), r.eps_tr, r.eps_p, r.n, units::Pa_to_MPa(r.R),
-                       stage_name(r.stage), r.speed);
+    out << fmt::format("{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.6g},{:.6g},{},{:.6g}\n", finite(r.t, "point time"),
+                       finite(r.strain, "point strain"), units::Pa_to_MPa(finite(r.stress, "point stress")),
+                       finite(r.eps_tr, "point eps_tr"), finite(r.eps_p, "point eps_p"), finite(r.n, "point n"),
+                       units::Pa_to_MPa(finite(r.R, "point R")), stage_name(r.stage), finite(r.speed, "point speed"));
   out.close();
   const auto& st = integ->stats();
-  std::ofstream js(stage.file("point_stats.json"));
-  js << fmt::format(
-      "{{\"integrator\": \"{}\", \"calls\": {}, \"elastic_skips\": {}, \"steps\": {}, \"rhs_evals\": {}, "
-      "\"jac_evals\": {}, \"nonlin_iters\": {}, \"error_test_fails\": {}, \"conv_fails\": {}, "
-      "\"not_converged\": {}}}\n",
-      integ->name(), st.calls, st.elastic_skips, st.steps, st.rhs_evals, st.jac_evals, st.nonlin_iters,
-      st.error_test_fails, st.conv_fails, st.not_converged);
+  write_json_file(stage.file("point_stats.json"),
+                  nlohmann::json{{"integrator", std::string(integ->name())},
+                                 {"calls", st.calls},
+                                 {"elastic_skips", st.elastic_skips},
+                                 {"steps", st.steps},
+                                 {"rhs_evals", st.rhs_evals},
+                                 {"jac_evals", st.jac_evals},
+                                 {"nonlin_iters", st.nonlin_iters},
+                                 {"error_test_fails", st.error_test_fails},
+                                 {"conv_fails", st.conv_fails},
+                                 {"not_converged", st.not_converged}});
   if (s.output.plots) {
     std::string note;
-    if (!run_plot_script("plot_point.py", {stage.dir().string(), s.name}, note)) notes.push_back(note);
+    run_plot_script("plot_point.py", {stage.dir().string(), s.name}, note);  // recorded in figure_log()
   }
 #else
   (void)lc;
   (void)stage;
-  (void)notes;
   throw NotImplemented("smawave point is not available yet: the point driver of issue [model] is not built");
 #endif
 }

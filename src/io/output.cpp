@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <csignal>
 #include <unistd.h>
+#include <mutex>
 
 #include <CLI/Version.hpp>
 #include <Eigen/Core>
@@ -22,6 +23,7 @@
 
 #include "smawave/core/error.hpp"
 #include "smawave/core/units.hpp"
+#include "smawave/io/process.hpp"
 
 #ifndef SMAWAVE_GIT_COMMIT
 #define SMAWAVE_GIT_COMMIT "unknown"
@@ -51,36 +53,103 @@ void remove_stale_stages(const fs::path& parent, const std::string& name) {
 
 }  // namespace
 
-OutputStage::OutputStage(fs::path final_dir) : final_(std::move(final_dir)) {
-  const fs::path parent = final_.has_parent_path() ? final_.parent_path() : fs::path(".");
+OutputStage::OutputStage(fs::path final_dir, bool force) : final_(std::move(final_dir)) {
+  const std::string shown = final_.string();
+  if (shown.empty()) throw InputError("", "--out", "\"\"", "must name a folder");
   std::error_code ec;
+  const fs::file_status st = fs::status(final_, ec);
+  if (fs::exists(st) && !fs::is_directory(st))
+    throw InputError("", "--out", shown, "is an existing file, not a folder");
+  if (fs::is_directory(st)) {
+    if (fs::exists(final_ / "manifest.json")) {
+      replace_ = true;  // an earlier smawave output: replaced as a whole at commit()
+    } else if (!fs::is_empty(final_, ec)) {
+      if (!force)
+        throw InputError("", "--out", shown,
+                         "is a non-empty folder that smawave did not write (no manifest.json); "
+                         "choose another folder or pass --force to write into it");
+    }
+  }
+  const fs::path parent = final_.has_parent_path() ? final_.parent_path() : fs::path(".");
+  // The parents this stage creates are removed again if the command fails.
+  for (fs::path p = parent; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+    created_.push_back(p);
+    if (!p.has_parent_path() || p.parent_path() == p) break;
+  }
   fs::create_directories(parent, ec);
-  if (ec) throw InputError(final_.string(), "--out", final_.string(), "cannot create the parent directory: " + ec.message());
+  if (ec) {
+    remove_created_parents();
+    throw InputError("", "--out", shown, "cannot create the parent folder: " + ec.message());
+  }
   remove_stale_stages(parent, final_.filename().string());
   std::random_device rd;
   staging_ = parent / fmt::format(".{}.staging-{}-{:x}", final_.filename().string(), ::getpid(), rd());
   fs::create_directories(staging_, ec);
-  if (ec) throw InputError(final_.string(), "--out", final_.string(), "cannot create a directory there: " + ec.message());
+  if (ec) {
+    remove_created_parents();
+    throw InputError("", "--out", shown, "cannot create a folder there: " + ec.message());
+  }
+}
+
+void OutputStage::remove_created_parents() noexcept {
+  std::error_code ec;
+  for (const auto& p : created_)  // deepest first; only folders left empty
+    if (fs::is_empty(p, ec) && !ec) fs::remove(p, ec);
 }
 
 OutputStage::~OutputStage() {
+  if (committed_) return;
   std::error_code ec;
-  if (!committed_) fs::remove_all(staging_, ec);
+  fs::remove_all(staging_, ec);
+  remove_created_parents();
 }
 
 void OutputStage::commit() {
   std::error_code ec;
-  fs::create_directories(final_, ec);
-  if (ec) throw InputError(final_.string(), "--out", final_.string(), "cannot create the directory: " + ec.message());
+  const std::string shown = final_.string();
+  auto fail = [&](const std::string& what) {
+    throw InputError("", "--out", shown, what + ": " + ec.message());
+  };
+  if (!fs::exists(final_, ec)) {
+    fs::rename(staging_, final_, ec);  // one atomic move
+    if (ec) fail("cannot move the output there");
+    committed_ = true;
+    return;
+  }
+  if (replace_) {
+    // An earlier smawave output: swap the new folder in, then remove the old one, so old and
+    // new files never mix.
+    const fs::path old = final_.parent_path() / fmt::format(".{}.old-{}", final_.filename().string(), ::getpid());
+    fs::remove_all(old, ec);
+    fs::rename(final_, old, ec);
+    if (ec) fail("cannot move the earlier output aside");
+    fs::rename(staging_, final_, ec);
+    if (ec) {
+      std::error_code ec2;
+      fs::rename(old, final_, ec2);
+      fail("cannot move the output there");
+    }
+    fs::remove_all(old, ec);
+    committed_ = true;
+    return;
+  }
+  // An empty folder, or --force into a folder smawave did not write: add our files to it.
   for (const auto& entry : fs::directory_iterator(staging_)) {
     const fs::path target = final_ / entry.path().filename();
-    if (fs::is_directory(target) && !fs::is_directory(entry.path())) fs::remove_all(target);
-    if (fs::is_directory(entry.path())) fs::remove_all(target, ec);
+    if (fs::is_directory(target) || fs::is_directory(entry.path())) fs::remove_all(target, ec);
     fs::rename(entry.path(), target, ec);
-    if (ec) throw InputError(final_.string(), "--out", target.string(), "cannot move the output there: " + ec.message());
+    if (ec) fail("cannot move " + target.string() + " there");
   }
   fs::remove_all(staging_, ec);
   committed_ = true;
+}
+
+double finite(double v, std::string_view what) {
+  if (!std::isfinite(v))
+    throw SolverError("output", "finite", 0, "NON_FINITE", 0.0,
+                      fmt::format("{} is {}: a solver produced a non-finite number; nothing was written", what,
+                                  std::isnan(v) ? "NaN" : "infinite"));
+  return v;
 }
 
 std::string version_string() {
@@ -110,13 +179,23 @@ std::ofstream open_out(const fs::path& file) {
   return out;
 }
 
-// Non-finite numbers never reach an output file: a solver that produced one has failed.
-double finite(double v, const char* what) {
-  if (!std::isfinite(v)) throw SolverError("output", what, 0, "NON_FINITE", 0.0, "a non-finite value reached the output");
-  return v;
+void check_json(const json& j, const std::string& path) {
+  if (j.is_number_float()) {
+    finite(j.get<double>(), path);
+  } else if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it) check_json(it.value(), path + "." + it.key());
+  } else if (j.is_array()) {
+    for (std::size_t i = 0; i < j.size(); ++i) check_json(j[i], fmt::format("{}[{}]", path, i));
+  }
 }
 
 }  // namespace
+
+void write_json_file(const fs::path& file, const json& j) {
+  check_json(j, file.filename().string());
+  auto out = open_out(file);
+  out << j.dump(2) << '\n';
+}
 
 void write_manifest(const fs::path& file, const LoadedCase& lc, const RunInfo& info, const std::string& extra_json) {
   json m;
@@ -143,8 +222,11 @@ void write_manifest(const fs::path& file, const LoadedCase& lc, const RunInfo& i
                                     NLOHMANN_JSON_VERSION_PATCH)},
       {"compiler", fmt::format("g++ {}.{}.{}", __GNUC__, __GNUC_MINOR__, __GNUC_PATCHLEVEL__)}};
   m["extra"] = json::parse(extra_json);
-  auto out = open_out(file);
-  out << m.dump(2) << '\n';
+  json figs = json::array();
+  for (const auto& f : figure_log())
+    figs.push_back({{"script", f.script}, {"ok", f.ok}, {"message", f.message}});
+  m["figures"] = figs;
+  write_json_file(file, m);
 }
 
 void write_profiles_csv(const fs::path& file, const RodResult& r) {
@@ -152,7 +234,8 @@ void write_profiles_csv(const fs::path& file, const RodResult& r) {
   out << "time_ms,x_m,stress_MPa,velocity_m_per_s,strain\n";
   for (const auto& p : r.profiles)
     for (std::size_t i = 0; i < p.x.size(); ++i)
-      out << fmt::format("{:.6g},{:.8g},{:.8g},{:.8g},{:.8g}\n", units::s_to_ms(p.t), p.x[i],
+      out << fmt::format("{:.6g},{:.8g},{:.8g},{:.8g},{:.8g}\n", units::s_to_ms(finite(p.t, "profile time")),
+                         finite(p.x[i], "profile position"),
                          units::Pa_to_MPa(finite(p.stress[i], "profile stress")),
                          finite(p.velocity[i], "profile velocity"),
                          i < p.strain.size() ? finite(p.strain[i], "profile strain") : 0.0);
@@ -163,7 +246,8 @@ void write_gauges_csv(const fs::path& file, const RodResult& r) {
   out << "time_ms,gauge_m,stress_MPa,velocity_m_per_s\n";
   for (const auto& g : r.gauges)
     for (std::size_t i = 0; i < g.t.size(); ++i)
-      out << fmt::format("{:.8g},{:.6g},{:.8g},{:.8g}\n", units::s_to_ms(g.t[i]), g.x,
+      out << fmt::format("{:.8g},{:.6g},{:.8g},{:.8g}\n", units::s_to_ms(finite(g.t[i], "gauge time")),
+                         finite(g.x, "gauge position"),
                          units::Pa_to_MPa(finite(g.stress[i], "gauge stress")),
                          i < g.velocity.size() ? finite(g.velocity[i], "gauge velocity") : 0.0);
 }
@@ -174,7 +258,8 @@ void write_xt_csv(const fs::path& file, const RodResult& r) {
   const auto& xt = r.xt;
   for (std::size_t it = 0; it < xt.t.size(); ++it)
     for (std::size_t ix = 0; ix < xt.x.size(); ++ix)
-      out << fmt::format("{:.6g},{:.6g},{:.6g}\n", units::s_to_ms(xt.t[it]), xt.x[ix],
+      out << fmt::format("{:.6g},{:.6g},{:.6g}\n", units::s_to_ms(finite(xt.t[it], "x-t time")),
+                         finite(xt.x[ix], "x-t position"),
                          units::Pa_to_MPa(finite(xt.at(it, ix), "x-t stress")));
 }
 
@@ -218,37 +303,57 @@ void write_summary_json(const fs::path& file, const RodResult& r, const Scene& s
                       {"balance_error", e.balance_error}});
   j["energy"] = energy;
   json stats = json::object();
-  for (const auto& [k, v] : r.stats) stats[k] = std::isfinite(v) ? json(v) : json(nullptr);
+  for (const auto& [k, v] : r.stats) stats[k] = v;
   j["stats"] = stats;
   j["notes"] = r.notes;
-  auto out = open_out(file);
-  out << j.dump(2) << '\n';
+  write_json_file(file, j);
+}
+
+namespace {
+std::mutex g_fig_mutex;
+std::vector<FigureRecord> g_figures;
+}  // namespace
+
+std::vector<FigureRecord> figure_log() {
+  std::lock_guard<std::mutex> lock(g_fig_mutex);
+  return g_figures;
+}
+
+void clear_figure_log() {
+  std::lock_guard<std::mutex> lock(g_fig_mutex);
+  g_figures.clear();
 }
 
 bool run_plot_script(const std::string& script, const std::vector<std::string>& args, std::string& note) {
+  auto record = [&](bool ok, const std::string& message) {
+    std::lock_guard<std::mutex> lock(g_fig_mutex);
+    g_figures.push_back({script, args.empty() ? std::string{} : args.front(), ok, message});
+    return ok;
+  };
   const fs::path path = source_dir() / "scripts" / script;
   if (!fs::exists(path)) {
     note = "plot script not found: " + path.string();
-    return false;
+    return record(false, note);
   }
   // Debian's python3 carries python3-matplotlib; a python3 earlier in PATH (pyenv, venv) may not.
   std::string python = "python3";
   if (const char* env = std::getenv("SMAWAVE_PYTHON")) python = env;
   else if (fs::exists("/usr/bin/python3")) python = "/usr/bin/python3";
-  std::string cmd = python + " '" + path.string() + "'";
-  for (const auto& a : args) cmd += " '" + a + "'";
-  cmd += " 2>&1";
-  std::string output;
-  if (FILE* p = ::popen(cmd.c_str(), "r")) {
-    char buf[512];
-    while (std::fgets(buf, sizeof buf, p)) output += buf;
-    const int rc = ::pclose(p);
-    if (rc == 0) return true;
-    note = "plotting failed (" + script + "): " + output.substr(0, 300);
-    return false;
-  }
-  note = "cannot run python3 for " + script;
-  return false;
+  // No shell: the script path, the output folder and the title are argv words, never parsed.
+  std::vector<std::string> argv{python, path.string()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const ProcessResult pr = run_process(argv, 600.0);
+  if (pr.ok()) return record(true, "");
+  std::string why = !pr.started ? pr.output
+                    : pr.timed_out ? "timed out after 600 s"
+                    : pr.signal ? fmt::format("killed by signal {}", pr.signal)
+                                : fmt::format("exit {}", pr.exit_code);
+  std::string tail = pr.started ? pr.output : std::string{};
+  if (tail.size() > 300) tail = "..." + tail.substr(tail.size() - 300);
+  for (auto& c : tail)
+    if (c == '\n') c = ' ';
+  note = "plotting failed (" + script + "): " + why + (tail.empty() ? "" : ": " + tail);
+  return record(false, note);
 }
 
 }  // namespace smawave::io

@@ -471,10 +471,10 @@ std::vector<std::string> or_all(const std::vector<std::string>& given, const std
   return given.empty() ? all : given;
 }
 
-void plot(const OutputStage& stage, const std::string& kind, const StudyOptions& opt, std::vector<std::string>& notes) {
+void plot(const OutputStage& stage, const std::string& kind, const StudyOptions& opt, std::vector<std::string>& /*notes*/) {
   if (!opt.plots) return;
   std::string note;
-  if (!run_plot_script("plot_study.py", {stage.dir().string(), kind}, note)) notes.push_back(note);
+  run_plot_script("plot_study.py", {stage.dir().string(), kind}, note);  // recorded in figure_log()
 }
 
 }  // namespace

@@ -677,7 +677,7 @@ std::string csv_field(const std::string& s) {
 }
 
 std::string num(const std::optional<double>& v, const char* f = "{:.6g}") {
-  return v ? fmt::format(fmt::runtime(f), *v) : std::string();
+  return v ? fmt::format(fmt::runtime(f), finite(*v, "validation table value")) : std::string();
 }
 
 std::string pass_text(const std::optional<bool>& p) { return p ? (*p ? "yes" : "no") : ""; }
@@ -909,8 +909,7 @@ void write_suite_json(const fs::path& file, const Suite& suite, const std::vecto
     scenes.push_back(s);
   }
   j["scenes"] = scenes;
-  auto out = open_file(file);
-  out << j.dump(2) << '\n';
+  write_json_file(file, j);
 }
 
 }  // namespace
@@ -990,7 +989,7 @@ ValidationReport run_validation(const Suite& suite, const ValidateOptions& opt, 
   write_suite_json(stage.file("suite.json"), suite, jobs, rep.jobs, opt.full);
   if (opt.plots) {
     std::string note;
-    if (!run_plot_script("../validation/plot_validation.py", {stage.dir().string()}, note)) rep.notes.push_back(note);
+    run_plot_script("../validation/plot_validation.py", {stage.dir().string()}, note);  // recorded in figure_log()
   }
   rep.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   write_report_md(stage.file("report.md"), suite, rep, opt.full);

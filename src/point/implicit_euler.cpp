@@ -32,6 +32,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "common.hpp"
 
 namespace smawave::detail {
@@ -101,6 +103,7 @@ class BackwardEuler final : public PointIntegrator {
     int nsub = 1;
     if (opts_.fixed_step > 0.0) nsub = std::max(1, static_cast<int>(std::ceil(dt / opts_.fixed_step - 1e-9)));
     const double h = dt / nsub;
+    substeps_left_ = std::max<long>(opts_.max_substeps, nsub);
     for (int k = 0; k < nsub; ++k) substep(w, eps_dot, h, 0);
     require_finite(w, name(), dt);
     y = w;
@@ -109,6 +112,12 @@ class BackwardEuler final : public PointIntegrator {
 
  private:
   void substep(State1D& y, double eps_dot, double h, int depth) {
+    if (--substeps_left_ < 0)
+      throw SolverError(std::string(name()), mode_ == Mode::newton ? "newton" : "fixed_point", -1,
+                        "SUBSTEP_BUDGET", h,
+                        fmt::format("the call needed more than solver.max_substeps = {} sub-steps "
+                                    "({} iterations did not converge so far)",
+                                    opts_.max_substeps, stats_.not_converged));
     if (step(y, eps_dot, h)) return;
     ++stats_.not_converged;
     if (depth >= 30)
@@ -342,6 +351,7 @@ class BackwardEuler final : public PointIntegrator {
   }
 
   PointIntegratorOptions opts_;
+  long substeps_left_ = 0;
   Mode mode_;
   double tangent_ = 0.0;
 };

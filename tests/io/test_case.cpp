@@ -43,7 +43,11 @@ void expect_error(const std::string& text, const std::vector<std::string>& sets,
     BOOST_TEST(e.key() == key);
     BOOST_TEST(std::string(e.what()).find(needle) != std::string::npos, "message: " << e.what());
     BOOST_TEST(std::string(e.what()).find('\n') == std::string::npos);
-    BOOST_TEST(std::string(e.what()).rfind("case.toml", 0) == 0);
+    // The message names where the value came from: --set for an override, else the file (with
+    // the line where the key stands in it).
+    bool from_set = false;
+    for (const auto& s : sets) from_set |= s.rfind(key + "=", 0) == 0;
+    BOOST_TEST(std::string(e.what()).rfind(from_set ? "--set: " : "case.toml", 0) == 0, "message: " << e.what());
   }
 }
 

@@ -4,16 +4,23 @@
 #include <chrono>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include <nlohmann/json_fwd.hpp>
 
 #include "smawave/core/result.hpp"
 #include "smawave/io/case.hpp"
 
 namespace smawave::io {
 
+// --out rules (checked in the constructor, before any solve): "" and an existing regular file
+// are refused; a folder holding an earlier smawave output (manifest.json) is replaced as a whole
+// at commit(); any other non-empty folder is refused unless force (then files are added to it).
+// Parent folders the stage created are removed again when the command fails.
 class OutputStage {
  public:
-  explicit OutputStage(std::filesystem::path final_dir);
+  explicit OutputStage(std::filesystem::path final_dir, bool force = false);
   ~OutputStage();  // removes the staging directory unless commit() ran
   OutputStage(const OutputStage&) = delete;
   OutputStage& operator=(const OutputStage&) = delete;
@@ -24,7 +31,10 @@ class OutputStage {
   void commit();
 
  private:
+  void remove_created_parents() noexcept;
   std::filesystem::path final_, staging_;
+  std::vector<std::filesystem::path> created_;  // parents made here, deepest first
+  bool replace_ = false;
   bool committed_ = false;
 };
 
@@ -35,6 +45,12 @@ struct RunInfo {
   double wall_s = 0.0;
 };
 
+// The one finite check of every number smawave writes (CSV and JSON): a NaN or an infinity is a
+// solver failure (SolverError, exit 3) and, since outputs are staged, nothing is written.
+double finite(double v, std::string_view what);
+// A JSON file, after every number in it passed finite().
+void write_json_file(const std::filesystem::path& file, const nlohmann::json& j);
+
 std::string version_string();             // "0.1.0 (git abcdef1)"
 void write_manifest(const std::filesystem::path& file, const LoadedCase& lc, const RunInfo& info,
                     const std::string& extra_json = "{}");
@@ -42,7 +58,15 @@ void write_profiles_csv(const std::filesystem::path& file, const RodResult& r);
 void write_gauges_csv(const std::filesystem::path& file, const RodResult& r);
 void write_xt_csv(const std::filesystem::path& file, const RodResult& r);
 void write_summary_json(const std::filesystem::path& file, const RodResult& r, const Scene& s);
-// Run scripts/<script> with python3 on the staged files; returns false (and a note) if
+// Every figure a command tried to draw, for manifest.json and --strict-plots (all threads).
+struct FigureRecord {
+  std::string script, folder;
+  bool ok = false;
+  std::string message;  // why it failed
+};
+std::vector<FigureRecord> figure_log();
+void clear_figure_log();
+// Run scripts/<script> with python3 (no shell: posix_spawn with an argv array) on the staged files; returns false (and a note) if
 // matplotlib is missing or the script fails; plots are never required for a run to succeed.
 bool run_plot_script(const std::string& script, const std::vector<std::string>& args, std::string& note);
 // The directory holding cases/, scripts/, validation/ (compile-time source dir, or SMAWAVE_HOME).

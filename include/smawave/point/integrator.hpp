@@ -43,6 +43,7 @@ struct PointIntegratorOptions {
   double fixed_step = 0.0;    // s; > 0 forces a fixed internal step (fixed-step studies)
   int max_steps = 100000;     // per call
   int max_iters = 50;         // semi-implicit / return-map iteration limit
+  int max_substeps = 4096;    // semi-implicit / return-map: sub-steps (step halvings) per call
   double iter_tol = 1e-10;    // semi-implicit eq. (46) err / return-map Newton tolerance
   bool rootfinding = true;    // locate flow switching and n = 1 instead of grinding through
 };
@@ -74,5 +75,7 @@ class PointIntegrator {
 std::unique_ptr<PointIntegrator> make_point_integrator(std::string_view name, const Model1D& model,
                                                        const PointIntegratorOptions& opts);
 const std::vector<std::string>& point_integrator_names();
+// ARKODE's Butcher table names: implicit (DIRK, for arkode-dirk) or explicit (ERK, arkode-erk).
+const std::vector<std::string>& arkode_table_names(bool implicit);
 
 }  // namespace smawave

@@ -85,6 +85,16 @@ struct OutputOptions {
   bool plots = true;                       // write PNG figures (needs python3-matplotlib)
 };
 
+// What a run may cost before it starts and while it runs (docs/reliability.md). The estimate of
+// a run (io::estimate_cost) is checked against these before anything is allocated or solved;
+// every stepping loop stops with a SolverError when it needs budget_factor times its estimate.
+struct Limits {
+  double memory_GiB = 4.0;       // stored fields and solver state
+  double steps = 5e6;            // time steps of a rod run, integrator calls of a point path
+  double cell_steps = 2e10;      // cells (or particles) x time steps
+  double budget_factor = 20.0;   // a stepping loop fails past this many times its estimate
+};
+
 struct Scene {
   std::string name;    // case-file stem
   std::string source;  // case-file path ("" when built in code)
@@ -95,6 +105,7 @@ struct Scene {
   SolverOptions solver;
   PointControl point;
   OutputOptions output;
+  Limits limits;
 };
 
 }  // namespace smawave

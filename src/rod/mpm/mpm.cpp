@@ -8,6 +8,8 @@
 // Sample: `smawave run cases/fig10.toml` with [solver] rod = "mpm".
 #include "smawave/rod/mpm.hpp"
 
+#include <fmt/format.h>
+
 #include <time.h>
 
 #include <algorithm>
@@ -280,6 +282,8 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
   const double dt_nominal = dt_user > 0.0 ? dt_user : s.rod.cfl * dt_stable0;
   const long steps_est = static_cast<long>(std::ceil(T / dt_nominal)) + 1;
   const long gauge_every = std::max(1L, steps_est / 20000);
+  const double step_budget =
+      s.limits.budget_factor * static_cast<double>(steps_est + static_cast<long>(events.size()));
 
   Recorder rec(s, P);
   double W = 0.0;
@@ -344,6 +348,12 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
     }
     t = hit ? t_ev : t + dt;
     ++steps;
+    // The step budget (limits.budget_factor times the estimate): a step that shrank without end
+    // is a failure with its statistics, never a run that does not stop.
+    if (static_cast<double>(steps) > step_budget)
+      throw SolverError("mpm", "step", 0, "STEP_BUDGET", t,
+                        fmt::format("{} steps (estimate {}, limits.budget_factor = {:g}); dt min {:.3g} s, last {:.3g} s",
+                                    steps, steps_est, s.limits.budget_factor, dt_min, dt));
     dt_min = std::min(dt_min, dt);
     dt_max = std::max(dt_max, dt);
     if (!std::isfinite(vmax) || !std::isfinite(P.sigma.back()) || !std::isfinite(P.x.back()))
