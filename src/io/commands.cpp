@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "smawave/analysis/fronts.hpp"
+#include "smawave/analysis/resolution.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/core/units.hpp"
 #include "smawave/io/budget.hpp"
@@ -29,6 +30,7 @@ RodResult run_scene(const LoadedCase& lc, const OutputStage& stage, std::vector<
   const double cpu = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!r.stats.count("wall_s")) r.stats["wall_s"] = cpu;
   if (r.solver != "reference" && r.waves.empty() && !r.xt.t.empty()) r.waves = measure_waves(r.xt, s);
+  if (r.solver != "reference") flag_unresolved(r.waves, s);
   if (!r.reflection.present && !r.xt.t.empty()) r.reflection = measure_reflection(r.xt, r.waves, s);
   write_profiles_csv(stage.file("profiles.csv"), r);
   write_gauges_csv(stage.file("gauges.csv"), r);
@@ -94,7 +96,8 @@ std::string wave_table_text(const RodResult& r) {
   for (const auto& w : r.waves)
     out += fmt::format("{:<28} {:>10.1f} {:>8.1f} {:>11.1f} {:>11.1f} {:>9.4f} {:>9}\n", w.kind, w.speed,
                        w.speed_stderr, units::Pa_to_MPa(w.stress_ahead), units::Pa_to_MPa(w.stress_behind),
-                       units::s_to_ms(w.born_t), w.died_t ? fmt::format("{:.4f}", units::s_to_ms(*w.died_t)) : "-");
+                       units::s_to_ms(w.born_t), w.died_t ? fmt::format("{:.4f}", units::s_to_ms(*w.died_t)) : "-") +
+           (w.resolved ? "" : "  UNRESOLVED: " + w.unresolved_reason + "\n");
   if (r.reflection.present)
     out += fmt::format("reflection: incident {:.1f} MPa, increment {:.1f} MPa (eq. 72b: {:.1f}, eq. 74: {:.1f})\n",
                        units::Pa_to_MPa(r.reflection.incident), units::Pa_to_MPa(r.reflection.reflected_increment),

@@ -279,7 +279,9 @@ void write_summary_json(const fs::path& file, const RodResult& r, const Scene& s
            {"stress_behind_MPa", units::Pa_to_MPa(w.stress_behind)},
            {"born_ms", units::s_to_ms(w.born_t)},
            {"born_m", w.born_x},
-           {"samples", w.samples}};
+           {"samples", w.samples},
+           {"resolved", w.resolved}};
+    if (!w.resolved) o["unresolved_reason"] = w.unresolved_reason;
     o["died_ms"] = w.died_t ? json(units::s_to_ms(*w.died_t)) : json(nullptr);
     o["died_m"] = w.died_x ? json(*w.died_x) : json(nullptr);
     waves.push_back(o);

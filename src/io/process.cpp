@@ -28,7 +28,8 @@ struct Fd {
 
 }  // namespace
 
-ProcessResult run_process(const std::vector<std::string>& argv, double timeout_s, std::size_t max_output) {
+ProcessResult run_process(const std::vector<std::string>& argv, double timeout_s, std::size_t max_output,
+                          bool separate_stderr) {
   ProcessResult res;
   if (argv.empty()) {
     res.output = "no program given";
@@ -39,12 +40,21 @@ ProcessResult run_process(const std::vector<std::string>& argv, double timeout_s
     res.output = std::string("pipe: ") + std::strerror(errno);
     return res;
   }
-  Fd rd{p[0]}, wr{p[1]};
+  Fd rd{p[0]}, wr{p[1]}, erd, ewr;
+  if (separate_stderr) {
+    int q[2];
+    if (::pipe2(q, O_CLOEXEC) != 0) {
+      res.output = std::string("pipe: ") + std::strerror(errno);
+      return res;
+    }
+    erd.fd = q[0];
+    ewr.fd = q[1];
+  }
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_adddup2(&fa, wr.fd, 1);
-  posix_spawn_file_actions_adddup2(&fa, wr.fd, 2);
+  posix_spawn_file_actions_adddup2(&fa, separate_stderr ? ewr.fd : wr.fd, 2);
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -53,6 +63,7 @@ ProcessResult run_process(const std::vector<std::string>& argv, double timeout_s
   const int rc = ::posix_spawnp(&pid, args[0], &fa, nullptr, args.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
   wr.reset();
+  ewr.reset();
   if (rc != 0) {
     res.output = "cannot start " + argv[0] + ": " + std::strerror(rc);
     return res;
@@ -60,7 +71,16 @@ ProcessResult run_process(const std::vector<std::string>& argv, double timeout_s
   res.started = true;
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   char buf[4096];
-  for (;;) {
+  auto take = [&](int fd, std::string& into) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) return true;
+    if (n <= 0) return false;  // EOF: every writer closed
+    if (into.size() < max_output)
+      into.append(buf, std::min<std::size_t>(static_cast<std::size_t>(n), max_output - into.size()));
+    return true;
+  };
+  bool out_open = true, err_open = erd.fd >= 0;
+  while (out_open || err_open) {
     int wait_ms = -1;
     if (timeout_s > 0.0) {
       const double left = timeout_s - elapsed();
@@ -71,15 +91,12 @@ ProcessResult run_process(const std::vector<std::string>& argv, double timeout_s
       }
       wait_ms = static_cast<int>(left * 1000.0) + 1;
     }
-    pollfd pfd{rd.fd, POLLIN, 0};
-    const int pr = ::poll(&pfd, 1, wait_ms);
-    if (pr < 0 && errno == EINTR) continue;
-    if (pr == 0) continue;  // the deadline is checked at the top
-    const ssize_t n = ::read(rd.fd, buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;  // EOF: every writer closed
-    if (res.output.size() < max_output)
-      res.output.append(buf, std::min<std::size_t>(static_cast<std::size_t>(n), max_output - res.output.size()));
+    pollfd pfd[2] = {{out_open ? rd.fd : -1, POLLIN, 0}, {err_open ? erd.fd : -1, POLLIN, 0}};
+    const int pr = ::poll(pfd, 2, wait_ms);
+    if (pr < 0 && errno != EINTR) break;
+    if (pr <= 0) continue;  // EINTR, or the deadline, which is checked at the top
+    if (out_open && (pfd[0].revents & (POLLIN | POLLHUP | POLLERR))) out_open = take(rd.fd, res.output);
+    if (err_open && (pfd[1].revents & (POLLIN | POLLHUP | POLLERR))) err_open = take(erd.fd, res.errors);
   }
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {

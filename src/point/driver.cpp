@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "smawave/core/error.hpp"
 
 namespace smawave {
@@ -44,16 +46,15 @@ void validate(const PointPath& p) {
   if (p.control != "strain" && p.control != "stress")
     throw InputError("", "point.control", p.control, "must be \"strain\" or \"stress\"");
   if (!(std::abs(p.strain_rate) > 0.0))
-    throw InputError("", "point.strain_rate", std::to_string(p.strain_rate), "must be nonzero");
+    throw InputError("", "point.strain_rate_per_s", fmt::format("{:g}", p.strain_rate), "must be nonzero");
   if (p.control == "strain" && !(std::abs(p.strain_max) > 0.0))
-    throw InputError("", "point.strain_max", std::to_string(p.strain_max), "must be nonzero");
+    throw InputError("", "point.strain_max", fmt::format("{:g}", p.strain_max), "must be nonzero");
   if (p.control == "stress" && !(std::abs(p.stress_max) > 0.0))
-    throw InputError("", "point.stress_max", std::to_string(p.stress_max), "must be nonzero");
+    throw InputError("", "point.stress_max_MPa", fmt::format("{:g}", p.stress_max * 1e-6), "must be nonzero");
   if (p.samples < 2)
-    throw InputError("", "point.samples", std::to_string(p.samples), "must be at least 2");
+    throw InputError("", "point.samples", fmt::format("{}", p.samples), "must be at least 2");
   if (!(p.max_strain_increment > 0.0))
-    throw InputError("", "point.max_strain_increment", std::to_string(p.max_strain_increment),
-                     "must be positive");
+    throw InternalError("drive_point: PointPath::max_strain_increment must be positive");
 }
 
 // Calls per output interval so that each call moves at most max_strain_increment.

@@ -11,6 +11,8 @@
 #include <cmath>
 #include <string>
 
+#include <fmt/format.h>
+
 #include "smawave/core/error.hpp"
 #include "smawave/core/units.hpp"
 #include "smawave/reference/backbone.hpp"
@@ -57,10 +59,18 @@ std::string kind_of(const ref::WaveRecord& w) {
 
 }  // namespace
 
+// The key that holds the load values, and a value in the key's unit (for messages).
+std::string traction_key(const Scene& sc) {
+  return sc.loading.kind == LoadKind::traction ? "loading.values_MPa" : "loading.values_m_per_s";
+}
+double load_value(const Scene& sc, double v) {
+  return sc.loading.kind == LoadKind::traction ? units::Pa_to_MPa(v) : v;
+}
+
 RodResult run_reference(const Scene& sc) {
   const auto& h = sc.loading.history;
   if (h.empty() || h.max_abs() == 0.0)
-    throw InputError(sc.source, "loading.history", "", "the reference needs a nonzero load");
+    throw InputError(sc.source, traction_key(sc), "0", "the reference needs a nonzero load");
   // Loading direction: the sign of the largest load.
   double sgn = 1.0;
   {
@@ -70,7 +80,7 @@ RodResult run_reference(const Scene& sc) {
   }
   for (double v : h.values())
     if (v * sgn < 0.0)
-      throw InputError(sc.source, "loading.history", std::to_string(v),
+      throw InputError(sc.source, traction_key(sc), fmt::format("{:g}", load_value(sc, v)),
                        "the reference covers monotone loading in one direction only");
   const bool traction = sc.loading.kind == LoadKind::traction;
   const double rho = sc.rod.density, L = sc.rod.length;
@@ -80,10 +90,10 @@ RodResult run_reference(const Scene& sc) {
   const double eps_cap = 0.5;
   ref::Curve dense = ref::scene_backbone(sc, sigma_cap, eps_cap, traction ? 1.05 * load_max : 0.0);
   if (traction && !(dense.sigma.back() > load_max))
-    throw InputError(sc.source, "loading.history", std::to_string(units::Pa_to_MPa(load_max)) + " MPa",
-                     "the load exceeds the largest stress of the " + sc.solver.backbone +
-                         " backbone (" + std::to_string(units::Pa_to_MPa(dense.sigma.back())) +
-                         " MPa): no monotone-loading state carries it");
+    throw InputError(sc.source, traction_key(sc), fmt::format("{:g}", units::Pa_to_MPa(sgn * load_max)),
+                     fmt::format("the load exceeds the largest stress of the {} backbone ({:g} MPa): no "
+                                 "monotone-loading state carries it",
+                                 sc.solver.backbone, units::Pa_to_MPa(sgn * dense.sigma.back())));
   const ref::Curve poly = ref::make_polygon(dense, sc.solver.reference_segments);
 
   ref::TrackingProblem tp;

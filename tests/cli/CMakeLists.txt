@@ -1,2 +1,6 @@
 smawave_add_test(test_cli SOURCES test_cli.cpp LABELS unit regression LIBS smawave_io)
 add_dependencies(test_cli smawave)
+smawave_add_test(test_bad_input SOURCES test_bad_input.cpp LABELS unit LIBS smawave_io)
+add_dependencies(test_bad_input smawave)
+smawave_add_test(test_hardening SOURCES test_hardening.cpp LABELS unit regression LIBS smawave_io)
+add_dependencies(test_hardening smawave)

@@ -19,6 +19,10 @@ struct Wave {
   // Fans (reference): |speed| of the leading and trailing edge; speed is then the mean over
   // the fan weighted by the stress jumps.
   double speed_leading = 0.0, speed_trailing = 0.0;  // m/s (0: not a fan / not known)
+  // A measured speed that cannot be right (outside the scene's characteristic speeds, or from
+  // too short a travel) is kept but marked (analysis::flag_unresolved) with the reason.
+  bool resolved = true;
+  std::string unresolved_reason;
 };
 
 struct Reflection {

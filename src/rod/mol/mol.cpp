@@ -11,8 +11,11 @@
 #include <cmath>
 #include <limits>
 
+#include <fmt/format.h>
+
 #include "rod_system.hpp"
 #include "smawave/core/error.hpp"
+#include "smawave/core/units.hpp"
 #include "steppers.hpp"
 #include "sundials_util.hpp"
 
@@ -45,7 +48,7 @@ std::vector<Event> schedule(const Scene& s) {
   for (std::size_t p = 0; p < s.output.profile_times.size(); ++p) {
     const double tp = s.output.profile_times[p];
     if (tp < 0.0 || tp > T * (1.0 + 1e-12))
-      throw InputError(s.source, "output.profile_times", std::to_string(tp),
+      throw InputError(s.source, "output.profile_times_ms", fmt::format("{:g}", units::s_to_ms(tp)),
                        "profile time outside [0, end_time]");
     ev.push_back({std::min(tp, T), false, false, static_cast<int>(p)});
   }
@@ -73,7 +76,7 @@ RodResult run_mol(const Scene& scene) {
     throw InputError(scene.source, "solver.mol_integrator", integ,
                      "unknown MOL integrator (known: erk, imex, mri, bdf)");
   if (!(scene.output.end_time > 0.0))
-    throw InputError(scene.source, "output.end_time", std::to_string(scene.output.end_time),
+    throw InputError(scene.source, "output.end_time_ms", fmt::format("{:g}", units::s_to_ms(scene.output.end_time)),
                      "must be positive");
   const auto wall0 = std::chrono::steady_clock::now();
 

@@ -35,8 +35,8 @@ RodSystem::RodSystem(const Scene& scene)
     : scene_(scene), model_(scene.material, scene.physics) {
   const auto& g = scene.rod;
   if (g.cells < 2) throw InputError(scene.source, "rod.cells", std::to_string(g.cells), "need at least 2 cells");
-  if (!(g.length > 0.0)) throw InputError(scene.source, "rod.length", std::to_string(g.length), "must be positive");
-  if (!(g.density > 0.0)) throw InputError(scene.source, "rod.density", std::to_string(g.density), "must be positive");
+  if (!(g.length > 0.0)) throw InputError(scene.source, "rod.length_m", std::to_string(g.length), "must be positive");
+  if (!(g.density > 0.0)) throw InputError(scene.source, "rod.density_kg_m3", std::to_string(g.density), "must be positive");
   if (!(g.cfl > 0.0)) throw InputError(scene.source, "rod.cfl", std::to_string(g.cfl), "must be positive");
   scheme_ = parse_scheme(scene);
   limiter_ = parse_limiter(scene);

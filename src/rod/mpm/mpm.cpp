@@ -47,7 +47,7 @@ void validate(const Scene& s) {
   if (!(r.length > 0.0)) throw bad(s, "rod.length_m", std::to_string(r.length), "must be positive");
   if (!(r.density > 0.0))
     throw bad(s, "rod.density_kg_m3", std::to_string(r.density), "must be positive");
-  if (!(r.area > 0.0)) throw bad(s, "rod.area_m2", std::to_string(r.area), "must be positive");
+  if (!(r.area > 0.0)) throw InternalError("mpm: the rod's cross-section area must be positive");
   if (r.cells < 1) throw bad(s, "rod.cells", std::to_string(r.cells), "must be at least 1");
   if (r.particles_per_cell < 1 || r.particles_per_cell > 16)
     throw bad(s, "rod.particles_per_cell", std::to_string(r.particles_per_cell),
@@ -76,7 +76,7 @@ void validate(const Scene& s) {
     throw bad(s, "solver.mpm_viscosity_quadratic", std::to_string(o.mpm_viscosity_quadratic), "must not be negative");
   if (!(o.mpm_pic >= 0.0 && o.mpm_pic <= 1.0))
     throw bad(s, "solver.mpm_pic", std::to_string(o.mpm_pic), "must be in [0, 1]");
-  if (o.dt < 0.0) throw bad(s, "solver.dt", std::to_string(o.dt), "must not be negative");
+  if (o.dt < 0.0) throw bad(s, "solver.dt_us", fmt::format("{:g}", o.dt * 1e6), "must not be negative");
   if (!(s.output.end_time > 0.0))
     throw bad(s, "output.end_time_ms", std::to_string(s.output.end_time), "must be positive");
   if (o.mpm_shape == "gimp" && r.particles_per_cell < 2)
@@ -325,7 +325,7 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
     double dt = dt_user > 0.0 ? dt_user : s.rod.cfl * dt_stab;
     if (dt > dt_stab * (1.0 + 1e-9) && !s.solver.force_dt)
       throw SolverError("mpm", "cfl", 0, "STEP_ABOVE_STABLE_LIMIT", t,
-                        "solver.dt exceeds h / (C + |v|max) during the run");
+                        "solver.dt_us exceeds h / (C + |v|max) during the run");
     bool hit = false;
     if (t + dt >= t_ev - 1e-9 * dt) {
       dt = t_ev - t;
