@@ -517,6 +517,9 @@ std::vector<ErrorRow> build_rows(const Suite& suite, const std::vector<JobResult
         r.bekker = p->bekker;
         if (!p->note.empty()) r.note += "; " + p->note;
       }
+      for (const auto& s : kSolvers)  // a speed that cannot be right is marked (analysis::flag_unresolved)
+        if (const Wave* w = wave_of(s, k); w && !w->resolved && (!level_all || s == key_solver))
+          r.note += fmt::format("; {} UNRESOLVED: {}", s, w->unresolved_reason);
       finish_row(r, v, tol.exact_speed, "speed");
       rows.push_back(r);
     }
