@@ -11,6 +11,7 @@
 // --strict and an acceptance band failed; 6 a figure failed under --strict-plots (or validate
 // --strict); 1 anything else.
 // Nothing is written to --out unless the command succeeds.
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <unistd.h>
@@ -56,6 +57,36 @@ void add_common(CLI::App* app, Common& c, const std::string& what, bool input_re
       ->allow_extra_args(false);
 }
 
+std::string lower(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// Every registry (choice key) with its names, for --help.
+std::string registries_text() {
+  std::string out = "Registries (the names each key takes; smawave keys KEY for details):\n";
+  for (const auto& k : smawave::io::key_infos())
+    if (!k.choices.empty())
+      out += fmt::format("  {:<24} {}\n", k.path,
+                         k.choices.size() > 8 ? fmt::format("{} ARKODE tables (smawave keys butcher_table)", k.choices.size())
+                                              : fmt::format("{}", fmt::join(k.choices, ", ")));
+  return out;
+}
+
+// `smawave keys [PATTERN]`: one block per key.
+void print_keys(const std::string& pattern) {
+  int shown = 0;
+  for (const auto& k : smawave::io::key_infos()) {
+    if (!pattern.empty() && lower(k.path).find(lower(pattern)) == std::string::npos) continue;
+    ++shown;
+    std::printf("%-34s %-16s %-8s default %s\n", k.path.c_str(), k.type.c_str(), k.unit.empty() ? "-" : k.unit.c_str(),
+                k.default_text.empty() ? "(none)" : k.default_text.c_str());
+    std::printf("    %s\n", k.description.c_str());
+    if (!k.choices.empty()) std::printf("    choices: %s\n", fmt::format("{}", fmt::join(k.choices, ", ")).c_str());
+  }
+  if (shown == 0) throw smawave::InputError("", "keys", pattern, "no key contains this pattern (smawave keys lists all)");
+}
+
 // --out as given (an empty --out is bad input), or the default folder.
 std::string out_dir(const CLI::App* app, const Common& c, const std::string& fallback) {
   if (app->count("--out") == 0) return fallback;
@@ -89,10 +120,9 @@ int main(int argc, char** argv) {
                "with an exact reference, an MPM rod and a method-of-lines rod on SUNDIALS."};
   app.require_subcommand(1);
   app.set_version_flag("-V,--version", "smawave " + io::version_string());
-  app.footer(fmt::format("Point integrators ([solver] point_integrator): {}\nMOL integrators ([solver] mol_integrator): {}\n"
-                         "Exit status: 0 ok, 2 bad input, 3 solver failure, 4 not implemented yet, 5 validate --strict: a band failed,\n"
-                         "6 a figure failed under --strict-plots.",
-                         fmt::join(point_integrator_names(), ", "), fmt::join(mol_integrator_names(), ", ")));
+  app.footer(registries_text() +
+             "Exit status: 0 ok, 2 bad input, 3 solver failure, 4 not implemented yet, 5 validate --strict: a band failed,\n"
+             "6 a figure failed under --strict-plots.");
 
   Common point_c, run_c, val_c, study_c;
   auto* point = app.add_subcommand("point", "drive one material point through a strain or stress path; writes point.csv");
@@ -124,7 +154,11 @@ int main(int argc, char** argv) {
   study->add_option("--level", study_level, "point, rod or all (default all)")
       ->check(CLI::IsMember({"point", "rod", "all"}));
 
-  auto* keys = app.add_subcommand("keys", "list every case-file key");
+  auto* keys = app.add_subcommand("keys", "every case-file key with its type, unit, default, choices and meaning");
+  std::string key_pattern;
+  bool key_template = false;
+  keys->add_option("pattern", key_pattern, "only keys containing PATTERN (case-insensitive), e.g. mol or E_A");
+  keys->add_flag("--template", key_template, "print a complete commented case file with every default");
 
   try {
     app.parse(argc, argv);
@@ -160,7 +194,8 @@ int main(int argc, char** argv) {
 
   try {
     if (keys->parsed()) {
-      for (const auto& k : io::known_keys()) std::puts(k.c_str());
+      if (key_template) std::fputs(io::case_template().c_str(), stdout);
+      else print_keys(key_pattern);
       return 0;
     }
     if (point->parsed()) {

@@ -32,6 +32,7 @@ struct Key {
   std::string doc;  // unit and meaning, for `smawave --help-keys` and docs
   std::function<void(Scene&, const toml::node&)> set;
   std::function<void(const Scene&, toml::table&)> get;  // writes the resolved value
+  std::vector<std::string> choices = {};  // the registry's names for a choice key
   std::string path() const { return table + "." + name; }
 };
 
@@ -183,6 +184,7 @@ Key choice(std::string tab, std::string name, std::string doc,
   k.get = [ref, name](const Scene& s, toml::table& t) {
     t.insert_or_assign(name, ref(const_cast<Scene&>(s)));
   };
+  k.choices = allowed;
   return k;
 }
 
@@ -243,7 +245,7 @@ const std::vector<Key>& schema() {
     // [material] -- the preset first, so that the keys after it override it.
     {
       Key p{"material", "preset", Type::string,
-            "niti-tension (Table 2) | niti-compression (Table 3)", {}, {}};
+            "parameter set: niti-tension (Table 2) or niti-compression (Table 3); keys after it override it", {}, {}};
       p.set = [](Scene& s, const toml::node& n) {
         auto str = n.as_string();
         if (!str) throw KeyError{"material.preset", node_text(n), "expected a string"};
@@ -254,6 +256,7 @@ const std::vector<Key>& schema() {
         }
       };
       p.get = [](const Scene& s, toml::table& t) { t.insert_or_assign("preset", s.material.preset); };
+      p.choices = preset_names();
       k.push_back(std::move(p));
     }
     k.push_back(number("material", "E_A_MPa", "MPa, austenite Young's modulus",
@@ -311,7 +314,7 @@ const std::vector<Key>& schema() {
                        [](S& s) -> double& { return s.material.ref_strain_rate; }, 1.0, positive));
     {
       Key r{"material", "rate_source", Type::string,
-            "nominal | local: strain rate used in the thresholds", {}, {}};
+            "strain rate in the rate-dependent thresholds (eqs. 22a,b): the scene's nominal rate or the point's local rate", {}, {}};
       r.set = [](Scene& s, const toml::node& n) {
         auto str = n.as_string();
         const std::string v = str ? str->get() : "";
@@ -322,6 +325,7 @@ const std::vector<Key>& schema() {
       r.get = [](const Scene& s, toml::table& t) {
         t.insert_or_assign("rate_source", s.material.rate_source == RateSource::local ? "local" : "nominal");
       };
+      r.choices = {"nominal", "local"};
       k.push_back(std::move(r));
     }
     k.push_back(number("material", "temperature_K", "K, temperature of the scene",
@@ -336,7 +340,7 @@ const std::vector<Key>& schema() {
     k.push_back(boolean("physics", "rate_dependence", "strain-rate dependent thresholds on/off",
                         [](S& s) -> bool& { return s.physics.rate_dependence; }));
     // [rod]
-    k.push_back(number("rod", "length_m", "m, rod length",
+    k.push_back(number("rod", "length_m", "m, rod length, from the fixed end x = 0 to the loaded end",
                        [](S& s) -> double& { return s.rod.length; }, 1.0, positive));
     k.push_back(number("rod", "density_kg_m3", "kg/m^3, density (not given by the paper)",
                        [](S& s) -> double& { return s.rod.density; }, 1.0, positive));
@@ -348,7 +352,7 @@ const std::vector<Key>& schema() {
                        [](S& s) -> double& { return s.rod.cfl; }, 1.0, positive));
     // [loading]
     {
-      Key kind{"loading", "kind", Type::string, "traction | velocity, applied at x = L", {}, {}};
+      Key kind{"loading", "kind", Type::string, "what the loaded end x = L is given: a traction (stress) or a velocity", {}, {}};
       kind.set = [](Scene& s, const toml::node& n) {
         auto str = n.as_string();
         const std::string v = str ? str->get() : "";
@@ -359,6 +363,7 @@ const std::vector<Key>& schema() {
       kind.get = [](const Scene& s, toml::table& t) {
         t.insert_or_assign("kind", s.loading.kind == LoadKind::velocity ? "velocity" : "traction");
       };
+      kind.choices = {"traction", "velocity"};
       k.push_back(std::move(kind));
     }
     {
@@ -413,13 +418,13 @@ const std::vector<Key>& schema() {
       k.push_back(std::move(ramp));
     }
     // [solver]
-    k.push_back(choice("solver", "rod", "mpm | mol | reference",
+    k.push_back(choice("solver", "rod", "rod solver: material point method, method of lines, or the exact reference",
                        [](S& s) -> std::string& { return s.solver.rod; }, {"mpm", "mol", "reference"}));
     k.push_back(choice("solver", "point_integrator",
-                       "arkode-dirk | arkode-erk | cvode-bdf | semi-implicit | return-map",
+                       "integrator of the constitutive ODE at each material point (MPM rod, point paths)",
                        [](S& s) -> std::string& { return s.solver.point_integrator; },
                        {"arkode-dirk", "arkode-erk", "cvode-bdf", "semi-implicit", "return-map"}));
-    k.push_back(choice("solver", "mol_integrator", "erk | imex | mri | bdf",
+    k.push_back(choice("solver", "mol_integrator", "time integrator of the method-of-lines rod",
                        [](S& s) -> std::string& { return s.solver.mol_integrator; },
                        {"erk", "imex", "mri", "bdf"}));
     k.push_back(number("solver", "rtol", "-, relative tolerance (rod integrator and point integrator)",
@@ -432,8 +437,15 @@ const std::vector<Key>& schema() {
                        [](S& s) -> double& { return s.solver.point.atol[0]; }, MPa, positive));
     k.push_back(number("solver", "point_atol_strain", "-, point integrator absolute tolerance on strains",
                        [](S& s) -> double& { return s.solver.point.atol[1]; }, 1.0, positive));
-    k.push_back(choice("solver", "butcher_table", "ARKODE table name for arkode-dirk / arkode-erk (empty: default)",
+    k.push_back(choice("solver", "butcher_table",
+                       "ARKODE table name for arkode-dirk (a DIRK table) or arkode-erk (an ERK table); empty: default",
                        [](S& s) -> std::string& { return s.solver.point.butcher_table; }, {}));
+    {
+      auto tables = arkode_table_names(true);
+      const auto& erk = arkode_table_names(false);
+      tables.insert(tables.end(), erk.begin(), erk.end());
+      k.back().choices = tables;  // checked against the integrator's family in validate()
+    }
     k.push_back(integer("solver", "order", "ARKODE method order 2..5 (0: default)",
                         [](S& s) -> int& { return s.solver.point.order; }, 0));
     k.push_back(number("solver", "fixed_step_us", "us, fixed internal step of the point integrator (0: adaptive)",
@@ -446,11 +458,11 @@ const std::vector<Key>& schema() {
                        [](S& s) -> double& { return s.solver.point.iter_tol; }, 1.0, positive));
     k.push_back(boolean("solver", "rootfinding", "locate flow switching and n = 1 by rootfinding",
                         [](S& s) -> bool& { return s.solver.point.rootfinding; }));
-    k.push_back(choice("solver", "mpm_update", "usl | usf | musl",
+    k.push_back(choice("solver", "mpm_update", "MPM update order: update stress last, first, or modified USL",
                        [](S& s) -> std::string& { return s.solver.mpm_update; }, {"usl", "usf", "musl"}));
-    k.push_back(choice("solver", "mpm_shape", "linear | gimp | bspline2",
+    k.push_back(choice("solver", "mpm_shape", "MPM shape functions: linear hats, GIMP, quadratic B-splines",
                        [](S& s) -> std::string& { return s.solver.mpm_shape; }, {"linear", "gimp", "bspline2"}));
-    k.push_back(choice("solver", "mpm_traction", "boundary_node | layers (eq. 48)",
+    k.push_back(choice("solver", "mpm_traction", "how the MPM rod applies the end traction: at the boundary node or over layers (eq. 48)",
                        [](S& s) -> std::string& { return s.solver.mpm_traction; }, {"boundary_node", "layers"}));
     k.push_back(integer("solver", "mpm_traction_layers", "h of eq. (48)",
                         [](S& s) -> int& { return s.solver.mpm_traction_layers; }, 1));
@@ -469,9 +481,9 @@ const std::vector<Key>& schema() {
                         [](S& s) -> bool& { return s.solver.force_dt; }));
     k.push_back(number("solver", "dt_us", "us, MPM time step (0: from the CFL condition)",
                        [](S& s) -> double& { return s.solver.dt; }, 1e-6, nonnegative));
-    k.push_back(choice("solver", "mol_scheme", "godunov (1st order) | muscl (2nd order)",
+    k.push_back(choice("solver", "mol_scheme", "MOL reconstruction: godunov (1st order) or muscl (2nd order)",
                        [](S& s) -> std::string& { return s.solver.mol_scheme; }, {"godunov", "muscl"}));
-    k.push_back(choice("solver", "mol_limiter", "minmod | mc | vanleer",
+    k.push_back(choice("solver", "mol_limiter", "MOL slope limiter of the muscl reconstruction",
                        [](S& s) -> std::string& { return s.solver.mol_limiter; }, {"minmod", "mc", "vanleer"}));
     k.push_back(number("solver", "mol_atol_stress_MPa", "MPa, MOL absolute tolerance on stresses (0: atol times the load)",
                        [](S& s) -> double& { return s.solver.mol_atol_stress; }, MPa, nonnegative));
@@ -493,12 +505,12 @@ const std::vector<Key>& schema() {
       };
       k.push_back(std::move(ms));
     }
-    k.push_back(choice("solver", "backbone", "driven | rate_independent (reference)",
+    k.push_back(choice("solver", "backbone", "stress-strain backbone of the exact reference: driven at the nominal rate, or rate independent",
                        [](S& s) -> std::string& { return s.solver.backbone; }, {"driven", "rate_independent"}));
     k.push_back(integer("solver", "reference_segments", "polygon segments of the reference backbone",
                         [](S& s) -> int& { return s.solver.reference_segments; }, 1));
     // [point]
-    k.push_back(choice("point", "control", "strain | stress",
+    k.push_back(choice("point", "control", "what the point path prescribes: strain or stress",
                        [](S& s) -> std::string& { return s.point.control; }, {"strain", "stress"}));
     k.push_back(number("point", "strain_rate_per_s", "1/s, strain rate of the point path",
                        [](S& s) -> double& { return s.point.strain_rate; }, 1.0, positive));
@@ -520,7 +532,7 @@ const std::vector<Key>& schema() {
                              [](S& s) -> std::vector<double>& { return s.output.gauges; }, 1.0, nonnegative));
     k.push_back(integer("output", "profile_points", "samples per profile (0: one per cell)",
                         [](S& s) -> int& { return s.output.profile_points; }, 0));
-    k.push_back(number("output", "xt_interval_ms", "ms between x-t snapshots (0: auto)",
+    k.push_back(number("output", "xt_interval_ms", "ms, time between x-t snapshots (0: end time / 300)",
                        [](S& s) -> double& { return s.output.xt_interval; }, 1e-3, nonnegative));
     k.push_back(boolean("output", "plots", "write PNG figures",
                         [](S& s) -> bool& { return s.output.plots; }));
@@ -615,6 +627,92 @@ std::string nearest(const std::string& word, const std::vector<std::string>& can
   }
   const std::size_t limit = std::max<std::size_t>(2, word.size() / 3);
   return best_d <= limit ? best : std::string{};
+}
+
+namespace {
+
+// A TOML value in its shortest form (0.3, not 0.29999999999999999; 53453.0 stays a float).
+std::string short_toml(const toml::node& n) {
+  if (auto f = n.as_floating_point()) {
+    std::string v = fmt::format("{}", f->get());
+    if (v.find_first_of(".eE") == std::string::npos && v.find("inf") == std::string::npos &&
+        v.find("nan") == std::string::npos)
+      v += ".0";
+    return v;
+  }
+  if (auto str = n.as_string()) return '"' + str->get() + '"';
+  if (auto arr = n.as_array()) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < arr->size(); ++i) out += (i ? ", " : "") + short_toml(*arr->get(i));
+    return out + "]";
+  }
+  std::ostringstream os;
+  n.visit([&](auto&& v) { os << v; });
+  return os.str();
+}
+
+}  // namespace
+
+std::vector<KeyInfo> key_infos() {
+  static const char* type_names[] = {"number", "integer", "boolean", "string", "array of numbers"};
+  const Scene defaults;
+  std::vector<KeyInfo> out;
+  for (const auto& k : schema()) {
+    KeyInfo info;
+    info.path = k.path();
+    info.type = type_names[static_cast<int>(k.type)];
+    // "MPa, austenite Young's modulus" -> unit MPa and the description.
+    const auto comma = k.doc.find(", ");
+    const std::string head = comma == std::string::npos ? "" : k.doc.substr(0, comma);
+    if (!head.empty() && head.size() <= 8 && head.find(' ') == std::string::npos) {
+      info.unit = head;
+      info.description = k.doc.substr(comma + 2);
+    } else {
+      info.description = k.doc;
+    }
+    if (info.unit == "-") info.unit = "1";
+    toml::table t;
+    k.get(defaults, t);
+    if (const toml::node* n = t.get(k.name)) info.default_text = short_toml(*n);
+    if (k.path() == "material.preset" && info.default_text == "\"\"") info.default_text = "\"niti-tension\"";
+    info.choices = k.choices;
+    out.push_back(std::move(info));
+  }
+  return out;
+}
+
+std::string case_template() {
+  std::ostringstream os;
+  os << "# A complete smawave case file: every key with its default (smawave keys --template).\n"
+        "# Units are spelled in the key names; SI inside the program. Delete what you do not change.\n"
+        "title = \"my scene\"\n";
+  std::string table;
+  for (const auto& k : key_infos()) {
+    const auto dot = k.path.find('.');
+    const std::string tab = k.path.substr(0, dot), name = k.path.substr(dot + 1);
+    if (tab != table) {
+      os << "\n[" << tab << "]\n";
+      table = tab;
+    }
+    os << "# " << k.description << " (" << k.type << (k.unit.empty() ? "" : ", " + k.unit) << ")";
+    if (!k.choices.empty() && k.choices.size() <= 8) {
+      std::string list;
+      for (const auto& c : k.choices) list += (list.empty() ? "" : " | ") + c;
+      os << ": " << list;
+    }
+    os << "\n";
+    // The loading history has no default: an example (the elastic load of Fig. 12).
+    if (k.path == "loading.times_ms") { os << "times_ms = [0.0]  # example\n"; continue; }
+    if (k.path == "loading.values_MPa") { os << "values_MPa = [150.0]  # example\n"; continue; }
+    if (k.path == "loading.values_m_per_s") { os << "# values_m_per_s = [1.0]  # for kind = \"velocity\"\n"; continue; }
+    if (k.default_text.empty()) { os << "# " << name << " =\n"; continue; }
+    if (k.default_text == "\"\"" || k.default_text == "[]") {
+      os << name << " = " << k.default_text << "  # empty: the default described above\n";
+      continue;
+    }
+    os << name << " = " << k.default_text << "\n";
+  }
+  return os.str();
 }
 
 std::vector<std::string> known_keys() {

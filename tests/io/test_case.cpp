@@ -187,3 +187,34 @@ BOOST_AUTO_TEST_CASE(stale_staging_of_a_dead_process_is_removed) {
   }
   fs::remove_all(root);
 }
+
+BOOST_AUTO_TEST_CASE(every_key_explains_itself) {
+  const auto infos = io::key_infos();
+  BOOST_TEST(infos.size() == io::known_keys().size());
+  for (const auto& k : infos) {
+    BOOST_TEST_CONTEXT(k.path) {
+      BOOST_TEST(!k.type.empty());
+      BOOST_TEST(k.description.size() > 10u);
+      // Only the loading history has no default.
+      if (k.path.rfind("loading.", 0) != 0 || k.path == "loading.kind" || k.path == "loading.ramp")
+        BOOST_TEST(!k.default_text.empty());
+      // A key that spells a unit in its name has that unit.
+      for (const char* u : {"_MPa", "_ms", "_m_per_s", "_kg_m3", "_per_s", "_us", "_GiB"})
+        if (k.path.size() > std::string(u).size() &&
+            k.path.compare(k.path.size() - std::string(u).size(), std::string::npos, u) == 0)
+          BOOST_TEST(!k.unit.empty());
+      if (k.type == "string" && k.path != "solver.butcher_table") BOOST_TEST(!k.choices.empty());
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(the_template_is_a_case_with_every_default) {
+  const auto lc = io::load_case_text(io::case_template(), "template.toml");
+  const Scene defaults;
+  BOOST_TEST(lc.scene.material.E_A == defaults.material.E_A);
+  BOOST_TEST(lc.scene.rod.cells == defaults.rod.cells);
+  BOOST_TEST(lc.scene.solver.mol_integrator == defaults.solver.mol_integrator);
+  BOOST_TEST(lc.scene.limits.memory_GiB == defaults.limits.memory_GiB);
+  for (const auto& k : io::known_keys())
+    if (k != "loading.values_m_per_s") BOOST_TEST(io::case_template().find("\n" + k.substr(k.find('.') + 1) + " = ") != std::string::npos, k);
+}

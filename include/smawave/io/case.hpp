@@ -21,6 +21,20 @@ LoadedCase load_case(const std::string& path, const std::vector<std::string>& ov
 LoadedCase load_case_text(const std::string& toml_text, const std::string& name,
                           const std::vector<std::string>& overrides = {});
 
+// What `smawave keys` prints: every key with its type, unit, default, choices and description.
+struct KeyInfo {
+  std::string path;          // "material.E_A_MPa"
+  std::string type;          // number | integer | boolean | string | array of numbers
+  std::string unit;          // "MPa", "1" for dimensionless, "" where none applies
+  std::string default_text;  // the default as TOML ("" where there is none)
+  std::vector<std::string> choices;  // a registry's names (choice keys)
+  std::string description;
+};
+std::vector<KeyInfo> key_infos();
+// A complete commented case file with every default (`smawave keys --template`); it runs as
+// it is (with an example load).
+std::string case_template();
+
 // Every key the schema knows, as "table.key" (for help and for nearest-key suggestions).
 std::vector<std::string> known_keys();
 // Levenshtein-nearest of `candidates` to `word` (empty if nothing is reasonably close).
