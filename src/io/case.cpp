@@ -838,8 +838,9 @@ LoadedCase load_table(toml::table root, Origins& origins, const std::vector<std:
   origins.root = &root;
   for (const auto& o : overrides) apply_override(root, o, origins);
   check_unknown_keys(root, origins);
-  if (!root.get("output") || !root["output"]["end_time_ms"])
-    throw InputError(file, "output.end_time_ms", "", "missing required key");
+  // A rod scene (one with a [loading] history) says how long it runs; a point path does not need it.
+  if (root.get("loading") && !root["output"]["end_time_ms"])
+    throw InputError(file, "output.end_time_ms", "", "missing required key (a rod scene says how long it runs)");
   if (!root.get("material") || !root["material"]["preset"])
     throw InputError(file, "material.preset", "", "missing required key (niti-tension or niti-compression)");
 

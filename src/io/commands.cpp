@@ -60,12 +60,14 @@ void run_point(const LoadedCase& lc, const OutputStage& stage, std::vector<std::
   const auto rows = drive_point(model, *integ, path, s.rod.density);
   std::ofstream out(stage.file("point.csv"));
   if (!out) throw InputError("", "--out", stage.final_dir().string(), "cannot write point.csv");
-  out << "time_s,strain,stress_MPa,eps_tr,eps_p,n,R_MPa,stage,speed_m_per_s\n";
+  out << "time_ms,strain,stress_MPa,eps_tr,eps_p,n,R_MPa,stage,speed_m_per_s\n";
   for (const auto& r : rows)
-    out << fmt::format("{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.6g},{:.6g},{},{:.6g}\n", finite(r.t, "point time"),
-                       finite(r.strain, "point strain"), units::Pa_to_MPa(finite(r.stress, "point stress")),
-                       finite(r.eps_tr, "point eps_tr"), finite(r.eps_p, "point eps_p"), finite(r.n, "point n"),
-                       units::Pa_to_MPa(finite(r.R, "point R")), stage_name(r.stage), finite(r.speed, "point speed"));
+    out << fmt::format("{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.6g},{:.6g},{},{:.6g}\n",
+                       units::s_to_ms(finite(r.t, "point time")), clean(finite(r.strain, "point strain"), kTinyStrain),
+                       clean(units::Pa_to_MPa(finite(r.stress, "point stress")), kTinyMPa),
+                       clean(finite(r.eps_tr, "point eps_tr"), kTinyStrain), clean(finite(r.eps_p, "point eps_p"), kTinyStrain),
+                       clean(finite(r.n, "point n"), kTinyStrain), clean(units::Pa_to_MPa(finite(r.R, "point R")), kTinyMPa),
+                       stage_name(r.stage), finite(r.speed, "point speed"));
   out.close();
   const auto& st = integ->stats();
   write_json_file(stage.file("point_stats.json"),

@@ -1,6 +1,8 @@
 #include "smawave/io/output.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
@@ -24,6 +26,7 @@
 #include "smawave/core/error.hpp"
 #include "smawave/core/units.hpp"
 #include "smawave/io/process.hpp"
+#include "smawave/reference/reference.hpp"
 
 #ifndef SMAWAVE_GIT_COMMIT
 #define SMAWAVE_GIT_COMMIT "unknown"
@@ -144,6 +147,10 @@ void OutputStage::commit() {
   committed_ = true;
 }
 
+double clean(double v, double tiny) {
+  return std::abs(v) < tiny ? 0.0 : v;  // also turns -0.0 into 0
+}
+
 double finite(double v, std::string_view what) {
   if (!std::isfinite(v))
     throw SolverError("output", "finite", 0, "NON_FINITE", 0.0,
@@ -177,6 +184,17 @@ std::ofstream open_out(const fs::path& file) {
   if (!out) throw InputError(file.string(), "--out", file.string(), "cannot write the file");
   out.precision(10);
   return out;
+}
+
+// A statistic whose name carries no unit and whose value is a whole number is a counter, written
+// as a JSON integer ("cells": 1000, not 1000.0).
+bool is_counter(const std::string& name, double v) {
+  static const char* units[] = {"_s", "_m", "_ms", "_MPa", "_J_per_m2", "_per_s", "_error", "_GiB"};
+  for (const char* u : units) {
+    const std::size_t n = std::strlen(u);
+    if (name.size() > n && name.compare(name.size() - n, n, u) == 0) return false;
+  }
+  return v == std::floor(v) && std::abs(v) < 9e15;
 }
 
 void check_json(const json& j, const std::string& path) {
@@ -223,8 +241,10 @@ void write_manifest(const fs::path& file, const LoadedCase& lc, const RunInfo& i
       {"compiler", fmt::format("g++ {}.{}.{}", __GNUC__, __GNUC_MINOR__, __GNUC_PATCHLEVEL__)}};
   m["extra"] = json::parse(extra_json);
   json figs = json::array();
-  for (const auto& f : figure_log())
-    figs.push_back({{"script", f.script}, {"ok", f.ok}, {"message", f.message}});
+  const std::string here = file.parent_path().string();
+  for (const auto& f : figure_log())  // the figures drawn in this folder and below it
+    if (f.folder.rfind(here, 0) == 0)
+      figs.push_back({{"script", f.script}, {"ok", f.ok}, {"message", f.message}});
   m["figures"] = figs;
   write_json_file(file, m);
 }
@@ -236,9 +256,9 @@ void write_profiles_csv(const fs::path& file, const RodResult& r) {
     for (std::size_t i = 0; i < p.x.size(); ++i)
       out << fmt::format("{:.6g},{:.8g},{:.8g},{:.8g},{:.8g}\n", units::s_to_ms(finite(p.t, "profile time")),
                          finite(p.x[i], "profile position"),
-                         units::Pa_to_MPa(finite(p.stress[i], "profile stress")),
-                         finite(p.velocity[i], "profile velocity"),
-                         i < p.strain.size() ? finite(p.strain[i], "profile strain") : 0.0);
+                         clean(units::Pa_to_MPa(finite(p.stress[i], "profile stress")), kTinyMPa),
+                         clean(finite(p.velocity[i], "profile velocity"), kTinyVelocity),
+                         i < p.strain.size() ? clean(finite(p.strain[i], "profile strain"), kTinyStrain) : 0.0);
 }
 
 void write_gauges_csv(const fs::path& file, const RodResult& r) {
@@ -248,8 +268,8 @@ void write_gauges_csv(const fs::path& file, const RodResult& r) {
     for (std::size_t i = 0; i < g.t.size(); ++i)
       out << fmt::format("{:.8g},{:.6g},{:.8g},{:.8g}\n", units::s_to_ms(finite(g.t[i], "gauge time")),
                          finite(g.x, "gauge position"),
-                         units::Pa_to_MPa(finite(g.stress[i], "gauge stress")),
-                         i < g.velocity.size() ? finite(g.velocity[i], "gauge velocity") : 0.0);
+                         clean(units::Pa_to_MPa(finite(g.stress[i], "gauge stress")), kTinyMPa),
+                         i < g.velocity.size() ? clean(finite(g.velocity[i], "gauge velocity"), kTinyVelocity) : 0.0);
 }
 
 void write_xt_csv(const fs::path& file, const RodResult& r) {
@@ -260,7 +280,7 @@ void write_xt_csv(const fs::path& file, const RodResult& r) {
     for (std::size_t ix = 0; ix < xt.x.size(); ++ix)
       out << fmt::format("{:.6g},{:.6g},{:.6g}\n", units::s_to_ms(finite(xt.t[it], "x-t time")),
                          finite(xt.x[ix], "x-t position"),
-                         units::Pa_to_MPa(finite(xt.at(it, ix), "x-t stress")));
+                         clean(units::Pa_to_MPa(finite(xt.at(it, ix), "x-t stress")), kTinyMPa));
 }
 
 void write_summary_json(const fs::path& file, const RodResult& r, const Scene& s) {
@@ -275,8 +295,8 @@ void write_summary_json(const fs::path& file, const RodResult& r, const Scene& s
            {"speed_stderr_m_per_s", w.speed_stderr},
            {"speed_leading_m_per_s", w.speed_leading},
            {"speed_trailing_m_per_s", w.speed_trailing},
-           {"stress_ahead_MPa", units::Pa_to_MPa(w.stress_ahead)},
-           {"stress_behind_MPa", units::Pa_to_MPa(w.stress_behind)},
+           {"stress_ahead_MPa", clean(units::Pa_to_MPa(w.stress_ahead), kTinyMPa)},
+           {"stress_behind_MPa", clean(units::Pa_to_MPa(w.stress_behind), kTinyMPa)},
            {"born_ms", units::s_to_ms(w.born_t)},
            {"born_m", w.born_x},
            {"samples", w.samples},
@@ -298,16 +318,18 @@ void write_summary_json(const fs::path& file, const RodResult& r, const Scene& s
   json energy = json::array();
   for (const auto& e : r.energy)
     energy.push_back({{"time_ms", units::s_to_ms(e.t)},
-                      {"external_work_J", e.external_work},
-                      {"kinetic_J", e.kinetic},
-                      {"stored_J", e.stored},
-                      {"dissipated_J", e.dissipated},
+                      {"external_work_J_per_m2", e.external_work},
+                      {"kinetic_J_per_m2", e.kinetic},
+                      {"stored_J_per_m2", e.stored},
+                      {"dissipated_J_per_m2", e.dissipated},
                       {"balance_error", e.balance_error}});
   j["energy"] = energy;
   json stats = json::object();
-  for (const auto& [k, v] : r.stats) stats[k] = v;
+  for (const auto& [k, v] : r.stats) stats[k] = is_counter(k, v) ? json(static_cast<std::int64_t>(v)) : json(v);
   j["stats"] = stats;
   j["notes"] = r.notes;
+  const ReferenceValidity rv = reference_validity(s);
+  j["reference"] = {{"exact", rv.exact}, {"note", rv.why}};
   write_json_file(file, j);
 }
 

@@ -20,6 +20,7 @@
 
 #include "smawave/analysis/fronts.hpp"
 #include "smawave/core/error.hpp"
+#include "smawave/reference/reference.hpp"
 #include "smawave/core/units.hpp"
 #include "smawave/io/commands.hpp"
 
@@ -715,6 +716,14 @@ void write_report_md(const fs::path& file, const Suite& suite, const ValidationR
   for (const auto& j : rep.jobs) ok += j.status == "ok";
   out << fmt::format("{} jobs, {} ran, {} did not. Bands: {} checked, {} failed.\n\n", rep.jobs.size(), ok,
                      rep.jobs.size() - static_cast<std::size_t>(ok), rep.bands_checked, rep.bands_failed);
+  out << "## The reference per scene\n\n| scene | reference |\n|---|---|\n";
+  std::vector<std::string> listed;
+  for (const auto& j : rep.jobs)
+    if (std::find(listed.begin(), listed.end(), j.scene) == listed.end()) {
+      listed.push_back(j.scene);
+      out << fmt::format("| {} | {} |\n", j.scene, j.reference);
+    }
+  out << "\n";
   out << "## Jobs\n\n| scene | solver | status | method | wall s | message |\n|---|---|---|---|---:|---|\n";
   for (const auto& j : rep.jobs)
     out << fmt::format("| {} | {} | {} | {} | {:.2f} | {} |\n", j.scene, j.solver, j.status, j.result.method, j.wall_s,
@@ -846,6 +855,7 @@ void run_job(const Job& job, const OutputStage& top, const RunInfo& info, JobRes
   const auto t0 = std::chrono::steady_clock::now();
   out.scene = job.scene->name;
   out.solver = job.solver;
+  out.reference = reference_validity(job.lc.scene).why;
   try {
     OutputStage js(top.dir() / job.scene->name / job.solver);
     std::vector<std::string> notes;

@@ -57,14 +57,38 @@ std::string kind_of(const ref::WaveRecord& w) {
   return w.family > 0 ? "reflected_" + base : base;
 }
 
-}  // namespace
-
 // The key that holds the load values, and a value in the key's unit (for messages).
 std::string traction_key(const Scene& sc) {
   return sc.loading.kind == LoadKind::traction ? "loading.values_MPa" : "loading.values_m_per_s";
 }
 double load_value(const Scene& sc, double v) {
   return sc.loading.kind == LoadKind::traction ? units::Pa_to_MPa(v) : v;
+}
+
+}  // namespace
+
+ReferenceValidity reference_validity(const Scene& s) {
+  const auto& ph = s.physics;
+  if (!ph.transformation && !ph.plasticity)
+    return {true, "exact: an elastic scene, whose characteristic solution is exact"};
+  // A traction load that stays elastic even where the fixed end doubles it.
+  const double threshold = ph.transformation ? s.material.sigma_s0_tr : s.material.sigma_y0_p;
+  if (s.loading.kind == LoadKind::traction && !s.loading.history.empty() &&
+      2.0 * s.loading.history.max_abs() < threshold)
+    return {true, fmt::format("exact: twice the load ({:g} MPa, the stress after reflection) stays below the first "
+                              "threshold ({:g} MPa), so the rod stays elastic",
+                              units::Pa_to_MPa(2.0 * s.loading.history.max_abs()), units::Pa_to_MPa(threshold))};
+  const double sigma_s = s.material.sigma_s0_tr;
+  double z = ph.transformation ? s.material.Z1 : 0.0;
+  if (ph.plasticity) z = std::max(z, s.material.Z2);
+  if (s.solver.backbone == "rate_independent" && z <= kExactOverstress * sigma_s)
+    return {true, fmt::format("exact in the rate-independent limit: overstress scale {:g} MPa is at most {:g} of "
+                              "sigma_s0 = {:g} MPa",
+                              units::Pa_to_MPa(z), kExactOverstress, units::Pa_to_MPa(sigma_s))};
+  return {false, fmt::format("not exact for this scene: the solution on the {} backbone (the rate-independent "
+                             "p-system of that curve); the viscous law (overstress scale {:g} MPa) spreads fronts into "
+                             "relaxation waves whose speeds the backbone does not give",
+                             s.solver.backbone, units::Pa_to_MPa(z))};
 }
 
 RodResult run_reference(const Scene& sc) {

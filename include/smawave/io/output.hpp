@@ -48,6 +48,10 @@ struct RunInfo {
 // The one finite check of every number smawave writes (CSV and JSON): a NaN or an infinity is a
 // solver failure (SolverError, exit 3) and, since outputs are staged, nothing is written.
 double finite(double v, std::string_view what);
+// Values below these magnitudes are written as 0 (round-off, not results: 4.9e-262 MPa ahead of a
+// front, -0.0 in a table); docs/outputs.md.
+inline constexpr double kTinyMPa = 1e-9, kTinyVelocity = 1e-12, kTinyStrain = 1e-15;
+double clean(double v, double tiny);
 // A JSON file, after every number in it passed finite().
 void write_json_file(const std::filesystem::path& file, const nlohmann::json& j);
 

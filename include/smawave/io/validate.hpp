@@ -91,6 +91,7 @@ struct JobResult {
   double wall_s = 0.0;
   RodResult result;
   std::vector<GaugeSpeed> xcorr;    // per result.waves entry: the cross-correlation speed
+  std::string reference;            // whether the reference is exact for the scene, and why
 };
 
 // One row of errors.csv.

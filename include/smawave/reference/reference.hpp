@@ -25,6 +25,18 @@ namespace smawave {
 //  - notes and stats: where the solution unloads outside an elastic stage (validity), counts.
 // Throws InputError for a load the backbone cannot carry, a history that changes sign, an
 // unknown backbone; SolverError when the backbone's point integration fails.
+// Whether the reference is the exact solution of the scene, or only the solution on a backbone
+// that the scene's viscous law departs from. Exact: an elastic scene, or a traction load whose
+// double (after reflection) stays below the first threshold; or the rate_independent
+// backbone with overstress scales Z1 (and Z2 with plasticity) at most kExactOverstress of the
+// transformation start stress (the viscous rod is then within that fraction of the backbone).
+inline constexpr double kExactOverstress = 1e-3;
+struct ReferenceValidity {
+  bool exact = false;
+  std::string why;  // one sentence for summary.json and the report
+};
+ReferenceValidity reference_validity(const Scene& s);
+
 RodResult run_reference(const Scene& scene);
 
 }  // namespace smawave

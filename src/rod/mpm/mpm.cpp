@@ -403,7 +403,7 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
   res.stats["particle_updates_per_s"] = cpu > 0.0 ? np * static_cast<double>(steps) / cpu : 0.0;
   res.stats["grid_nodes"] = static_cast<double>(G.size());
   res.stats["end_position_m"] = kernel.end_position();
-  res.stats["viscous_dissipated_J"] = kernel.viscous_work();
+  res.stats["viscous_dissipated_J_per_m2"] = kernel.viscous_work();
   return res;
 }
 
