@@ -3,6 +3,7 @@
 and the tangent wave speed against strain (the paper's Fig. 8). Usage: plot_point.py DIR [TITLE]"""
 import os
 import sys
+import textwrap
 
 import matplotlib
 matplotlib.use("Agg")
@@ -23,7 +24,7 @@ def main():
         a2.plot(data["strain"][sel], data["speed_m_per_s"][sel], ".", ms=2, label=str(st))
     a1.set_xlabel("strain")
     a1.set_ylabel("stress (MPa)")
-    a1.set_title(title)
+    a1.set_title("\n".join(textwrap.wrap(title, 50)))
     a1.legend(markerscale=5)
     a1.grid(alpha=0.3)
     a2.set_xlabel("strain")

@@ -853,6 +853,7 @@ LoadedCase load_table(toml::table root, Origins& origins, const std::vector<std:
     if (auto dot = stem.rfind(".toml"); dot != std::string::npos) stem = stem.substr(0, dot);
     s.name = stem;
   }
+  if (auto t = root["title"].value<std::string>()) s.title = *t;
   LoadingScratch scratch;
   g_loading = &scratch;
   try {

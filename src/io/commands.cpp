@@ -39,7 +39,8 @@ RodResult run_scene(const LoadedCase& lc, const OutputStage& stage, std::vector<
   for (const auto& n : r.notes) notes.push_back(n);
   if (s.output.plots) {
     std::string note;
-    run_plot_script("plot_run.py", {stage.dir().string(), s.name + " (" + r.solver + ")"}, note);  // recorded in figure_log()
+    run_plot_script("plot_run.py", {stage.dir().string(), (s.title.empty() ? s.name : s.title) + " (" + r.solver + ")"},
+                    note);  // recorded in figure_log()
   }
   return r;
 }
@@ -83,7 +84,7 @@ void run_point(const LoadedCase& lc, const OutputStage& stage, std::vector<std::
                                  {"not_converged", st.not_converged}});
   if (s.output.plots) {
     std::string note;
-    run_plot_script("plot_point.py", {stage.dir().string(), s.name}, note);  // recorded in figure_log()
+    run_plot_script("plot_point.py", {stage.dir().string(), s.title.empty() ? s.name : s.title}, note);  // recorded in figure_log()
   }
 #else
   (void)lc;

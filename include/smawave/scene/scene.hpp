@@ -98,6 +98,7 @@ struct Limits {
 struct Scene {
   std::string name;    // case-file stem
   std::string source;  // case-file path ("" when built in code)
+  std::string title;   // the case file's title (for figures and reports; "" when it has none)
   MaterialParams material;
   Physics physics;
   RodGeometry rod;
