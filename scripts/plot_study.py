@@ -22,6 +22,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 
 
 def read(path):
@@ -116,18 +117,29 @@ def work_precision(d):
         fig.savefig(os.path.join(d, "work_precision_point.png"), dpi=120)
         plt.close(fig)
     if rod:
-        fig, ax = plt.subplots(figsize=(8.5, 6))
+        # Colour per method family (solver and integrator), marker per variant (sweep and the
+        # rest of the method name), the legend outside the axes: 13 series stay distinguishable.
+        fig, ax = plt.subplots(figsize=(11, 6))
         ser = line_series(rod, ["solver", "method", "sweep"], "cpu_s")
+        families = sorted({(k[0], k[1].split("/")[0]) for k in ser})
+        palette = plt.cm.tab10(np.linspace(0, 1, 10))
+        colour = {f: palette[i % 10] for i, f in enumerate(families)}
+        markers = "osD^vP*Xh<>"
+        variants = sorted({(k[2], "/".join(k[1].split("/")[1:])) for k in ser})
+        marker = {v: markers[i % len(markers)] for i, v in enumerate(variants)}
         for (solver, method, sweep), pts in sorted(ser.items()):
-            style = "o-" if sweep == "resolution" else "s--"
-            labelled_line(ax, [p[0] for p in pts], pts, style, f"{solver} {method} ({sweep})")
+            fam = (solver, method.split("/")[0])
+            var = (sweep, "/".join(method.split("/")[1:]))
+            ys = [p[1] for p in pts]
+            ax.loglog([p[0] for p in pts], ys, linestyle="-" if sweep == "resolution" else "--",
+                      marker=marker[var], color=colour[fam], ms=5, label=f"{solver} {method} ({sweep})")
         ax.set_xlabel("CPU time of the run (s)")
         ax.set_ylabel("error: max(arrival-time error, L1 profile error)")
         ax.set_title(f"rod level: {rod[0]['problem']}")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=7, ncol=2)
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), frameon=False)
         fig.tight_layout()
-        fig.savefig(os.path.join(d, "work_precision_rod.png"), dpi=120)
+        fig.savefig(os.path.join(d, "work_precision_rod.png"), dpi=150, bbox_inches="tight")
         plt.close(fig)
 
         fig, ax = plt.subplots(figsize=(8, 6))
