@@ -2,14 +2,21 @@
 // against the cell count, for each integrator, on
 //   - the elastic rod (E = 100 GPa, rho = 8000, 100 MPa step, 0.3 ms), rtol 1e-6;
 //   - the paper's Fig. 10 scene (tension, 500 then 1000 MPa, 0.3 ms), rtol 1e-4.
-// Run:  build/bench/bench_mol --benchmark_filter='Elastic|Fig10' --benchmark_min_time=0.01
+//   - the case files of issue [mol-speed], loaded as `smawave run` loads them (Case/<case>/<integrator>/<cells>):
+//     0 cases/verify_elastic.toml (0.45 ms), 1 cases/fig10_three_wave.toml, 2 cases/stiff_transformation.toml,
+//     3 the same at Table 2 stiffness (Z1 = 10 MPa), 4 cases/stiff_mol.toml, 5 the same at Table 2 stiffness;
+//   - MpmFig10/<cells>: the MPM rod (return map) on cases/fig10_three_wave.toml, for the comparison.
+// Integrators: 0 erk, 1 imex, 2 mri, 3 bdf, 4 ssp, 5 split, 6 local.
+// Run:  build/release/bench/bench_mol --benchmark_filter='Case/0/6/2000|Case/1/6/2000|MpmFig10'
 // Results and targets: docs/perf/mol.md.
 #include <benchmark/benchmark.h>
 
 #include <string>
 
+#include "smawave/io/case.hpp"
 #include "smawave/material/params.hpp"
 #include "smawave/rod/mol.hpp"
+#include "smawave/rod/run.hpp"
 
 namespace {
 
@@ -17,7 +24,7 @@ using smawave::History;
 using smawave::Scene;
 
 const char* integrator(int64_t i) {
-  static const char* names[] = {"erk", "imex", "mri", "bdf"};
+  static const char* names[] = {"erk", "imex", "mri", "bdf", "ssp", "split", "local"};
   return names[i];
 }
 
@@ -63,6 +70,32 @@ void run(benchmark::State& state, const Scene& s) {
   state.SetLabel(s.solver.mol_integrator);
 }
 
+// The case files as `smawave run` reads them (plots off).
+Scene case_scene(int64_t which, int cells, const std::string& integ) {
+  static const char* files[] = {"verify_elastic", "fig10_three_wave", "stiff_transformation",
+                                "stiff_transformation", "stiff_mol", "stiff_mol"};
+  std::vector<std::string> set = {"rod.cells=" + std::to_string(cells), "output.plots=false",
+                                  "solver.rod=\"mol\"", "solver.mol_integrator=\"" + integ + "\""};
+  if (which == 3) set.push_back("material.Z1_MPa=10.0");
+  if (which == 5) { set.push_back("material.Z1_MPa=10.0"); set.push_back("material.Z2_MPa=170.0"); }
+  return smawave::io::load_case(std::string(SMAWAVE_SOURCE_DIR "/cases/") + files[which] + ".toml", set).scene;
+}
+
+void Case(benchmark::State& state) {
+  run(state, case_scene(state.range(0), static_cast<int>(state.range(2)), integrator(state.range(1))));
+}
+
+void MpmFig10(benchmark::State& state) {
+  const Scene s = smawave::io::load_case(SMAWAVE_SOURCE_DIR "/cases/fig10_three_wave.toml",
+                                         {"rod.cells=" + std::to_string(state.range(0)), "output.plots=false"})
+                      .scene;
+  for (auto _ : state) {
+    const smawave::RodResult r = smawave::run_rod(s);
+    benchmark::DoNotOptimize(r.xt.stress.data());
+  }
+  state.SetLabel("mpm/" + s.solver.point_integrator);
+}
+
 void Elastic(benchmark::State& state) {
   run(state, elastic(static_cast<int>(state.range(1)), integrator(state.range(0))));
 }
@@ -72,8 +105,11 @@ void Fig10(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(Elastic)->ArgsProduct({{0, 1, 2, 3}, {250, 500, 1000, 2000}})
+BENCHMARK(Elastic)->ArgsProduct({{0, 1, 2, 3, 4, 5, 6}, {250, 500, 1000, 2000}})
     ->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(Fig10)->ArgsProduct({{0, 1, 2, 3}, {250, 500, 1000, 2000}})
+BENCHMARK(Fig10)->ArgsProduct({{0, 1, 2, 3, 5, 6}, {250, 500, 1000, 2000}})
     ->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(Case)->ArgsProduct({{0, 1, 2, 3, 4, 5}, {0, 1, 2, 3, 4, 5, 6}, {250, 500, 1000, 2000, 4000, 8000}})
+    ->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(MpmFig10)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_MAIN();

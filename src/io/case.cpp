@@ -378,9 +378,11 @@ const std::vector<Key>& schema() {
                        "arkode-dirk | arkode-erk | cvode-bdf | semi-implicit | return-map",
                        [](S& s) -> std::string& { return s.solver.point_integrator; },
                        {"arkode-dirk", "arkode-erk", "cvode-bdf", "semi-implicit", "return-map"}));
-    k.push_back(choice("solver", "mol_integrator", "erk | imex | mri | bdf",
+    k.push_back(choice("solver", "mol_integrator", "erk | imex | mri | bdf | ssp | split | local",
                        [](S& s) -> std::string& { return s.solver.mol_integrator; },
-                       {"erk", "imex", "mri", "bdf"}));
+                       {"erk", "imex", "mri", "bdf", "ssp", "split", "local"}));
+    k.push_back(choice("solver", "mol_ssp", "ssprk104 | ssprk33: SSP table of mol_integrator = ssp | split | local",
+                       [](S& s) -> std::string& { return s.solver.mol_ssp; }, {"ssprk104", "ssprk33"}));
     k.push_back(number("solver", "rtol", "-, relative tolerance (rod integrator and point integrator)",
                        [](S& s) -> double& { return s.solver.rtol; }, 1.0, positive));
     k.push_back(number("solver", "atol", "-, absolute tolerance of the rod integrator (scaled unknowns)",
@@ -428,8 +430,10 @@ const std::vector<Key>& schema() {
                        [](S& s) -> double& { return s.solver.dt; }, 1e-6, nonnegative));
     k.push_back(choice("solver", "mol_scheme", "godunov (1st order) | muscl (2nd order)",
                        [](S& s) -> std::string& { return s.solver.mol_scheme; }, {"godunov", "muscl"}));
-    k.push_back(choice("solver", "mol_limiter", "minmod | mc | vanleer",
-                       [](S& s) -> std::string& { return s.solver.mol_limiter; }, {"minmod", "mc", "vanleer"}));
+    k.push_back(choice("solver", "mol_limiter",
+                       "minmod | mc | vanleer | superbee | hybrid (superbee where no cell of the stencil has flowed, else vanleer)",
+                       [](S& s) -> std::string& { return s.solver.mol_limiter; },
+                       {"minmod", "mc", "vanleer", "superbee", "hybrid"}));
     k.push_back(number("solver", "mol_atol_stress_MPa", "MPa, MOL absolute tolerance on stresses (0: atol times the load)",
                        [](S& s) -> double& { return s.solver.mol_atol_stress; }, MPa, nonnegative));
     k.push_back(number("solver", "mol_atol_velocity_m_per_s", "m/s, MOL absolute tolerance on velocities (0: scaled atol)",
@@ -439,10 +443,11 @@ const std::vector<Key>& schema() {
     k.push_back(integer("solver", "mol_order", "ARKODE method order of the MOL integrator (0: default)",
                         [](S& s) -> int& { return s.solver.mol_order; }, 0));
     {
-      Key ms{"solver", "mol_max_steps", Type::integer, "step budget of one MOL run", {}, {}};
+      Key ms{"solver", "mol_max_steps", Type::integer,
+             "step budget of one MOL run (0: 20 x (ssp, split, local) or 100 x (erk, imex, mri, bdf) the CFL step count, at least 5000)", {}, {}};
       ms.set = [](Scene& s, const toml::node& n) {
         auto i = n.as_integer();
-        if (!i || i->get() < 1) throw KeyError{"solver.mol_max_steps", node_text(n), "must be an integer >= 1"};
+        if (!i || i->get() < 0) throw KeyError{"solver.mol_max_steps", node_text(n), "must be an integer >= 0"};
         s.solver.mol_max_steps = static_cast<long>(i->get());
       };
       ms.get = [](const Scene& s, toml::table& t) {

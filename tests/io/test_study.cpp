@@ -88,7 +88,7 @@ BOOST_AUTO_TEST_CASE(work_precision_csv_holds_every_method) {
   }
   for (const auto& m : mol_integrator_names()) BOOST_TEST(mol_methods.count(m) == 1u, "MOL rod level lacks " << m);
   BOOST_TEST(point_methods.size() == 5u);
-  BOOST_TEST(mol_methods.size() == 4u);
+  BOOST_TEST(mol_methods.size() == mol_integrator_names().size());
 
   // Two points of physics: at rtol 1e-4 the adaptive point integrators are within 1e-3 of the
   // converged path; the 20-cell MOL rod of an elastic scene is within 20 % of the exact solution.

@@ -29,7 +29,7 @@ struct Loading {
 struct SolverOptions {
   std::string rod = "mpm";                    // "mpm" | "mol" | "reference"
   std::string point_integrator = "return-map";
-  std::string mol_integrator = "imex";
+  std::string mol_integrator = "local";        // docs/mol.md: why local
   PointIntegratorOptions point;               // rtol/atol also used by the point integrator
   double rtol = 1e-6;                         // rod-level (MOL) tolerances
   double atol = 1e-9;                         // rod-level scalar absolute tolerance (scaled)
@@ -54,7 +54,7 @@ struct SolverOptions {
   double dt = 0.0;                            // s; 0 = from CFL
   // MOL variants
   std::string mol_scheme = "muscl";           // "godunov" (1st order) | "muscl" (2nd order)
-  std::string mol_limiter = "vanleer";        // "minmod" | "mc" | "vanleer" (docs/mol.md: why not mc)
+  std::string mol_limiter = "hybrid";         // "minmod" | "mc" | "vanleer" | "superbee" | "hybrid" (docs/mol.md)
   // Reference
   std::string backbone = "driven";            // "driven" | "rate_independent"
   int reference_segments = 400;               // polygon segments of the front-tracking curve
@@ -64,7 +64,10 @@ struct SolverOptions {
   double mol_atol_velocity = 0.0;             // m/s
   double mol_atol_strain = 0.0;               // -
   int mol_order = 0;                          // method order (ARKODE tables); 0 = smawave default
-  long mol_max_steps = 2000000;               // step budget of one MOL run (all segments)
+  // Step budget of one MOL run (all segments); 0 = 20 (ssp, split, local) or 100 (erk, imex,
+  // mri, bdf) times the CFL step count T / (rod.cfl dx / c_max), at least 5000 (docs/mol.md).
+  long mol_max_steps = 0;
+  std::string mol_ssp = "ssprk104";           // SSP table of mol_integrator = ssp | split
 };
 
 struct PointControl {

@@ -19,7 +19,7 @@
 namespace smawave {
 
 const std::vector<std::string>& mol_integrator_names() {
-  static const std::vector<std::string> names{"erk", "imex", "mri", "bdf"};
+  static const std::vector<std::string> names{"erk", "imex", "mri", "bdf", "ssp", "split", "local"};
   return names;
 }
 
@@ -71,7 +71,7 @@ RodResult run_mol(const Scene& scene) {
   const std::string& integ = scene.solver.mol_integrator;
   if (std::find(names.begin(), names.end(), integ) == names.end())
     throw InputError(scene.source, "solver.mol_integrator", integ,
-                     "unknown MOL integrator (known: erk, imex, mri, bdf)");
+                     "unknown MOL integrator (known: erk, imex, mri, bdf, ssp, split, local)");
   if (!(scene.output.end_time > 0.0))
     throw InputError(scene.source, "output.end_time", std::to_string(scene.output.end_time),
                      "must be positive");
@@ -184,7 +184,9 @@ RodResult run_mol(const Scene& scene) {
       stepper->reset(t, y);
     }
     if (e.t > t + tiny) {
-      stepper->evolve(std::min(e.t, seg_ends[seg]), seg_ends[seg], y);
+      // A profile must be exact: an interpolating (fixed-step) integrator stops on it.
+      const double stop = e.profile >= 0 && stepper->interpolates() ? std::min(e.t, seg_ends[seg]) : seg_ends[seg];
+      stepper->evolve(std::min(e.t, seg_ends[seg]), stop, y);
       t = e.t;
     }
     record(e);

@@ -25,8 +25,10 @@ Limiter parse_limiter(const Scene& s) {
   if (s.solver.mol_limiter == "minmod") return Limiter::minmod;
   if (s.solver.mol_limiter == "mc") return Limiter::mc;
   if (s.solver.mol_limiter == "vanleer") return Limiter::vanleer;
+  if (s.solver.mol_limiter == "superbee") return Limiter::superbee;
+  if (s.solver.mol_limiter == "hybrid") return Limiter::hybrid;
   throw InputError(s.source, "solver.mol_limiter", s.solver.mol_limiter,
-                   "unknown limiter (known: minmod, mc, vanleer)");
+                   "unknown limiter (known: minmod, mc, vanleer, superbee, hybrid)");
 }
 
 }  // namespace
@@ -60,6 +62,10 @@ RodSystem::RodSystem(const Scene& scene)
     lay_.model_index[k++] = P; lay_.model_index[k++] = B; lay_.model_index[k++] = R;
   }
   lay_.nblock = k;
+  for (int j = 0; j < k; ++j) {
+    if (lay_.model_index[j] == TR) itr_ = j;
+    if (lay_.model_index[j] == P) ip_ = j;
+  }
   lay_.iv = k;
   if (scene.physics.elastic()) {
     lay_.per_cell = k + 1;
@@ -138,6 +144,14 @@ struct Mc {
     return std::copysign(std::min(std::abs(c), m2), c) * keep;
   }
 };
+struct Superbee {
+  // max(minmod(2a, b), minmod(a, 2b)): the most compressive TVD limiter.
+  double operator()(double a, double b) const noexcept {
+    const double keep = static_cast<double>(a * b > 0.0);
+    const double x = std::abs(a), y = std::abs(b);
+    return std::copysign(std::max(std::min(2.0 * x, y), std::min(x, 2.0 * y)), a) * keep;
+  }
+};
 struct VanLeer {
   // 2ab/(a+b) where a, b have one sign, written as 2|a||b|/(|a|+|b|) with the sign of a.
   double operator()(double a, double b) const noexcept {
@@ -163,34 +177,50 @@ inline void reconstruct_cell(const Lim& lim, double sm, double vm, double s, dou
 
 }  // namespace
 
+// The neighbours of cell i, with the ghosts: a mirror at the fixed wall (i = 0); at the loaded
+// end (i = N-1) a mirror about the applied traction or the applied velocity.
+inline void RodSystem::neighbours(const double* y, double g, int i, double& sm, double& vm,
+                                  double& sp, double& vp) const noexcept {
+  const int N = lay_.cells, m = lay_.per_cell, iv = lay_.iv;
+  const double* c = y + i * m;
+  if (i > 0) { sm = c[-m]; vm = c[iv - m]; }
+  else { sm = c[0]; vm = -c[iv]; }
+  if (i < N - 1) { sp = c[m]; vp = c[m + iv]; }
+  else {
+    sp = traction_ ? 2.0 * g - c[0] : c[0];
+    vp = traction_ ? c[iv] : 2.0 * g - c[iv];
+  }
+}
+
+template <class Lim>
+void RodSystem::reconstruct_at(const Lim& lim, const double* y, double g, int i) noexcept {
+  double sm, vm, sp, vp;
+  neighbours(y, g, i, sm, vm, sp, vp);
+  const double* c = y + i * lay_.per_cell;
+  reconstruct_cell(lim, sm, vm, c[0], c[lay_.iv], sp, vp, Z_[i], iZ_[i], sL_[i], sR_[i], vL_[i], vR_[i]);
+}
+
 template <class Lim>
 void RodSystem::reconstruct_with(const Lim& lim, const double* y, double g) {
   const int N = lay_.cells, m = lay_.per_cell, iv = lay_.iv;
+  reconstruct_at(lim, y, g, 0);  // the end cells are peeled: no ghost tests in the loop
   double* sL = sL_.data();
   double* sR = sR_.data();
   double* vL = vL_.data();
   double* vR = vR_.data();
   const double* Z = Z_.data();
   const double* iZ = iZ_.data();
-  // Ghosts: mirror at the fixed wall (i = 0); at the loaded end (i = N-1) mirror about the
-  // applied traction or the applied velocity.
-  {
-    const double s = y[0], v = y[iv];
-    reconstruct_cell(lim, s, -v, s, v, y[m], y[m + iv], Z[0], iZ[0], sL[0], sR[0], vL[0], vR[0]);
-  }
   for (int i = 1; i < N - 1; ++i) {
     const double* c = y + i * m;
     reconstruct_cell(lim, c[-m], c[iv - m], c[0], c[iv], c[m], c[m + iv], Z[i], iZ[i], sL[i],
                      sR[i], vL[i], vR[i]);
   }
-  {
-    const int i = N - 1;
-    const double* c = y + i * m;
-    const double s = c[0], v = c[iv];
-    const double sp = traction_ ? 2.0 * g - s : s;
-    const double vp = traction_ ? v : 2.0 * g - v;
-    reconstruct_cell(lim, c[-m], c[iv - m], s, v, sp, vp, Z[i], iZ[i], sL[i], sR[i], vL[i], vR[i]);
-  }
+  reconstruct_at(lim, y, g, N - 1);
+}
+
+bool RodSystem::has_flowed(const double* y, int i) const noexcept {
+  const double* c = y + i * lay_.per_cell;
+  return (itr_ >= 0 && c[itr_] != 0.0) || (ip_ >= 0 && c[ip_] != 0.0);
 }
 
 void RodSystem::reconstruct(const double* y, double g) {
@@ -206,6 +236,22 @@ void RodSystem::reconstruct(const double* y, double g) {
     case Limiter::minmod: reconstruct_with(Minmod{}, y, g); return;
     case Limiter::mc: reconstruct_with(Mc{}, y, g); return;
     case Limiter::vanleer: reconstruct_with(VanLeer{}, y, g); return;
+    case Limiter::superbee: reconstruct_with(Superbee{}, y, g); return;
+    case Limiter::hybrid:
+      // Superbee where the cell and its neighbours have never flowed, van Leer where any of
+      // them carries inelastic strain (docs/mol.md, "Limiter").
+      reconstruct_with(Superbee{}, y, g);
+      if (!lay_.inelastic()) return;
+      {
+        bool prev = false, cur = has_flowed(y, 0);
+        for (int i = 0; i < N; ++i) {
+          const bool next = i + 1 < N && has_flowed(y, i + 1);
+          if (prev || cur || next) reconstruct_at(VanLeer{}, y, g, i);
+          prev = cur;
+          cur = next;
+        }
+      }
+      return;
   }
 }
 
@@ -354,6 +400,22 @@ State1D RodSystem::cell_state(const double* y, int i) const noexcept {
   for (int k = 0; k < lay_.nblock; ++k) v[lay_.model_index[k]] = c[k];
   st = State1D::unpack(v);
   return st;
+}
+
+void RodSystem::set_cell_state(double* y, int i, const State1D& st) const noexcept {
+  const auto v = st.pack();
+  double* c = y + i * lay_.per_cell;
+  for (int k = 0; k < lay_.nblock; ++k) c[k] = v[lay_.model_index[k]];
+}
+
+double RodSystem::current_max_speed(const double* y) const noexcept {
+  const auto& p = scene_.material;
+  if (!lay_.inelastic() || !scene_.physics.transformation || p.E_M <= p.E_A)
+    return units::bar_speed(p.E_A, rho_);  // E(n) <= E_A: the austenite speed bounds them all
+  double emax = 0.0;  // the largest |eps_tr| gives the largest E(n) when E_M > E_A
+  for (int i = 0; i < lay_.cells; ++i) emax = std::max(emax, std::abs(y[i * lay_.per_cell + 1]));
+  const double n = std::min(emax / p.eps_m, 1.0);
+  return units::bar_speed((1.0 - n) * p.E_A + n * p.E_M, rho_);
 }
 
 double RodSystem::strain(const double* y, int i) const noexcept {

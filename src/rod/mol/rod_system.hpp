@@ -10,7 +10,8 @@
 //     sigma* = (ZR sL + ZL sR + ZL ZR (vR - vL)) / (ZL + ZR)
 // First order (godunov): face states are cell averages. Second order (muscl): face states are
 // reconstructed from limited slopes of the characteristic variables w+- = sigma -+ Z v of each
-// cell (minmod, mc or van Leer), so no new extrema appear at a shock. The end faces take the
+// cell (minmod, mc, van Leer, superbee, or hybrid: superbee where no cell of the stencil has
+// flowed, van Leer elsewhere), so no new extrema appear at a shock. The end faces take the
 // boundary condition through the outgoing characteristic. Each cell's strain rate is
 // D_i = (v*_{i+1/2} - v*_{i-1/2}) / dx, which drives its constitutive law.
 //
@@ -33,7 +34,7 @@
 namespace smawave::mol {
 
 enum class Scheme { godunov, muscl };
-enum class Limiter { minmod, mc, vanleer };
+enum class Limiter { minmod, mc, vanleer, superbee, hybrid };
 
 struct Layout {
   int cells = 0;
@@ -59,6 +60,10 @@ class RodSystem {
   double max_speed() const noexcept { return cmax_; }
   // Largest stable explicit step of the wave part: cfl * dx / c_max.
   double stable_step() const noexcept { return cfl_ * dx_ / cmax_; }
+  // The largest characteristic speed sqrt(E(n)/rho) over the cells of the state y (the current
+  // tangent moduli; E_A everywhere in a scene without transformation).
+  double current_max_speed(const double* y) const noexcept;
+  double cfl() const noexcept { return cfl_; }
   std::string method_tag() const;  // "godunov" | "muscl-mc" | ...
 
   // Loading: piecewise-constant histories are held at the value of the current segment, so that a
@@ -77,6 +82,7 @@ class RodSystem {
 
   // Read back.
   State1D cell_state(const double* y, int i) const noexcept;
+  void set_cell_state(double* y, int i, const State1D& st) const noexcept;
   double strain(const double* y, int i) const noexcept;
   double stress(const double* y, int i) const noexcept { return y[i * lay_.per_cell]; }
   double velocity(const double* y, int i) const noexcept { return y[i * lay_.per_cell + lay_.iv]; }
@@ -93,6 +99,12 @@ class RodSystem {
   void reconstruct(const double* y, double g);
   template <class Lim>
   void reconstruct_with(const Lim& lim, const double* y, double g);
+  template <class Lim>
+  void reconstruct_at(const Lim& lim, const double* y, double g, int i) noexcept;
+  void neighbours(const double* y, double g, int i, double& sm, double& vm, double& sp,
+                  double& vp) const noexcept;
+  // Cell i carries inelastic strain (eps_tr or eps_p nonzero): it has flowed at some time.
+  bool has_flowed(const double* y, int i) const noexcept;
   void fluxes(double t, const double* y);  // fills vstar_, sstar_, D_
 
   Scene scene_;
@@ -103,6 +115,7 @@ class RodSystem {
   bool traction_ = true;
   bool ramp_ = false;
   bool local_rate_ = false;
+  int itr_ = -1, ip_ = -1;  // positions of eps_tr and eps_p in a cell (-1: not carried)
   double dx_ = 0, rho_ = 0, area_ = 1, cfl_ = 0.5, cmax_ = 0;
   double seg_value_ = 0.0;
   double stress_scale_ = 1.0;

@@ -10,10 +10,16 @@
 #include <cvode/cvode_ls.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
 
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 
 #include "block_solver.hpp"
+#include "smawave/point/integrator.hpp"
+#include "ssp.hpp"
 
 namespace smawave::mol {
 
@@ -22,9 +28,12 @@ namespace {
 static_assert(ARK_NORMAL == 1 && CV_NORMAL == 1 && ARK_TOO_MUCH_WORK == CV_TOO_MUCH_WORK,
               "evolve_with() passes one itask and tests one flag for ARKODE and CVODE");
 
+class FixedStep;
+
 struct Callback {
   RodSystem* sys = nullptr;
   BlockSolver* bs = nullptr;
+  FixedStep* fixed = nullptr;  // the owner, for the stage/step post-processing of "local"
   std::exception_ptr err;
 };
 
@@ -104,7 +113,7 @@ class Base : public Stepper {
     cb_.sys = &sys;
     cb_.bs = &bs_;
     rtol_ = sys.scene().solver.rtol;
-    budget_ = sys.scene().solver.mol_max_steps;
+    budget_ = step_budget(sys);
     inelastic_ = sys.layout().inelastic();
     order_ = sys.scene().solver.mol_order;
   }
@@ -149,8 +158,15 @@ class Base : public Stepper {
     ck(flag, a.fam, a.evolve_name, tret, detail);
   }
   std::string budget_detail(long used) const {
-    return "step budget solver.mol_max_steps = " + std::to_string(budget_) + " exhausted after " +
-           std::to_string(used) + " steps" +
+    std::map<std::string, double> st;
+    stats(st);
+    std::string s;
+    for (const char* k : {"step_attempts", "rhs_explicit", "rhs_implicit", "err_test_fails",
+                          "nonlin_iters", "nonlin_conv_fails", "lin_iters", "relax_cells"})
+      if (auto it = st.find(k); it != st.end()) s += ", " + std::string(k) + " " + std::to_string(long(it->second));
+    return "step budget " + std::to_string(budget_) + " (solver.mol_max_steps; 0 = 20 or 100 x the CFL step count " +
+           std::to_string(long(std::ceil(sys_.scene().output.end_time / sys_.stable_step()))) +
+           ") exhausted after " + std::to_string(used) + " steps" + s +
            (name_ == "erk" ? ": the constitutive relaxation is stiff for an explicit method; "
                              "use mol_integrator = \"imex\" or \"bdf\""
                            : "");
@@ -365,7 +381,235 @@ class Bdf final : public Base {
   CvodeMemory mem_;
 };
 
+// ---------------------------------------------------------------------------------------------
+// ssp and split (ssp.hpp): one fixed step at a time, h = C_ssp rod.cfl dx / c_max(y).
+class ButcherTable {
+ public:
+  explicit ButcherTable(SspTable t) : t_(std::move(t)) {
+    B_ = check_ptr(ARKodeButcherTable_Create(t_.stages, t_.order, 0, t_.c.data(), t_.A.data(),
+                                             t_.b.data(), nullptr),
+                   "mol", "ARKodeButcherTable_Create");
+  }
+  ~ButcherTable() { ARKodeButcherTable_Free(B_); }
+  ButcherTable(const ButcherTable&) = delete;
+  ButcherTable& operator=(const ButcherTable&) = delete;
+  operator ARKodeButcherTable() const noexcept { return B_; }
+  const SspTable& table() const noexcept { return t_; }
+
+ private:
+  SspTable t_;
+  ARKodeButcherTable B_ = nullptr;
+};
+
+// ssp: explicit; split: Strang splitting with relaxation at fixed strain; local: every stage value
+// (and the step's result) of an inelastic cell is re-computed by the point integrator from the
+// cell's state at the start of the step and the strain increment of the stage.
+enum class Mode { ssp, split, local };
+
+int relax_stage_cb(realtype t, N_Vector y, void* ud);
+
+class FixedStep final : public Base {
+ public:
+  FixedStep(RodSystem& sys, SUNContext ctx, N_Vector y0, Mode mode)
+      : Base(sys, ctx, mode == Mode::ssp ? "ssp" : mode == Mode::split ? "split" : "local"),
+        split_(mode == Mode::split), local_(mode == Mode::local && sys.layout().inelastic()),
+        table_(ssp_table(sys.scene().solver.mol_ssp)), ycur_(sys.layout().size(), ctx),
+        yprev_(sys.layout().size(), ctx) {
+    const Scene& sc = sys.scene();
+    if (split_ && sc.material.rate_source == RateSource::local)
+      throw InputError(sc.source, "solver.mol_integrator", "split",
+                       "the split relaxation runs at zero strain rate and needs material.rate_source = "
+                       "\"nominal\" (use imex or bdf)");
+    N_VScale(1.0, y0, ycur_);
+    const auto F = Family::erkstep;
+    const bool wave_only = mode != Mode::ssp;
+    mem_ = ErkMemory(check_ptr(ERKStepCreate(wave_only ? rhs_cb<&RodSystem::rhs_wave> : rhs_cb<&RodSystem::rhs_full>,
+                                             0.0, y0, ctx),
+                               "mol-" + name_, "ERKStepCreate"));
+    void* m = mem_.get();
+    ck(ERKStepSetErrFile(m, nullptr), F, "ERKStepSetErrFile", 0.0);
+    ck(ERKStepSetUserData(m, &cb_), F, "ERKStepSetUserData", 0.0);
+    ck(ERKStepSetFixedStep(m, step_size()), F, "ERKStepSetFixedStep", 0.0);  // before the table:
+    ck(ERKStepSetTable(m, table_), F, "ERKStepSetTable", 0.0);  // it has no embedding
+    if (split_ || local_) point_ = make_point_integrator(sc.solver.point_integrator, sys.model(), sc.solver.point);
+    if (local_) {
+      cb_.fixed = this;
+      ck(ERKStepSetPostprocessStageFn(m, relax_stage_cb), F, "ERKStepSetPostprocessStageFn", 0.0);
+      ck(ERKStepSetPostprocessStepFn(m, relax_stage_cb), F, "ERKStepSetPostprocessStepFn", 0.0);
+    }
+  }
+  // local: the stage value y at time t of the current step, cell by cell: the point integrator
+  // advances the cell's state at the start of the step (yprev_) over t - t_ with the strain
+  // increment of the stage; elastic trials are exact and cost one test.
+  void relax_stage(double t, double* y) {
+    const double dt = t - t_;
+    if (!(dt > 0.0)) return;
+    const Model1D& model = sys_.model();
+    const Layout& lay = sys_.layout();
+    const double* y0 = yprev_.data();
+    const bool end = t >= t_ + h_now_ * (1.0 - 1e-12);
+    double dis = 0.0, hyp = 0.0;
+    for (int i = 0; i < lay.cells; ++i) {
+      const State1D s0 = sys_.cell_state(y0, i);
+      const double rate = (sys_.strain(y, i) - sys_.strain(y0, i)) / dt;
+      State1D st = s0;
+      double E = 0.0;
+      if (!model.elastic_step(st, rate, dt, E)) {
+        st = s0;
+        point_->advance(st, rate, dt);
+        ++relax_cells_;
+        if (end) {
+          dis += model.dissipation_rate(s0, rate) + model.dissipation_rate(st, rate);
+          hyp += model.hypoelastic_power(s0, rate) + model.hypoelastic_power(st, rate);
+        }
+      }
+      sys_.set_cell_state(y, i, st);
+    }
+    if (end) {
+      const double w = 0.5 * dt * sys_.scene().rod.area * sys_.dx();
+      y[lay.iW() + 1] = y0[lay.iW() + 1] + w * dis;
+      y[lay.iW() + 2] = y0[lay.iW() + 2] + w * hyp;
+    }
+    sys_.relax_evals += relax_cells_ - relax_counted_;
+    relax_counted_ = relax_cells_;
+  }
+  bool interpolates() const override { return true; }
+  void reset(double t, N_Vector y) override {
+    t_ = t;
+    N_VScale(1.0, y, ycur_);
+  }
+  void evolve(double tout, double tstop, N_Vector y) override {
+    const double tiny = 1e-12 * std::max(std::abs(tstop), sys_.scene().output.end_time);
+    while (t_ < tout - tiny) {
+      N_VScale(1.0, ycur_, yprev_);
+      tprev_ = t_;
+      double h = step_size();
+      const bool last = t_ + h * (1.0 + 1e-9) >= tstop;
+      if (last) h = tstop - t_;
+      if (steps_ >= budget_)
+        throw SolverError("mol-" + name_, "step loop", ARK_TOO_MUCH_WORK, "ARK_TOO_MUCH_WORK", t_,
+                          budget_detail(steps_) + ", last step " + std::to_string(h) + " s");
+      if (split_) relax(h / 2);
+      h_now_ = h;
+      wave_step(h);
+      if (split_) relax(h / 2);
+      t_ = last ? tstop : t_ + h;
+      ++steps_;
+      h_last_ = h;
+      progress();
+    }
+    if (t_ - tout <= tiny) {
+      N_VScale(1.0, ycur_, y);
+    } else {  // tprev_ < tout < t_
+      const double w = (tout - tprev_) / (t_ - tprev_);
+      N_VLinearSum(1.0 - w, yprev_, w, ycur_, y);
+    }
+  }
+  void stats(std::map<std::string, double>& s) const override {
+    long v = 0;
+    ERKStepGetNumRhsEvals(mem_.get(), &v);
+    s["steps"] = double(steps_); s["step_attempts"] = double(steps_);
+    s["steps_stability_limited"] = double(steps_); s["steps_accuracy_limited"] = 0;
+    s["rhs_explicit"] = double(v); s["rhs_implicit"] = 0; s["err_test_fails"] = 0;
+    s["nonlin_iters"] = 0; s["lin_iters"] = 0; s["nonlin_conv_fails"] = 0; s["lin_conv_fails"] = 0;
+    s["cfl_number"] = table_.table().ssp_coefficient * sys_.cfl();
+    s["ssp_stages"] = table_.table().stages;
+    s["last_step_s"] = h_last_;
+    if (point_ && relax_cells_ > 0) {
+      const PointStats& p = point_->stats();
+      s["relax_cells"] = double(relax_cells_);
+      s["nonlin_iters"] = double(p.nonlin_iters);
+      s["relax_point_steps"] = double(p.steps);
+      s["relax_not_converged"] = double(p.not_converged);
+    }
+  }
+
+ private:
+  double step_size() const {
+    const double c = sys_.current_max_speed(ycur_.data());
+    return table_.table().ssp_coefficient * sys_.cfl() * sys_.dx() / c;
+  }
+  void wave_step(double h) {
+    void* m = mem_.get();
+    const auto F = Family::erkstep;
+    ck(ERKStepReset(m, t_, ycur_), F, "ERKStepReset", t_);
+    ck(ERKStepSetFixedStep(m, h), F, "ERKStepSetFixedStep", t_);
+    double tret = t_;
+    const int flag = ERKStepEvolve(m, t_ + h, ycur_, &tret, ARK_ONE_STEP);
+    ck(flag, F, "ERKStepEvolve", tret,
+       flag == ARK_UNREC_RHSFUNC_ERR || flag == ARK_RHSFUNC_FAIL
+           ? "the right-hand side became non-finite (an unstable step)" +
+                 std::string(split_ ? "" : ": the constitutive relaxation is stiff for an explicit "
+                                           "method; use mol_integrator = \"split\", \"imex\" or \"bdf\"")
+           : std::string{});
+  }
+  // Relaxation of every inelastic cell over dt at fixed total strain (zero strain rate), with
+  // the dissipated and hypoelastic energies by the trapezoidal rule.
+  void relax(double dt) {
+    const Model1D& model = sys_.model();
+    const Layout& lay = sys_.layout();
+    double* y = ycur_.data();
+    double dis = 0.0, hyp = 0.0;
+    for (int i = 0; i < lay.cells; ++i) {
+      State1D st = sys_.cell_state(y, i);
+      if (model.elastic(st, 0.0)) continue;
+      const State1D s0 = st;
+      point_->advance(st, 0.0, dt);
+      sys_.set_cell_state(y, i, st);
+      dis += model.dissipation_rate(s0, 0.0) + model.dissipation_rate(st, 0.0);
+      hyp += model.hypoelastic_power(s0, 0.0) + model.hypoelastic_power(st, 0.0);
+      ++relax_cells_;
+    }
+    const double w = 0.5 * dt * sys_.scene().rod.area * sys_.dx();
+    y[lay.iW() + 1] += w * dis;
+    y[lay.iW() + 2] += w * hyp;
+    sys_.relax_evals += relax_cells_ - relax_counted_;
+    relax_counted_ = relax_cells_;
+  }
+  // On a terminal: simulated time, steps and step size every 2 s of wall time.
+  void progress() {
+    if ((steps_ & 63) != 0 || !isatty(STDERR_FILENO)) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - shown_ < std::chrono::seconds(2)) return;
+    shown_ = now;
+    std::fprintf(stderr, "mol-%s: t = %.6g ms of %.6g, %ld steps, h = %.3g s\n", name_.c_str(), t_ * 1e3,
+                 sys_.scene().output.end_time * 1e3, steps_, h_last_);
+  }
+
+  bool split_, local_;
+  double h_now_ = 0.0;
+  ButcherTable table_;
+  Vector ycur_, yprev_;
+  ErkMemory mem_;
+  std::unique_ptr<PointIntegrator> point_;
+  double t_ = 0.0, tprev_ = 0.0, h_last_ = 0.0;
+  long steps_ = 0, relax_cells_ = 0, relax_counted_ = 0;
+  std::chrono::steady_clock::time_point shown_ = std::chrono::steady_clock::now();
+};
+
+int relax_stage_cb(realtype t, N_Vector y, void* ud) {
+  auto* c = static_cast<Callback*>(ud);
+  try {
+    c->fixed->relax_stage(t, N_VGetArrayPointer(y));
+    return 0;
+  } catch (...) {
+    c->err = std::current_exception();
+    return -1;
+  }
+}
+
 }  // namespace
+
+long step_budget(const RodSystem& sys) {
+  const long set = sys.scene().solver.mol_max_steps;
+  if (set > 0) return set;
+  const double n = std::ceil(sys.scene().output.end_time / sys.stable_step());
+  // The fixed-step integrators take n / C_ssp steps unless the moduli grow; the error-controlled
+  // ones legitimately take 10-30 n at tight tolerances on a step load (docs/perf/mol.md).
+  const auto& integ = sys.scene().solver.mol_integrator;
+  const double factor = integ == "ssp" || integ == "split" || integ == "local" ? 20.0 : 100.0;
+  return std::max(5000L, static_cast<long>(factor * n));
+}
 
 std::unique_ptr<Stepper> make_stepper(const std::string& name, RodSystem& sys, SUNContext ctx,
                                       N_Vector y0) {
@@ -373,8 +617,11 @@ std::unique_ptr<Stepper> make_stepper(const std::string& name, RodSystem& sys, S
   if (name == "imex") return std::make_unique<Imex>(sys, ctx, y0);
   if (name == "mri") return std::make_unique<Mri>(sys, ctx, y0);
   if (name == "bdf") return std::make_unique<Bdf>(sys, ctx, y0);
+  if (name == "ssp") return std::make_unique<FixedStep>(sys, ctx, y0, Mode::ssp);
+  if (name == "split") return std::make_unique<FixedStep>(sys, ctx, y0, Mode::split);
+  if (name == "local") return std::make_unique<FixedStep>(sys, ctx, y0, Mode::local);
   throw InputError(sys.scene().source, "solver.mol_integrator", name,
-                   "unknown MOL integrator (known: erk, imex, mri, bdf)");
+                   "unknown MOL integrator (known: erk, imex, mri, bdf, ssp, split, local)");
 }
 
 }  // namespace smawave::mol

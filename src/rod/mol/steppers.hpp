@@ -5,9 +5,11 @@
 //   mri   ARKODE MRIStep: wave slow (explicit, fixed step at the CFL limit), relaxation fast
 //         (inner ARKStep, implicit adaptive, block linear solver)
 //   bdf   CVODE BDF, Newton with SPGMR and the block-Jacobi preconditioner from the cell blocks
+//   ssp   ARKODE ERKStep with an SSP Butcher table, fixed CFL step from the current moduli
+//   split Strang splitting: point integrator per inelastic cell, SSP step of the wave part
 // Contract: reset(t, y) (re)starts at a loading breakpoint; evolve(tout, tstop, y) advances to
 // tout <= tstop and returns y(tout) (dense output); failures throw SolverError (or rethrow the
-// exception raised inside a callback). The total step budget is Scene.solver.mol_max_steps.
+// exception raised inside a callback). The total step budget is step_budget(sys).
 #include <map>
 #include <memory>
 #include <string>
@@ -23,7 +25,14 @@ class Stepper {
   virtual void reset(double t, N_Vector y) = 0;
   virtual void evolve(double tout, double tstop, N_Vector y) = 0;
   virtual void stats(std::map<std::string, double>& out) const = 0;
+  // True for the fixed-step integrators (ssp, split), whose outputs between step ends are linear
+  // interpolations: the caller passes the times that must be exact (profiles) as stop times.
+  virtual bool interpolates() const { return false; }
 };
+
+// solver.mol_max_steps, or (0) 20 (fixed-step) or 100 (adaptive integrators) times the CFL
+// step count T / stable_step(), at least 5000.
+long step_budget(const RodSystem& sys);
 
 std::unique_ptr<Stepper> make_stepper(const std::string& name, RodSystem& sys, SUNContext ctx,
                                       N_Vector y0);

@@ -14,7 +14,7 @@ using namespace smawave;
 using namespace smawave::moltest;
 namespace bdata = boost::unit_test::data;
 
-BOOST_DATA_TEST_CASE(front_speed_and_reflection, bdata::make({"erk", "imex", "mri", "bdf"}), integ) {
+BOOST_DATA_TEST_CASE(front_speed_and_reflection, bdata::make({"erk", "imex", "mri", "bdf", "ssp", "local"}), integ) {
   Scene s = elastic_scene(400, integ);
   const double c = kC(), S = 100e6;
   const double t1 = 0.2 / c, t2 = 0.8 / c, t3 = 1.5 / c;
@@ -34,7 +34,7 @@ BOOST_DATA_TEST_CASE(front_speed_and_reflection, bdata::make({"erk", "imex", "mr
   BOOST_TEST_MESSAGE(integ << ": reflected stress in [" << lo << ", " << hi << "] Pa");
   BOOST_TEST(std::abs(lo / (2 * S) - 1.0) < 0.01);
   BOOST_TEST(std::abs(hi / (2 * S) - 1.0) < 0.01);
-  BOOST_TEST(r.method.rfind(std::string(integ) + "/muscl-vanleer", 0) == 0u);
+  BOOST_TEST(r.method.rfind(std::string(integ) + "/muscl-hybrid", 0) == 0u);
   BOOST_TEST(r.stats.at("steps") > 0.0);
 }
 
@@ -117,7 +117,7 @@ BOOST_AUTO_TEST_CASE(observed_order_of_convergence) {
   BOOST_TEST(em[2] < eg[2] / 5);
 }
 
-BOOST_DATA_TEST_CASE(no_overshoot_at_a_shock, bdata::make({"mc", "minmod", "vanleer"}), lim) {
+BOOST_DATA_TEST_CASE(no_overshoot_at_a_shock, bdata::make({"mc", "minmod", "vanleer", "superbee", "hybrid"}), lim) {
   Scene s = elastic_scene(400, "erk");
   const double c = kC(), S = 100e6;
   s.solver.mol_limiter = lim;
