@@ -109,7 +109,7 @@ BENCHMARK(Elastic)->ArgsProduct({{0, 1, 2, 3, 4, 5, 6}, {250, 500, 1000, 2000}})
     ->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(Fig10)->ArgsProduct({{0, 1, 2, 3, 5, 6}, {250, 500, 1000, 2000}})
     ->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(Case)->ArgsProduct({{0, 1, 2, 3, 4, 5}, {0, 1, 2, 3, 4, 5, 6}, {250, 500, 1000, 2000, 4000, 8000}})
+BENCHMARK(Case)->ArgsProduct({{0, 1, 2, 3, 4, 5}, {0, 1, 2, 3, 4, 5, 6}, {100, 250, 500, 1000, 2000, 4000, 8000}})
     ->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(MpmFig10)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_MAIN();

@@ -446,26 +446,31 @@ class FixedStep final : public Base {
     if (!(dt > 0.0)) return;
     const Model1D& model = sys_.model();
     const Layout& lay = sys_.layout();
-    const double* y0 = yprev_.data();
     const bool end = t >= t_ + h_now_ * (1.0 - 1e-12);
     double dis = 0.0, hyp = 0.0;
     for (int i = 0; i < lay.cells; ++i) {
-      const State1D s0 = sys_.cell_state(y0, i);
-      const double rate = (sys_.strain(y, i) - sys_.strain(y0, i)) / dt;
+      const State1D& s0 = s0_[i];
+      const double rate = (sys_.strain(y, i) - eps0_[i]) / dt;
       State1D st = s0;
       double E = 0.0;
-      if (!model.elastic_step(st, rate, dt, E)) {
-        st = s0;
-        point_->advance(st, rate, dt);
-        ++relax_cells_;
-        if (end) {
-          dis += model.dissipation_rate(s0, rate) + model.dissipation_rate(st, rate);
-          hyp += model.hypoelastic_power(s0, rate) + model.hypoelastic_power(st, rate);
-        }
+      if (model.elastic_step(st, rate, dt, E)) {
+        // The wave part has left sigma_n + E(n_n) de and the internal variables of the step
+        // start in the stage, unless an earlier stage of this step relaxed the cell.
+        if (touched_[i]) sys_.set_cell_state(y, i, st);
+        continue;
+      }
+      st = s0;
+      point_->advance(st, rate, dt);
+      touched_[i] = 1;
+      ++relax_cells_;
+      if (end) {
+        dis += model.dissipation_rate(s0, rate) + model.dissipation_rate(st, rate);
+        hyp += model.hypoelastic_power(s0, rate) + model.hypoelastic_power(st, rate);
       }
       sys_.set_cell_state(y, i, st);
     }
     if (end) {
+      const double* y0 = yprev_.data();
       const double w = 0.5 * dt * sys_.scene().rod.area * sys_.dx();
       y[lay.iW() + 1] = y0[lay.iW() + 1] + w * dis;
       y[lay.iW() + 2] = y0[lay.iW() + 2] + w * hyp;
@@ -491,6 +496,7 @@ class FixedStep final : public Base {
                           budget_detail(steps_) + ", last step " + std::to_string(h) + " s");
       if (split_) relax(h / 2);
       h_now_ = h;
+      if (local_) start_step();
       wave_step(h);
       if (split_) relax(h / 2);
       t_ = last ? tstop : t_ + h;
@@ -576,8 +582,25 @@ class FixedStep final : public Base {
                  sys_.scene().output.end_time * 1e3, steps_, h_last_);
   }
 
+  // local: the cells' states and strains at the start of the step, and which cells a stage of
+  // this step has relaxed.
+  void start_step() {
+    const int N = sys_.layout().cells;
+    s0_.resize(static_cast<std::size_t>(N));
+    eps0_.resize(s0_.size());
+    touched_.assign(s0_.size(), 0);
+    const double* y0 = ycur_.data();
+    for (int i = 0; i < N; ++i) {
+      s0_[i] = sys_.cell_state(y0, i);
+      eps0_[i] = sys_.strain(y0, i);
+    }
+  }
+
   bool split_, local_;
   double h_now_ = 0.0;
+  std::vector<State1D> s0_;
+  std::vector<double> eps0_;
+  std::vector<unsigned char> touched_;
   ButcherTable table_;
   Vector ycur_, yprev_;
   ErkMemory mem_;
