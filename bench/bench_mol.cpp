@@ -59,10 +59,15 @@ Scene fig10(int cells, const std::string& integ) {
 void run(benchmark::State& state, const Scene& s) {
   double steps = 0, updates = 0;
   for (auto _ : state) {
-    const smawave::RodResult r = smawave::run_mol(s);
-    steps = r.stats.at("steps");
-    updates = r.stats.at("cell_updates");
-    benchmark::DoNotOptimize(r.xt.stress.data());
+    try {
+      const smawave::RodResult r = smawave::run_mol(s);
+      steps = r.stats.at("steps");
+      updates = r.stats.at("cell_updates");
+      benchmark::DoNotOptimize(r.xt.stress.data());
+    } catch (const std::exception& e) {  // a failed run (e.g. the step budget) is a result
+      state.SkipWithError(e.what());
+      break;
+    }
   }
   state.counters["steps"] = steps;
   state.counters["cell_updates_per_s"] =
