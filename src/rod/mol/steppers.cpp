@@ -35,7 +35,26 @@ struct Callback {
   BlockSolver* bs = nullptr;
   FixedStep* fixed = nullptr;  // the owner, for the stage/step post-processing of "local"
   std::exception_ptr err;
+  // Progress on a terminal: the error-controlled integrators report from rhs_cb (so that one
+  // long SUNDIALS call shows progress too) through their step counters.
+  bool tty = false;
+  long calls = 0;
+  void* mem = nullptr;
+  int (*get_steps)(void*, long*) = nullptr;
+  int (*get_last)(void*, double*) = nullptr;
+  const char* name = "";
+  std::chrono::steady_clock::time_point shown = std::chrono::steady_clock::now();
 };
+
+// Simulated time, steps and step size on stderr, at most every 2 s of wall time.
+void progress(Callback& c, double t, long steps, double h) noexcept {
+  if (!c.tty) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (now - c.shown < std::chrono::seconds(2)) return;
+  c.shown = now;
+  std::fprintf(stderr, "mol-%s: t = %.6g ms of %.6g, %ld steps, h = %.3g s\n", c.name, t * 1e3,
+               c.sys->scene().output.end_time * 1e3, steps, h);
+}
 
 bool all_finite(const double* v, long n) noexcept {
   // NaN or inf poisons the sums; four of them, so the adds do not wait on each other.
@@ -56,6 +75,13 @@ int rhs_cb(realtype t, N_Vector y, N_Vector ydot, void* ud) {
   auto* c = static_cast<Callback*>(ud);
   try {
     (c->sys->*F)(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+    if (c->tty && c->get_steps && (++c->calls & 1023) == 0) {
+      long n = 0;
+      double h = 0.0;
+      c->get_steps(c->mem, &n);
+      c->get_last(c->mem, &h);
+      progress(*c, t, n, h);
+    }
     return all_finite(N_VGetArrayPointer(ydot), N_VGetLength(ydot)) ? 0 : 1;
   } catch (...) {
     c->err = std::current_exception();
@@ -116,6 +142,14 @@ class Base : public Stepper {
     budget_ = step_budget(sys);
     inelastic_ = sys.layout().inelastic();
     order_ = sys.scene().solver.mol_order;
+    cb_.tty = isatty(STDERR_FILENO) != 0;
+    cb_.name = name_.c_str();
+  }
+  // The counters that rhs_cb reports progress from.
+  void watch(void* mem, int (*get_steps)(void*, long*), int (*get_last)(void*, double*)) {
+    cb_.mem = mem;
+    cb_.get_steps = get_steps;
+    cb_.get_last = get_last;
   }
   void rethrow() {
     if (cb_.err) {
@@ -195,6 +229,7 @@ class Erk final : public Base {
     ck(ERKStepSVtolerances(m, rtol_, atol_), Family::erkstep, "ERKStepSVtolerances", 0.0);
     ck(ERKStepSetStabilityFn(m, stability_cb, &cb_), Family::erkstep, "ERKStepSetStabilityFn", 0.0);
     ck(ERKStepSetOrder(m, order_ > 0 ? order_ : 5), Family::erkstep, "ERKStepSetOrder", 0.0);
+    watch(m, ERKStepGetNumSteps, ERKStepGetLastStep);
   }
   void reset(double t, N_Vector y) override {
     ck(ERKStepReset(mem_.get(), t, y), Family::erkstep, "ERKStepReset", t);
@@ -246,6 +281,7 @@ class Imex final : public Base {
     // Newton starts from the variable-order extrapolation of the previous step's dense output
     // instead of the last value: 25 % fewer Newton iterations on Fig. 10 (docs/perf/mol.md).
     ck(ARKStepSetPredictorMethod(m, 2), F, "ARKStepSetPredictorMethod", 0.0);
+    watch(m, ARKStepGetNumSteps, ARKStepGetLastStep);
   }
   void reset(double t, N_Vector y) override {
     ck(ARKStepReset(mem_.get(), t, y), Family::arkstep, "ARKStepReset", t);
@@ -302,6 +338,7 @@ class Mri final : public Base {
     ck(MRIStepSetUserData(m, &cb_), M, "MRIStepSetUserData", 0.0);
     ck(MRIStepSVtolerances(m, rtol_, atol_), M, "MRIStepSVtolerances", 0.0);
     ck(MRIStepSetFixedStep(m, sys.stable_step()), M, "MRIStepSetFixedStep", 0.0);
+    watch(m, MRIStepGetNumSteps, MRIStepGetLastStep);
   }
   void reset(double t, N_Vector y) override {
     ck(MRIStepReset(mri_.get(), t, y), Family::mristep, "MRIStepReset", t);
@@ -349,6 +386,7 @@ class Bdf final : public Base {
     if (order_ > 0) ck(CVodeSetMaxOrd(m, order_), C, "CVodeSetMaxOrd", 0.0);
     ck(CVodeSetMaxNonlinIters(m, 8), C, "CVodeSetMaxNonlinIters", 0.0);
     ck(CVodeSetMaxConvFails(m, 50), C, "CVodeSetMaxConvFails", 0.0);
+    watch(m, CVodeGetNumSteps, CVodeGetLastStep);
   }
   void reset(double t, N_Vector y) override {
     ck(CVodeReInit(mem_.get(), t, y), Family::cvode, "CVodeReInit", t);
@@ -502,7 +540,7 @@ class FixedStep final : public Base {
       t_ = last ? tstop : t_ + h;
       ++steps_;
       h_last_ = h;
-      progress();
+      progress(cb_, t_, steps_, h_last_);
     }
     if (t_ - tout <= tiny) {
       N_VScale(1.0, ycur_, y);
@@ -572,15 +610,6 @@ class FixedStep final : public Base {
     sys_.relax_evals += relax_cells_ - relax_counted_;
     relax_counted_ = relax_cells_;
   }
-  // On a terminal: simulated time, steps and step size every 2 s of wall time.
-  void progress() {
-    if ((steps_ & 63) != 0 || !isatty(STDERR_FILENO)) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (now - shown_ < std::chrono::seconds(2)) return;
-    shown_ = now;
-    std::fprintf(stderr, "mol-%s: t = %.6g ms of %.6g, %ld steps, h = %.3g s\n", name_.c_str(), t_ * 1e3,
-                 sys_.scene().output.end_time * 1e3, steps_, h_last_);
-  }
 
   // local: the cells' states and strains at the start of the step, and which cells a stage of
   // this step has relaxed.
@@ -607,7 +636,6 @@ class FixedStep final : public Base {
   std::unique_ptr<PointIntegrator> point_;
   double t_ = 0.0, tprev_ = 0.0, h_last_ = 0.0;
   long steps_ = 0, relax_cells_ = 0, relax_counted_ = 0;
-  std::chrono::steady_clock::time_point shown_ = std::chrono::steady_clock::now();
 };
 
 int relax_stage_cb(realtype t, N_Vector y, void* ud) {
