@@ -471,6 +471,14 @@ class FixedStep final : public Base {
     ck(ERKStepSetTable(m, table_), F, "ERKStepSetTable", 0.0);  // it has no embedding
     if (split_ || local_) point_ = make_point_integrator(sc.solver.point_integrator, sys.model(), sc.solver.point);
     if (local_) {
+      // The stage values only feed the fluxes of the next stage: their Newton iterations stop at
+      // 1e-6 (fewer iterations, the same waves; docs/perf/mol.md); the step's result keeps
+      // solver.iter_tol.
+      PointIntegratorOptions o = sc.solver.point;
+      o.iter_tol = std::max(o.iter_tol, kStageIterTol);
+      point_stage_ = make_point_integrator(sc.solver.point_integrator, sys.model(), o);
+    }
+    if (local_) {
       cb_.fixed = this;
       ck(ERKStepSetPostprocessStageFn(m, relax_stage_cb), F, "ERKStepSetPostprocessStageFn", 0.0);
       ck(ERKStepSetPostprocessStepFn(m, relax_stage_cb), F, "ERKStepSetPostprocessStepFn", 0.0);
@@ -498,7 +506,7 @@ class FixedStep final : public Base {
         continue;
       }
       st = s0;
-      point_->advance(st, rate, dt);
+      (end ? point_ : point_stage_)->advance(st, rate, dt);
       touched_[i] = 1;
       ++relax_cells_;
       if (end) {
@@ -560,7 +568,8 @@ class FixedStep final : public Base {
     s["ssp_stages"] = table_.table().stages;
     s["last_step_s"] = h_last_;
     if (point_ && relax_cells_ > 0) {
-      const PointStats& p = point_->stats();
+      PointStats p = point_->stats();
+      if (point_stage_) p += point_stage_->stats();
       s["relax_cells"] = double(relax_cells_);
       s["nonlin_iters"] = double(p.nonlin_iters);
       s["relax_point_steps"] = double(p.steps);
@@ -633,7 +642,8 @@ class FixedStep final : public Base {
   ButcherTable table_;
   Vector ycur_, yprev_;
   ErkMemory mem_;
-  std::unique_ptr<PointIntegrator> point_;
+  std::unique_ptr<PointIntegrator> point_, point_stage_;  // the step's result, the stages (local)
+  static constexpr double kStageIterTol = 1e-6;
   double t_ = 0.0, tprev_ = 0.0, h_last_ = 0.0;
   long steps_ = 0, relax_cells_ = 0, relax_counted_ = 0;
 };
