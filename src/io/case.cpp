@@ -431,9 +431,10 @@ const std::vector<Key>& schema() {
     k.push_back(choice("solver", "mol_scheme", "godunov (1st order) | muscl (2nd order)",
                        [](S& s) -> std::string& { return s.solver.mol_scheme; }, {"godunov", "muscl"}));
     k.push_back(choice("solver", "mol_limiter",
-                       "minmod | mc | vanleer | superbee | hybrid (superbee where no cell of the stencil has flowed, else vanleer)",
+                       "minmod | mc | vanleer | superbee | hybrid (superbee where no cell of the stencil has flowed, "
+                       "else vanleer) | auto (superbee on an elastic scene, else vanleer)",
                        [](S& s) -> std::string& { return s.solver.mol_limiter; },
-                       {"minmod", "mc", "vanleer", "superbee", "hybrid"}));
+                       {"minmod", "mc", "vanleer", "superbee", "hybrid", "auto"}));
     k.push_back(number("solver", "mol_atol_stress_MPa", "MPa, MOL absolute tolerance on stresses (0: atol times the load)",
                        [](S& s) -> double& { return s.solver.mol_atol_stress; }, MPa, nonnegative));
     k.push_back(number("solver", "mol_atol_velocity_m_per_s", "m/s, MOL absolute tolerance on velocities (0: scaled atol)",

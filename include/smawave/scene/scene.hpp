@@ -54,7 +54,9 @@ struct SolverOptions {
   double dt = 0.0;                            // s; 0 = from CFL
   // MOL variants
   std::string mol_scheme = "muscl";           // "godunov" (1st order) | "muscl" (2nd order)
-  std::string mol_limiter = "hybrid";         // "minmod" | "mc" | "vanleer" | "superbee" | "hybrid" (docs/mol.md)
+  // "minmod" | "mc" | "vanleer" | "superbee" | "hybrid" | "auto" (superbee on an elastic scene,
+  // vanleer otherwise; docs/mol.md)
+  std::string mol_limiter = "auto";
   // Reference
   std::string backbone = "driven";            // "driven" | "rate_independent"
   int reference_segments = 400;               // polygon segments of the front-tracking curve

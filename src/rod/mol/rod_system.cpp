@@ -21,14 +21,22 @@ Scheme parse_scheme(const Scene& s) {
                    "unknown MOL scheme (known: godunov, muscl)");
 }
 
+// "auto" (the default): superbee on an elastic scene, van Leer as soon as a flow is switched on
+// (docs/mol.md, "Limiter").
+std::string resolved_limiter(const Scene& s) {
+  if (s.solver.mol_limiter != "auto") return s.solver.mol_limiter;
+  return s.physics.elastic() ? "superbee" : "vanleer";
+}
+
 Limiter parse_limiter(const Scene& s) {
-  if (s.solver.mol_limiter == "minmod") return Limiter::minmod;
-  if (s.solver.mol_limiter == "mc") return Limiter::mc;
-  if (s.solver.mol_limiter == "vanleer") return Limiter::vanleer;
-  if (s.solver.mol_limiter == "superbee") return Limiter::superbee;
-  if (s.solver.mol_limiter == "hybrid") return Limiter::hybrid;
+  const std::string name = resolved_limiter(s);
+  if (name == "minmod") return Limiter::minmod;
+  if (name == "mc") return Limiter::mc;
+  if (name == "vanleer") return Limiter::vanleer;
+  if (name == "superbee") return Limiter::superbee;
+  if (name == "hybrid") return Limiter::hybrid;
   throw InputError(s.source, "solver.mol_limiter", s.solver.mol_limiter,
-                   "unknown limiter (known: minmod, mc, vanleer, superbee, hybrid)");
+                   "unknown limiter (known: minmod, mc, vanleer, superbee, hybrid, auto)");
 }
 
 }  // namespace
@@ -95,7 +103,7 @@ RodSystem::RodSystem(const Scene& scene)
 
 std::string RodSystem::method_tag() const {
   if (scheme_ == Scheme::godunov) return "godunov";
-  return "muscl-" + scene_.solver.mol_limiter;
+  return "muscl-" + resolved_limiter(scene_);
 }
 
 void RodSystem::set_segment(double t_begin, double t_end) {

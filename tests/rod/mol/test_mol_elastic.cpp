@@ -34,7 +34,7 @@ BOOST_DATA_TEST_CASE(front_speed_and_reflection, bdata::make({"erk", "imex", "mr
   BOOST_TEST_MESSAGE(integ << ": reflected stress in [" << lo << ", " << hi << "] Pa");
   BOOST_TEST(std::abs(lo / (2 * S) - 1.0) < 0.01);
   BOOST_TEST(std::abs(hi / (2 * S) - 1.0) < 0.01);
-  BOOST_TEST(r.method.rfind(std::string(integ) + "/muscl-hybrid", 0) == 0u);
+  BOOST_TEST(r.method.rfind(std::string(integ) + "/muscl-superbee", 0) == 0u);
   BOOST_TEST(r.stats.at("steps") > 0.0);
 }
 

@@ -108,7 +108,7 @@ BOOST_AUTO_TEST_CASE(fig10_transformation_front_is_overtaken) {
   Scene s = fig10(200, "imex");
   if (const char* c = std::getenv("SMAWAVE_MOL_FIG10_CELLS")) s.rod.cells = std::atoi(c);
   const RodResult r = run_mol(s);
-  BOOST_TEST(r.method == "imex/muscl-hybrid");
+  BOOST_TEST(r.method == "imex/muscl-vanleer");  // limiter auto: van Leer once a flow is on
   const XTField& xt = r.xt;
   const double sig_s = s.material.sigma_s0_tr;  // 380 MPa: the elastic precursor's level
   // At 0.15 ms: the elastic precursor (half of sigma_s) ahead of the transformation front

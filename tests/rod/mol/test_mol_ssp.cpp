@@ -81,7 +81,7 @@ double step_error(const Profile& p, double S) {
 
 BOOST_AUTO_TEST_CASE(elastic_step_is_sharp_at_the_cfl_step_count) {
   // cases/verify_elastic.toml at 2000 cells with the defaults (local = ssp on an elastic scene,
-  // SSPRK(10,4) at 6 x rod.cfl, the hybrid limiter = superbee where nothing flows).
+  // SSPRK(10,4) at 6 x rod.cfl, the auto limiter = superbee on an elastic scene).
   Scene s = elastic_scene(2000, "local");
   s.output.end_time = 0.45e-3;
   s.output.profile_times = {0.2e-3, 0.45e-3};
@@ -133,7 +133,7 @@ BOOST_AUTO_TEST_CASE(stiff_transformation_costs_what_table2_stiffness_costs) {
   // composite shock 300 -> 700 MPa at 1195.2 m/s (front tracking, cases/stiff_transformation.toml).
   const RodResult st = run_mol(stiff_transformation(400, 0.01e6));
   const RodResult t2 = run_mol(stiff_transformation(400, 10e6));
-  BOOST_TEST(st.method == "local/muscl-hybrid");
+  BOOST_TEST(st.method == "local/muscl-vanleer");
   // The step is the CFL step whatever the stiffness; the relaxed cells are of the same number.
   BOOST_TEST(st.stats.at("steps") == t2.stats.at("steps"));
   BOOST_TEST_MESSAGE("relaxed cell-stages: Z1 = 0.01 MPa " << st.stats.at("relax_cells") << ", 10 MPa "
