@@ -93,6 +93,19 @@ BOOST_AUTO_TEST_CASE(bad_input_exit_2_one_line_nothing_written) {
     BOOST_TEST(e.path().filename().string().rfind(prefix, 0) == std::string::npos, e.path());
 }
 
+BOOST_AUTO_TEST_CASE(exhausted_mol_step_budget_exits_3_with_statistics) {
+  const fs::path out = tmpdir("budget");
+  const auto r = sh("run cases/stiff_transformation.toml --set rod.cells=100 --set solver.mol_max_steps=10"
+                    " --set output.plots=false --out '" + out.string() + "'");
+  BOOST_TEST(r.status == 3, r.out);
+  BOOST_TEST(r.out.find("ARK_TOO_MUCH_WORK") != std::string::npos, r.out);
+  BOOST_TEST(r.out.find("exhausted after 10 steps") != std::string::npos, r.out);
+  BOOST_TEST(r.out.find("relax_cells") != std::string::npos, r.out);
+  BOOST_TEST(!fs::exists(out));
+  // A negative budget is bad input.
+  BOOST_TEST(sh("run cases/stiff_transformation.toml --set solver.mol_max_steps=-1 --out '" + out.string() + "'").status == 2);
+}
+
 BOOST_AUTO_TEST_CASE(syntax_error_names_file_and_line) {
   const fs::path bad = fs::temp_directory_path() / ("smawave_bad_" + std::to_string(::getpid()) + ".toml");
   std::ofstream(bad) << "[material]\npreset = \"niti-tension\n";
