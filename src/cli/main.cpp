@@ -23,6 +23,7 @@
 #include <fmt/format.h>
 
 #include "smawave/core/error.hpp"
+#include "smawave/core/progress.hpp"
 #include "smawave/io/case.hpp"
 #include "smawave/io/commands.hpp"
 #include "smawave/io/output.hpp"
@@ -40,6 +41,7 @@ struct Common {
   std::vector<std::string> sets;
   bool force = false;
   bool strict_plots = false;
+  bool quiet = false;
 };
 
 void add_common(CLI::App* app, Common& c, const std::string& what, bool input_required) {
@@ -51,6 +53,7 @@ void add_common(CLI::App* app, Common& c, const std::string& what, bool input_re
                   "output there is replaced, any other non-empty folder is refused unless --force");
   app->add_flag("--force", c.force, "write into a non-empty --out folder that smawave did not write");
   app->add_flag("--strict-plots", c.strict_plots, "a figure that fails is an error (exit 6), not a warning");
+  app->add_flag("-q,--quiet", c.quiet, "no progress line and no statistics on the terminal");
   app->add_option("-s,--set", c.sets,
                   "override a case key by its dotted path, e.g. --set material.E_A_MPa=60000 (repeatable)")
       ->take_all()
@@ -205,7 +208,10 @@ int main(int argc, char** argv) {
       const auto lc = io::load_case(point_c.input, sets);
       io::OutputStage stage(out_dir(point, point_c, default_out("point", point_c.input)), point_c.force);
       std::vector<std::string> notes;
-      io::run_point(lc, stage, notes);
+      progress::enable(!point_c.quiet && ::isatty(STDERR_FILENO) != 0);
+      const std::string stats = io::run_point(lc, stage, notes);
+      progress::done();
+      if (!point_c.quiet) std::fputs(stats.c_str(), stdout);
       return finish(lc, stage, notes, point_c.strict_plots);
     }
     if (run->parsed()) {
@@ -215,9 +221,12 @@ int main(int argc, char** argv) {
       const auto lc = io::load_case(run_c.input, sets);
       io::OutputStage stage(out_dir(run, run_c, default_out("run", run_c.input) + "/" + lc.scene.solver.rod), run_c.force);
       std::vector<std::string> notes;
+      progress::enable(!run_c.quiet && ::isatty(STDERR_FILENO) != 0);
       const auto r = io::run_scene(lc, stage, notes);
+      progress::done();
       std::printf("%s: %s (%s)\n%s", lc.scene.name.c_str(), r.solver.c_str(), r.method.c_str(),
                   io::wave_table_text(r).c_str());
+      if (!run_c.quiet) std::fputs(io::run_statistics_text(r).c_str(), stdout);
       return finish(lc, stage, notes, run_c.strict_plots);
     }
     if (validate->parsed()) {

@@ -1,6 +1,7 @@
 #include "smawave/io/commands.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <fstream>
 
 #include <fmt/format.h>
@@ -36,6 +37,11 @@ RodResult run_scene(const LoadedCase& lc, const OutputStage& stage, std::vector<
   write_gauges_csv(stage.file("gauges.csv"), r);
   write_xt_csv(stage.file("xt.csv"), r);
   write_summary_json(stage.file("summary.json"), r, s);
+  write_stats_csv(stage.file("stats.csv"), r.stats);
+  if (!r.sundials_stats_csv.empty()) {
+    std::ofstream out(stage.file("sundials_stats.csv"));
+    out << r.sundials_stats_csv;
+  }
   for (const auto& n : r.notes) notes.push_back(n);
   if (s.output.plots) {
     std::string note;
@@ -45,7 +51,7 @@ RodResult run_scene(const LoadedCase& lc, const OutputStage& stage, std::vector<
   return r;
 }
 
-void run_point(const LoadedCase& lc, const OutputStage& stage, std::vector<std::string>& /*notes*/) {
+std::string run_point(const LoadedCase& lc, const OutputStage& stage, std::vector<std::string>& /*notes*/) {
 #ifdef SMAWAVE_HAVE_POINT_DRIVER
   const Scene& s = lc.scene;
   check_budget(s, RunKind::point);
@@ -86,11 +92,38 @@ void run_point(const LoadedCase& lc, const OutputStage& stage, std::vector<std::
     std::string note;
     run_plot_script("plot_point.py", {stage.dir().string(), s.title.empty() ? s.name : s.title}, note);  // recorded in figure_log()
   }
+  return std::string(integ->name()) + " statistics:\n" +
+         stats_table({{"calls", st.calls}, {"elastic_skips", st.elastic_skips}, {"steps", st.steps},
+                      {"rhs_evals", st.rhs_evals}, {"jac_evals", st.jac_evals}, {"nonlin_iters", st.nonlin_iters},
+                      {"error_test_fails", st.error_test_fails}, {"conv_fails", st.conv_fails},
+                      {"not_converged", st.not_converged}});
 #else
   (void)lc;
   (void)stage;
   throw NotImplemented("smawave point is not available yet: the point driver of issue [model] is not built");
 #endif
+}
+
+void write_stats_csv(const std::filesystem::path& file, const std::map<std::string, double>& stats) {
+  std::ofstream out(file);
+  if (!out) throw InputError("", "--out", file.parent_path().string(), "cannot write " + file.filename().string());
+  out << "name,value\n";
+  for (const auto& [k, v] : stats) out << k << ',' << fmt::format("{:.10g}", finite(v, "statistic " + k)) << '\n';
+}
+
+std::string stats_table(const std::map<std::string, double>& stats) {
+  std::string out;
+  for (const auto& [k, v] : stats)
+    out += v == std::floor(v) && std::abs(v) < 1e15 ? fmt::format("{:<30} = {:.0f}\n", k, v)
+                                                    : fmt::format("{:<30} = {:.6g}\n", k, v);
+  return out;
+}
+
+std::string run_statistics_text(const RodResult& r) {
+  if (!r.sundials_stats_table.empty())
+    return "SUNDIALS statistics (" + r.method + "):\n" + r.sundials_stats_table + "smawave counters:\n" +
+           stats_table(r.stats);
+  return r.solver + " statistics (" + r.method + "):\n" + stats_table(r.stats);
 }
 
 std::string wave_table_text(const RodResult& r) {

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "smawave/core/error.hpp"
+#include "smawave/core/progress.hpp"
 
 namespace smawave {
 
@@ -23,11 +24,14 @@ struct Walker {
   void record() {
     rows.push_back({t, strain, y.stress, y.eps_tr, y.eps_p, m.n(y), y.R, m.stage(y, eps_dot), 0.0});
   }
+  double t_end = 0.0;  // for the progress line
+  long calls = 0;
   void advance(double rate, double dt) {
     integ.advance(y, rate, dt, &hint);
     eps_dot = rate;
     strain += rate * dt;
     t += dt;
+    if ((++calls & 1023) == 0) progress::report(integ.name().data(), t, t_end, calls, dt);
   }
 };
 
@@ -174,6 +178,8 @@ std::vector<PointRow> drive_point(const Model1D& model, PointIntegrator& integra
                                   const PointPath& path, double density) {
   validate(path);
   Walker w{model, integrator, State1D{}, PointHint{}, 0.0, 0.0, 0.0, {}};
+  const double peak_strain = path.control == "strain" ? path.strain_max : path.stress_max / model.params().E_A;
+  w.t_end = std::abs(peak_strain / path.strain_rate) * (path.unload ? 2.0 : 1.0);
   w.rows.reserve(static_cast<std::size_t>(path.samples) * (path.unload ? 2 : 1) + 2);
   w.eps_dot = path.strain_rate;
   w.record();

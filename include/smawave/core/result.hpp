@@ -53,6 +53,9 @@ struct RodResult {
   std::vector<Wave> waves;                // exact (reference) or measured (analysis fills)
   Reflection reflection;
   std::map<std::string, double> stats;    // integrator statistics, steps, dt, cpu_s, ...
+  // The SUNDIALS integrator's own statistics (ARKStepPrintAllStats / CVodePrintAllStats), as a
+  // table and as CSV; empty for solvers without one SUNDIALS integrator (MPM, reference).
+  std::string sundials_stats_table, sundials_stats_csv;
   std::vector<std::string> notes;         // validity remarks (e.g. reference unloading)
 };
 

@@ -2,6 +2,7 @@
 // The work behind each subcommand, callable from tests and from the validation suite.
 // The CLI only parses arguments, calls these, and reports.
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -16,7 +17,15 @@ namespace smawave::io {
 RodResult run_scene(const LoadedCase& lc, const OutputStage& stage, std::vector<std::string>& notes);
 
 // Drive one material point through the scene's [point] path; writes point.csv and plots.
-void run_point(const LoadedCase& lc, const OutputStage& stage, std::vector<std::string>& notes);
+// Returns the integrator's statistics as a table for the terminal.
+std::string run_point(const LoadedCase& lc, const OutputStage& stage, std::vector<std::string>& notes);
+
+// The solver's statistics for the terminal: SUNDIALS' own table (MOL) and smawave's counters,
+// each "name = value" as SUNDIALS prints them.
+std::string run_statistics_text(const RodResult& r);
+std::string stats_table(const std::map<std::string, double>& stats);
+// stats.csv: name,value for every counter and timing of the run.
+void write_stats_csv(const std::filesystem::path& file, const std::map<std::string, double>& stats);
 
 // One line per wave for the terminal.
 std::string wave_table_text(const RodResult& r);

@@ -196,6 +196,8 @@ RodResult run_mol(const Scene& scene) {
   }
 
   stepper->stats(res.stats);
+  res.sundials_stats_table = stepper->print_stats(false);
+  res.sundials_stats_csv = stepper->print_stats(true);
   const double cpu = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   res.stats["cpu_s"] = cpu;
   res.stats["cells"] = N;

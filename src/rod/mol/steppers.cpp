@@ -3,6 +3,8 @@
 // right-hand side), and the exception is rethrown after the SUNDIALS call returns.
 #include "steppers.hpp"
 
+#include "smawave/core/progress.hpp"
+
 #include <arkode/arkode_arkstep.h>
 #include <arkode/arkode_erkstep.h>
 #include <arkode/arkode_mristep.h>
@@ -10,7 +12,6 @@
 #include <cvode/cvode_ls.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
 
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -46,14 +47,11 @@ struct Callback {
   std::chrono::steady_clock::time_point shown = std::chrono::steady_clock::now();
 };
 
-// Simulated time, steps and step size on stderr, at most every 2 s of wall time.
+// Simulated time, steps and step size on a terminal (smawave::progress: rate-limited, off
+// unless the command line turned it on).
 void progress(Callback& c, double t, long steps, double h) noexcept {
   if (!c.tty) return;
-  const auto now = std::chrono::steady_clock::now();
-  if (now - c.shown < std::chrono::seconds(2)) return;
-  c.shown = now;
-  std::fprintf(stderr, "mol-%s: t = %.6g ms of %.6g, %ld steps, h = %.3g s\n", c.name, t * 1e3,
-               c.sys->scene().output.end_time * 1e3, steps, h);
+  progress::report(c.name, t, c.sys->scene().output.end_time, steps, h);
 }
 
 bool all_finite(const double* v, long n) noexcept {
@@ -142,8 +140,25 @@ class Base : public Stepper {
     budget_ = step_budget(sys);
     inelastic_ = sys.layout().inelastic();
     order_ = sys.scene().solver.mol_order;
-    cb_.tty = isatty(STDERR_FILENO) != 0;
+    cb_.tty = progress::enabled();
     cb_.name = name_.c_str();
+  }
+  std::string print_stats(bool csv) const override {
+    if (!print_ || !print_mem_) return {};
+    char* buf = nullptr;
+    std::size_t len = 0;
+    FILE* f = ::open_memstream(&buf, &len);
+    if (!f) return {};
+    const int flag = print_(print_mem_, f, csv ? SUN_OUTPUTFORMAT_CSV : SUN_OUTPUTFORMAT_TABLE);
+    std::fclose(f);
+    std::string out = flag == 0 && buf ? std::string(buf, len) : std::string{};
+    std::free(buf);
+    return out;
+  }
+  // The SUNDIALS printer of the integrator's memory.
+  void printer(void* mem, int (*print)(void*, FILE*, SUNOutputFormat)) {
+    print_mem_ = mem;
+    print_ = print;
   }
   // The counters that rhs_cb reports progress from.
   void watch(void* mem, int (*get_steps)(void*, long*), int (*get_last)(void*, double*)) {
@@ -213,6 +228,8 @@ class Base : public Stepper {
   Callback cb_;
   double rtol_ = 1e-6;
   long budget_ = 0;
+  void* print_mem_ = nullptr;
+  int (*print_)(void*, FILE*, SUNOutputFormat) = nullptr;
   bool inelastic_ = false;
   int order_ = 0;
 };
@@ -230,6 +247,7 @@ class Erk final : public Base {
     ck(ERKStepSetStabilityFn(m, stability_cb, &cb_), Family::erkstep, "ERKStepSetStabilityFn", 0.0);
     ck(ERKStepSetOrder(m, order_ > 0 ? order_ : 5), Family::erkstep, "ERKStepSetOrder", 0.0);
     watch(m, ERKStepGetNumSteps, ERKStepGetLastStep);
+    printer(m, ERKStepPrintAllStats);
   }
   void reset(double t, N_Vector y) override {
     ck(ERKStepReset(mem_.get(), t, y), Family::erkstep, "ERKStepReset", t);
@@ -282,6 +300,7 @@ class Imex final : public Base {
     // instead of the last value: 25 % fewer Newton iterations on Fig. 10 (docs/perf/mol.md).
     ck(ARKStepSetPredictorMethod(m, 2), F, "ARKStepSetPredictorMethod", 0.0);
     watch(m, ARKStepGetNumSteps, ARKStepGetLastStep);
+    printer(m, ARKStepPrintAllStats);
   }
   void reset(double t, N_Vector y) override {
     ck(ARKStepReset(mem_.get(), t, y), Family::arkstep, "ARKStepReset", t);
@@ -339,6 +358,7 @@ class Mri final : public Base {
     ck(MRIStepSVtolerances(m, rtol_, atol_), M, "MRIStepSVtolerances", 0.0);
     ck(MRIStepSetFixedStep(m, sys.stable_step()), M, "MRIStepSetFixedStep", 0.0);
     watch(m, MRIStepGetNumSteps, MRIStepGetLastStep);
+    printer(m, MRIStepPrintAllStats);
   }
   void reset(double t, N_Vector y) override {
     ck(MRIStepReset(mri_.get(), t, y), Family::mristep, "MRIStepReset", t);
@@ -387,6 +407,7 @@ class Bdf final : public Base {
     ck(CVodeSetMaxNonlinIters(m, 8), C, "CVodeSetMaxNonlinIters", 0.0);
     ck(CVodeSetMaxConvFails(m, 50), C, "CVodeSetMaxConvFails", 0.0);
     watch(m, CVodeGetNumSteps, CVodeGetLastStep);
+    printer(m, CVodePrintAllStats);
   }
   void reset(double t, N_Vector y) override {
     ck(CVodeReInit(mem_.get(), t, y), Family::cvode, "CVodeReInit", t);
@@ -465,6 +486,7 @@ class FixedStep final : public Base {
                                              0.0, y0, ctx),
                                "mol-" + name_, "ERKStepCreate"));
     void* m = mem_.get();
+    printer(m, ERKStepPrintAllStats);
     ck(ERKStepSetErrFile(m, nullptr), F, "ERKStepSetErrFile", 0.0);
     ck(ERKStepSetUserData(m, &cb_), F, "ERKStepSetUserData", 0.0);
     ck(ERKStepSetFixedStep(m, step_size()), F, "ERKStepSetFixedStep", 0.0);  // before the table:

@@ -28,6 +28,9 @@ class Stepper {
   // True for the fixed-step integrators (ssp, split), whose outputs between step ends are linear
   // interpolations: the caller passes the times that must be exact (profiles) as stop times.
   virtual bool interpolates() const { return false; }
+  // The integrator's statistics as SUNDIALS prints them (ARKStepPrintAllStats,
+  // CVodePrintAllStats, ...): a table, or CSV; "" where there is no SUNDIALS integrator.
+  virtual std::string print_stats(bool csv) const = 0;
 };
 
 // solver.mol_max_steps, or (0) 20 (fixed-step) or 100 (adaptive integrators) times the CFL

@@ -21,6 +21,7 @@
 
 #include "kernel.hpp"
 #include "smawave/core/error.hpp"
+#include "smawave/core/progress.hpp"
 #include "smawave/core/units.hpp"
 #include "smawave/material/model.hpp"
 #include "smawave/point/integrator.hpp"
@@ -356,6 +357,7 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
                                     steps, steps_est, s.limits.budget_factor, dt_min, dt));
     dt_min = std::min(dt_min, dt);
     dt_max = std::max(dt_max, dt);
+    if ((steps & 63) == 0) progress::report("mpm", t, T, steps, dt);
     if (!std::isfinite(vmax) || !std::isfinite(P.sigma.back()) || !std::isfinite(P.x.back()))
       throw SolverError("mpm", "step", 0, "NON_FINITE", t, "a particle's velocity or stress is not finite");
     if (P.x.front() < 0.0)
