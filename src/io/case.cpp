@@ -407,8 +407,8 @@ const std::vector<Key>& schema() {
                        [](S& s) -> std::string& { return s.solver.mpm_update; }, {"usl", "usf", "musl"}));
     k.push_back(choice("solver", "mpm_shape", "linear | gimp | bspline2",
                        [](S& s) -> std::string& { return s.solver.mpm_shape; }, {"linear", "gimp", "bspline2"}));
-    k.push_back(choice("solver", "mpm_traction", "boundary_node | layers (eq. 48)",
-                       [](S& s) -> std::string& { return s.solver.mpm_traction; }, {"boundary_node", "layers"}));
+    k.push_back(choice("solver", "mpm_traction", "surface (force at the rod's end) | layers (eq. 48) | boundary_node",
+                       [](S& s) -> std::string& { return s.solver.mpm_traction; }, {"surface", "layers", "boundary_node"}));
     k.push_back(integer("solver", "mpm_traction_layers", "h of eq. (48)",
                         [](S& s) -> int& { return s.solver.mpm_traction_layers; }, 1));
     k.push_back(choice("solver", "mpm_strain", "reference (dv/dX, small strain) | current (dv/dx, eq. 61)",

@@ -29,7 +29,7 @@
 namespace smawave::mpm {
 
 enum class Update { usl, usf, musl };
-enum class TractionMode { boundary_node, layers };
+enum class TractionMode { boundary_node, layers, surface };
 
 struct Particles {
   std::vector<double> X;      // m, reference position (from the fixed end)
@@ -88,6 +88,13 @@ class Kernel {
     w_.resize(n * K);
     g_.resize(n * K);
     rate_.resize(n);
+    if constexpr (Shape::domains) {
+      // Corner k is the left edge of particle k (k < n) and the loaded end (k = n).
+      corner_.resize(n + 1);
+      for (std::size_t p = 0; p < n; ++p) corner_[p] = P_.x[p] - P_.l[p];
+      corner_[n] = end_position();
+      area_ = P_.V[0] / (2.0 * P_.l[0]);
+    }
     if (traction_ == TractionMode::layers) {
       double M = 0.0;
       for (std::size_t p = 0; p < n; ++p)
@@ -221,6 +228,7 @@ class Kernel {
       xmin = std::min(xmin, xp);
       xmax = std::max(xmax, xp + P_.l[p]);
     }
+    if constexpr (Shape::domains) move_corners(gvL, dt, xmin, xmax);
     rep.v_max = vmax;
     x_min_ = xmin;
     x_max_ = xmax;
@@ -297,9 +305,36 @@ class Kernel {
         P_.q[p] = q;
         visc_work_ += q * d * P_.V[p] * dt;
       }
-      const double s = 1.0 + d * dt;
-      P_.V[p] *= s;
-      P_.l[p] *= s;
+      if constexpr (!Shape::domains) {
+        const double s = 1.0 + d * dt;
+        P_.V[p] *= s;
+        P_.l[p] *= s;
+      }
+    }
+  }
+
+  // Contiguous particle domains: each corner moves with the grid velocity gv interpolated by the
+  // hats at the corner, and every particle is re-derived from its two corners (centre, half-length,
+  // volume). Moving centres and half-lengths separately (x_p with the particle's GIMP-averaged
+  // velocity, l_p with its strain rate) lets gaps and overlaps open between neighbouring domains;
+  // nothing restores them and on Fig. 10 at 4000 cells they grew from 1e-3 h to detachment of the
+  // loaded end within 0.15 ms (docs/mpm.md).
+  void move_corners(const double* gv, double dt, double& xmin, double& xmax) {
+    const std::size_t n = P_.size();
+    for (double& c : corner_) {
+      const double s = c * G_.inv_h;
+      const std::size_t i = static_cast<std::size_t>(s);
+      const double f = s - static_cast<double>(i);
+      c += dt * ((1.0 - f) * gv[i] + f * gv[i + 1]);
+    }
+    xmin = 0.5 * (corner_[0] + corner_[1]);
+    xmax = corner_[n];
+    for (std::size_t p = 0; p < n; ++p) {
+      const double a = corner_[p], b = corner_[p + 1];
+      P_.x[p] = 0.5 * (a + b);
+      P_.l[p] = 0.5 * (b - a);
+      P_.V[p] = area_ * (b - a);
+      xmin = std::min(xmin, P_.x[p]);
     }
   }
 
@@ -310,6 +345,20 @@ class Kernel {
       ext_hi_ = ext_lo_ + 1;
       ext_[0] = F;
       G_.f[ext_lo_] += F;
+      return;
+    }
+    if (traction_ == TractionMode::surface) {
+      // A surface force at the current end of the rod, mapped with the shape's surface weights:
+      // consistent with the internal force, so a uniform stress equal to the traction is in
+      // equilibrium up to the last particle (no boundary layer).
+      double w[K];
+      const int i0 = Shape::surface(end_position(), G_.inv_h, w);
+      ext_lo_ = static_cast<std::size_t>(i0);
+      ext_hi_ = ext_lo_ + K;
+      for (int k = 0; k < K; ++k) {
+        ext_[static_cast<std::size_t>(k)] = F * w[k];
+        G_.f[ext_lo_ + static_cast<std::size_t>(k)] += F * w[k];
+      }
       return;
     }
     // Eq. (48): the load shared by the particles of the last h cell layers (by mass), mapped
@@ -356,6 +405,8 @@ class Kernel {
   Update order_;
   TractionMode traction_;
   bool ref_strain_;
+  std::vector<double> corner_;  // m, particle domain edges (Shape::domains only)
+  double area_ = 0.0;           // m^2, V_p = area * domain length
   std::vector<int> i0_;
   std::vector<double> w_, g_, rate_;
   std::vector<double> layer_share_;

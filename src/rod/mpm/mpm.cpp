@@ -60,9 +60,9 @@ void validate(const Scene& s) {
   if (o.mpm_shape != "linear" && o.mpm_shape != "gimp" && o.mpm_shape != "bspline2")
     throw bad(s, "solver.mpm_shape", o.mpm_shape,
               "unknown shape function (known: linear, gimp, bspline2)");
-  if (o.mpm_traction != "boundary_node" && o.mpm_traction != "layers")
+  if (o.mpm_traction != "boundary_node" && o.mpm_traction != "layers" && o.mpm_traction != "surface")
     throw bad(s, "solver.mpm_traction", o.mpm_traction,
-              "unknown traction application (known: boundary_node, layers)");
+              "unknown traction application (known: surface, layers, boundary_node)");
   if (o.mpm_traction_layers < 1 || o.mpm_traction_layers > r.cells)
     throw bad(s, "solver.mpm_traction_layers", std::to_string(o.mpm_traction_layers),
               "must be in 1..rod.cells");
@@ -237,9 +237,9 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
   const mpm::Update order = s.solver.mpm_update == "usl"   ? mpm::Update::usl
                             : s.solver.mpm_update == "usf" ? mpm::Update::usf
                                                            : mpm::Update::musl;
-  const mpm::TractionMode tmode = s.solver.mpm_traction == "layers"
-                                      ? mpm::TractionMode::layers
-                                      : mpm::TractionMode::boundary_node;
+  const mpm::TractionMode tmode = s.solver.mpm_traction == "layers"    ? mpm::TractionMode::layers
+                                  : s.solver.mpm_traction == "surface" ? mpm::TractionMode::surface
+                                                                       : mpm::TractionMode::boundary_node;
   const double layer_X0 = L - s.solver.mpm_traction_layers * G.h;
   mpm::Kernel<Shape> kernel(P, G, order, tmode, layer_X0, s.solver.mpm_strain == "reference");
   kernel.set_pic_fraction(s.solver.mpm_pic);

@@ -18,6 +18,7 @@ namespace smawave::mpm {
 
 struct Linear {
   static constexpr int K = 2;
+  static constexpr bool domains = false;  // the particle half-length l is not used
   static constexpr const char* name = "linear";
   static inline int eval(double x, double /*l*/, double inv_h, double* w, double* g) noexcept {
     const double s = x * inv_h;
@@ -29,10 +30,18 @@ struct Linear {
     g[1] = inv_h;
     return i0;
   }
+  // Weights of a surface point (a traction) at x: the hats.
+  static inline int surface(double x, double inv_h, double* w) noexcept {
+    double g[K];
+    return eval(x, 0.0, inv_h, w, g);
+  }
 };
 
 struct Gimp {
   static constexpr int K = 3;
+  // The particle domains [x - l, x + l] tile the rod: the kernel tracks their n + 1 corners
+  // (Kernel::corners), so that they stay contiguous.
+  static constexpr bool domains = true;
   static constexpr const char* name = "gimp";
   // The particle [x - l, x + l] touches at most three nodes n - 1, n, n + 1 with n the
   // nearest node. With xi = x/h - n in [-1/2, 1/2] and lh = l/h <= 1/2, the closed forms are
@@ -67,10 +76,19 @@ struct Gimp {
     g[2] = gr * inv_h;
     return i0;
   }
+  // Weights of a surface point (a traction) at x: the limit l -> 0 of S_ip, the hats, which is
+  // what the internal force of a uniform stress sums to at the rod's end
+  // (sum_p V_p g_ip = A int dS_i/dX = A N_i(end)).
+  static inline int surface(double x, double inv_h, double* w) noexcept {
+    double g[Linear::K];
+    w[2] = 0.0;
+    return Linear::eval(x, 0.0, inv_h, w, g);
+  }
 };
 
 struct BSpline2 {
   static constexpr int K = 3;
+  static constexpr bool domains = false;
   static constexpr const char* name = "bspline2";
   static inline void weights(double s, int ic, double inv_h, double* w, double* g) noexcept {
     // xi_k = s - (ic - 1 + k), |xi_1| <= 1/2.
@@ -105,6 +123,12 @@ struct BSpline2 {
     g[2] = 0.0;
     *mass_extra = 2.0 * wg;
     return 0;
+  }
+  // Weights of a surface point (a traction) at x: the spline itself (a point of the rod's end
+  // far from the wall, so no folding).
+  static inline int surface(double x, double inv_h, double* w) noexcept {
+    double g[K];
+    return eval(x, 0.0, inv_h, w, g);
   }
 };
 
