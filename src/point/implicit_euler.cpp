@@ -93,9 +93,18 @@ class BackwardEuler final : public PointIntegrator {
   std::string_view name() const noexcept override {
     return mode_ == Mode::newton ? "return-map" : "semi-implicit";
   }
-  double tangent() const noexcept override { return tangent_; }
+  // The consistent tangent is computed on demand (the MPM rod never asks for it; it cost ~10% of
+  // every inelastic call).
+  double tangent() const noexcept override {
+    if (!tangent_ready_) {
+      tangent_ = consistent_tangent(last_);
+      tangent_ready_ = true;
+    }
+    return tangent_;
+  }
 
   void advance(State1D& y, double eps_dot, double dt, PointHint* hint) override {
+    tangent_ready_ = true;
     if (elastic_trial(model_, stats_, y, eps_dot, dt, tangent_)) return;
     State1D w = y;
     int nsub = 1;
@@ -174,8 +183,14 @@ class BackwardEuler final : public PointIntegrator {
       if (capped) o.y.eps_tr = std::copysign(p.eps_m, o.y.eps_tr);
     }
     if (!finite(o.y)) return false;
-    tangent_ = (mode_ == Mode::newton && (act1 || act2)) ? consistent_tangent(s, act1, act2, g1, g2, o)
-                                                        : o.E;
+    if (mode_ == Mode::newton && (act1 || act2)) {
+      last_ = {s.h, s.d1, s.d2, act1, act2, o.E, o.F1, o.F2, o.F1_g1, o.F1_g2, o.F2_g1, o.F2_g2,
+               o.s_g1, o.s_g2};
+      tangent_ready_ = false;
+    } else {
+      tangent_ = o.E;
+      tangent_ready_ = true;
+    }
     y = o.y;
     return true;
   }
@@ -234,9 +249,14 @@ class BackwardEuler final : public PointIntegrator {
                             act[1] ? -(J[0][0] * r[1] - J[1][0] * r[0]) / det : 0.0};
       // Converged when the Newton correction from this state is negligible: the state o
       // (evaluated at the current g) is then accepted without another evaluation.
+      // Also converged when the correction moves the stress by less than 1e-12 of it (a few
+      // thousand ulps): at a slow onset (the Fig. 10 precursor, F_tr ~ 0.01-1 MPa) the multiplier
+      // is tiny and its relative accuracy is no longer what limits the state.
+      const double g_stress = 1e-12 * std::abs(o.y.stress) / o.E;
       bool done = true;
       for (int i = 0; i < 2; ++i)
-        if (act[i] && std::abs(dx[i] * c[i]) > std::max(opts_.iter_tol * g[i], 1e-18)) done = false;
+        if (act[i] && std::abs(dx[i] * c[i]) > std::max({opts_.iter_tol * g[i], g_stress, 1e-18}))
+          done = false;
       if (done) {
         g1 = g[0];
         g2 = g[1];
@@ -315,9 +335,18 @@ class BackwardEuler final : public PointIntegrator {
 
   // d sigma_{n+1} / d eps_{n+1} at the converged solution (implicit function theorem on the
   // direct residuals r_i = g_i - h lambda_i(F_i)).
-  double consistent_tangent(const Step& s, bool act1, bool act2, double, double,
-                            const Eval& o) const {
+  // What the consistent tangent of the last inelastic step needs.
+  struct TangentData {
+    double h = 0.0, d1 = 1.0, d2 = 1.0;
+    bool act1 = false, act2 = false;
+    double E = 0.0, F1 = 0.0, F2 = 0.0, F1_g1 = 0.0, F1_g2 = 0.0, F2_g1 = 0.0, F2_g2 = 0.0;
+    double s_g1 = 0.0, s_g2 = 0.0;
+  };
+
+  double consistent_tangent(const TangentData& o) const noexcept {
     const MaterialParams& p = model_.params();
+    const bool act1 = o.act1, act2 = o.act2;
+    const TangentData& s = o;
     double l1 = 0, dl1 = 0, l2 = 0, dl2 = 0;
     if (act1) Model1D::overstress(o.F1, p.Z1, p.n1, p.rate_ref, l1, dl1);
     if (act2) Model1D::overstress(o.F2, p.Z2, p.n2, p.rate_ref, l2, dl2);
@@ -343,7 +372,9 @@ class BackwardEuler final : public PointIntegrator {
 
   PointIntegratorOptions opts_;
   Mode mode_;
-  double tangent_ = 0.0;
+  mutable double tangent_ = 0.0;
+  mutable bool tangent_ready_ = true;
+  TangentData last_;
 };
 
 }  // namespace
