@@ -38,7 +38,7 @@ struct SolverOptions {
   // MPM defaults chosen in docs/mpm.md: GIMP (no cell-crossing noise) and the traction spread
   // over the last cell layer as eq. (48); linear hats and the end node fail on Fig. 10.
   std::string mpm_shape = "gimp";             // "linear" | "gimp" | "bspline2"
-  std::string mpm_traction = "layers";        // "boundary_node" | "layers" (eq. 48)
+  std::string mpm_traction = "surface";       // "surface" (force at the rod's end) | "layers" (eq. 48) | "boundary_node"
   int mpm_traction_layers = 1;                // h of eq. (48)
   // Strain rate handed to the points: "reference" dv/dX (small strain, as section 3.1 and
   // [reference]); "current" dv/dx (eq. 61 literally, a logarithmic strain). docs/mpm.md.
@@ -49,7 +49,7 @@ struct SolverOptions {
   // the MPM momentum balance (not in the material state); 0 = off. docs/mpm.md.
   double mpm_viscosity_linear = 0.1;          // c_L
   double mpm_viscosity_quadratic = 0.0;       // c_Q
-  double mpm_viscosity_extrema = 0.0;         // c_E: extra linear viscosity next to a local extremum of the grid velocity (ringing; docs/mpm.md)
+  double mpm_viscosity_extrema = 0.5;         // c_E: extra linear viscosity next to a local extremum of the grid velocity (ringing; docs/mpm.md)
   bool force_dt = false;                      // allow a step above the stable limit (studies)
   double dt = 0.0;                            // s; 0 = from CFL
   // MOL variants

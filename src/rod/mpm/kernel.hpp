@@ -75,6 +75,9 @@ template <class Shape>
 class Kernel {
  public:
   static constexpr int K = Shape::K;
+  // Linear hats have no surface weights (point particles: the end lies beyond the last centre,
+  // where a node can carry no mass at all): their surface mode is the layer rule of eq. (48).
+  static constexpr bool has_surface = requires(double* w) { Shape::surface(0.0, 0.0, w); };
 
   Kernel(Particles& P, Grid& G, Update order, TractionMode traction, double layer_X0,
          bool reference_strain)
@@ -95,7 +98,7 @@ class Kernel {
       corner_[n] = end_position();
       area_ = P_.V[0] / (2.0 * P_.l[0]);
     }
-    if (traction_ == TractionMode::layers) {
+    if (traction_ == TractionMode::layers || (traction_ == TractionMode::surface && !has_surface)) {
       double M = 0.0;
       for (std::size_t p = 0; p < n; ++p)
         if (P_.X[p] > layer_X0) M += P_.m[p];
@@ -134,7 +137,7 @@ class Kernel {
     const std::size_t n = P_.size();
     // Every particle centre must lie in [0, max_end): a particle beyond the fixed end or far beyond
     // the loaded end (or a non-finite position) means the run has gone unstable.
-    if (!(x_min_ >= 0.0 && x_max_ < max_end_ && end_position() < max_end_))
+    if (!(x_min_ >= 0.0 && x_max_ < max_end_ && end_position() >= 0.0 && end_position() < max_end_))
       throw SolverError("mpm", "step", 0, "PARTICLE_OUT_OF_RANGE", t,
                         "a particle left [0, " + std::to_string(max_end_) +
                             "] m (min x " + std::to_string(x_min_) + ", max x " +
@@ -228,7 +231,6 @@ class Kernel {
       xmin = std::min(xmin, xp);
       xmax = std::max(xmax, xp + P_.l[p]);
     }
-    if constexpr (Shape::domains) move_corners(gvL, dt, xmin, xmax);
     rep.v_max = vmax;
     x_min_ = xmin;
     x_max_ = xmax;
@@ -241,6 +243,10 @@ class Kernel {
       if (load.velocity) constrain_end(gv, load.v_end, nullptr);
       update_stress(gv, dt, law);
     }
+    // MUSL moves the domain corners with the re-mapped velocities (those of the strain rate): at
+    // a node that the end of the rod has only just reached (mass ~ its overlap squared, force ~
+    // its overlap) v^L is large, and the end corner would take its share of it.
+    if constexpr (Shape::domains) move_corners(musl ? gv : gvL, dt);
     return rep;
   }
 
@@ -314,12 +320,12 @@ class Kernel {
   }
 
   // Contiguous particle domains: each corner moves with the grid velocity gv interpolated by the
-  // hats at the corner, and every particle is re-derived from its two corners (centre, half-length,
+  // hats at the corner (a corner past the last active node: an unstable run, caught next step), and every particle is re-derived from its two corners (centre, half-length,
   // volume). Moving centres and half-lengths separately (x_p with the particle's GIMP-averaged
   // velocity, l_p with its strain rate) lets gaps and overlaps open between neighbouring domains;
   // nothing restores them and on Fig. 10 at 4000 cells they grew from 1e-3 h to detachment of the
   // loaded end within 0.15 ms (docs/mpm.md).
-  void move_corners(const double* gv, double dt, double& xmin, double& xmax) {
+  void move_corners(const double* gv, double dt) {
     const std::size_t n = P_.size();
     for (double& c : corner_) {
       const double s = c * G_.inv_h;
@@ -327,15 +333,17 @@ class Kernel {
       const double f = s - static_cast<double>(i);
       c += dt * ((1.0 - f) * gv[i] + f * gv[i + 1]);
     }
-    xmin = 0.5 * (corner_[0] + corner_[1]);
-    xmax = corner_[n];
+    double xmin = 0.5 * (corner_[0] + corner_[1]), xmax = corner_[n];
     for (std::size_t p = 0; p < n; ++p) {
       const double a = corner_[p], b = corner_[p + 1];
       P_.x[p] = 0.5 * (a + b);
       P_.l[p] = 0.5 * (b - a);
       P_.V[p] = area_ * (b - a);
       xmin = std::min(xmin, P_.x[p]);
+      xmax = std::max(xmax, b);
     }
+    x_min_ = xmin;
+    x_max_ = xmax;
   }
 
   void add_traction(double F) {
@@ -347,6 +355,7 @@ class Kernel {
       G_.f[ext_lo_] += F;
       return;
     }
+    if constexpr (has_surface)
     if (traction_ == TractionMode::surface) {
       // A surface force at the current end of the rod, mapped with the shape's surface weights:
       // consistent with the internal force, so a uniform stress equal to the traction is in

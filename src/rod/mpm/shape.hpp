@@ -30,11 +30,6 @@ struct Linear {
     g[1] = inv_h;
     return i0;
   }
-  // Weights of a surface point (a traction) at x: the hats.
-  static inline int surface(double x, double inv_h, double* w) noexcept {
-    double g[K];
-    return eval(x, 0.0, inv_h, w, g);
-  }
 };
 
 struct Gimp {

@@ -32,19 +32,21 @@ double composite_speed(const std::vector<std::string>& sets) {
 
 BOOST_AUTO_TEST_CASE(composite_shock_speed_with_and_without_a_threshold_above_the_load) {
   const double exact = composite_speed({"solver.rod=\"reference\"", "solver.reference_segments=100"});
-  const double with_p = composite_speed({"solver.rod=\"mpm\"", "rod.cells=800"});
-  const double no_p = composite_speed({"solver.rod=\"mpm\"", "rod.cells=800", "physics.plasticity=false"});
-  BOOST_TEST_MESSAGE("composite: exact " << exact << " m/s, MPM " << with_p << " (plasticity on), " << no_p
-                                         << " (plasticity off)");
+  // c_E = 0: the central update alone (no extrema-switched viscosity).
+  const double with_p = composite_speed({"solver.rod=\"mpm\"", "rod.cells=800", "solver.mpm_viscosity_extrema=0"});
+  const double no_p = composite_speed(
+      {"solver.rod=\"mpm\"", "rod.cells=800", "physics.plasticity=false", "solver.mpm_viscosity_extrema=0"});
+  BOOST_TEST_MESSAGE("composite (c_E = 0): exact " << exact << " m/s, MPM " << with_p << " (plasticity on), "
+                                                   << no_p << " (plasticity off)");
   BOOST_REQUIRE(std::isfinite(exact));
   // Without a threshold within reach of the ringing the MPM shock has the exact speed ...
   BOOST_TEST(std::abs(no_p / exact - 1.0) < 0.005);
-  // ... and the exact-scene band (2%) holds with it too.
-  BOOST_TEST(std::abs(with_p / exact - 1.0) < 0.02);
-  // The extrema-switched viscosity (c_E, used by the validation suite) damps the ringing where it
-  // is, next to new extrema of the grid velocity, and the shock gets its exact speed back with the
-  // plasticity on (c_E = 0: 846.1 m/s, -1.9%).
-  const double with_ce = composite_speed({"solver.rod=\"mpm\"", "rod.cells=800", "solver.mpm_viscosity_extrema=0.5"});
-  BOOST_TEST_MESSAGE("composite with c_E = 0.5: " << with_ce << " m/s");
+  // ... with it the ringing adds plastic strain and the shock runs slow (-1.8%, c_E = 0).
+  BOOST_TEST(with_p / exact - 1.0 < -0.01);
+  // The default extrema-switched viscosity (c_E = 0.5) damps the ringing where it is, next to
+  // new extrema of the grid velocity, and the shock gets its exact speed back with the
+  // plasticity on.
+  const double with_ce = composite_speed({"solver.rod=\"mpm\"", "rod.cells=800"});
+  BOOST_TEST_MESSAGE("composite with the default c_E = 0.5: " << with_ce << " m/s");
   BOOST_TEST(std::abs(with_ce / exact - 1.0) < 0.005);
 }
