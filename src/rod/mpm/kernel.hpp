@@ -208,7 +208,10 @@ class Kernel {
     // G2P: FLIP velocity, positions with the grid velocity; for MUSL the updated momenta are
     // re-mapped with the same weights in the same pass.
     const bool musl = order_ == Update::musl;
-    if (musl) std::fill_n(gp, nn, 0.0);
+    // The updated momenta are re-mapped for MUSL's strain rate and, with tracked domains, for
+    // the corner velocities of every update order.
+    const bool remap = musl || Shape::domains;
+    if (remap) std::fill_n(gp, nn, 0.0);
     double vmax = 0.0, xmin = P_.x[0], xmax = 0.0;
     const double pic = pic_;
     for (std::size_t p = 0; p < n; ++p) {
@@ -223,7 +226,7 @@ class Kernel {
       P_.v[p] = vp;
       const double xp = P_.x[p] + dt * vx;
       P_.x[p] = xp;
-      if (musl) {
+      if (remap) {
         const double mv = P_.m[p] * vp;
         for (int k = 0; k < K; ++k) gp[i0 + k] += mv * w[k];
       }
@@ -235,18 +238,20 @@ class Kernel {
     x_min_ = xmin;
     x_max_ = xmax;
 
-    if (order_ == Update::usl) {
-      update_stress(gvL, dt, law);
-    } else if (musl) {
+    if (remap) {
       for (std::size_t i = 0; i < nn; ++i) gv[i] = gm[i] > m_tiny ? gp[i] / gm[i] : 0.0;
       gv[0] = 0.0;
       if (load.velocity) constrain_end(gv, load.v_end, nullptr);
+    }
+    if (order_ == Update::usl) {
+      update_stress(gvL, dt, law);
+    } else if (musl) {
       update_stress(gv, dt, law);
     }
-    // MUSL moves the domain corners with the re-mapped velocities (those of the strain rate): at
-    // a node that the end of the rod has only just reached (mass ~ its overlap squared, force ~
-    // its overlap) v^L is large, and the end corner would take its share of it.
-    if constexpr (Shape::domains) move_corners(musl ? gv : gvL, dt);
+    // The domain corners move with the re-mapped velocities (for MUSL those of the strain rate),
+    // not with v^L: at a node that the end of the rod has only just reached (mass ~ its overlap
+    // squared, force ~ its overlap) v^L is large, and the end corner would take its share of it.
+    if constexpr (Shape::domains) move_corners(gv, dt);
     return rep;
   }
 
@@ -320,15 +325,18 @@ class Kernel {
   }
 
   // Contiguous particle domains: each corner moves with the grid velocity gv interpolated by the
-  // hats at the corner (a corner past the last active node: an unstable run, caught next step), and every particle is re-derived from its two corners (centre, half-length,
+  // hats at the corner, and every particle is re-derived from its two corners (centre, half-length,
   // volume). Moving centres and half-lengths separately (x_p with the particle's GIMP-averaged
   // velocity, l_p with its strain rate) lets gaps and overlaps open between neighbouring domains;
   // nothing restores them and on Fig. 10 at 4000 cells they grew from 1e-3 h to detachment of the
   // loaded end within 0.15 ms (docs/mpm.md).
   void move_corners(const double* gv, double dt) {
     const std::size_t n = P_.size();
+    const std::size_t last = G_.size() - 2;
     for (double& c : corner_) {
       const double s = c * G_.inv_h;
+      // A corner outside the grid (an unstable run, caught at the next step) holds still.
+      if (!(s >= 0.0 && s < static_cast<double>(last))) continue;
       const std::size_t i = static_cast<std::size_t>(s);
       const double f = s - static_cast<double>(i);
       c += dt * ((1.0 - f) * gv[i] + f * gv[i + 1]);

@@ -266,9 +266,18 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
   // With an artificial viscosity the limit shrinks to h / (C (sqrt(1 + a^2) + a)), a = c_L
   // (+ c_E, which some particles carry, + the quadratic term, bounded here by c_Q times the
   // largest strain-rate scale seen).
-  auto stable_dt = [&](double E, double vmax) {
-    const double a = cL + cE + cQ * G.h * rate_scale / units::bar_speed(E, rho);
+  auto limit = [&](double E, double vmax, double extra) {
+    const double a = cL + extra + cQ * G.h * rate_scale / units::bar_speed(E, rho);
     return G.h / (units::bar_speed(E, rho) * (std::sqrt(1.0 + a * a) + a) + vmax);
+  };
+  auto stable_dt = [&](double E, double vmax) { return limit(E, vmax, cE); };
+  // The automatic step: rod.cfl times the limit with c_L, but never above 0.9 of the limit with
+  // c_L + c_E. For smooth shapes the CFL margin covers c_E (docs/mpm.md, "Time step": at the
+  // default rod.cfl = 0.5 the step is the one without c_E, and Fig. 10 and the suite give the
+  // same numbers); linear hats went unstable that way and keep rod.cfl times the full limit.
+  auto auto_dt = [&](double E, double vmax) {
+    if constexpr (!Shape::smooth) return s.rod.cfl * stable_dt(E, vmax);
+    return std::min(s.rod.cfl * limit(E, vmax, 0.0), 0.9 * stable_dt(E, vmax));
   };
   const double dt_stable0 = stable_dt(E_stiff, 0.0);
   const double dt_user = s.solver.dt;
@@ -277,7 +286,7 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
                      "above the stable step h / C = " +
                          std::to_string(units::s_to_ms(dt_stable0) * 1e3) +
                          " us (set solver.force_dt to study it)");
-  const double dt_nominal = dt_user > 0.0 ? dt_user : s.rod.cfl * dt_stable0;
+  const double dt_nominal = dt_user > 0.0 ? dt_user : auto_dt(E_stiff, 0.0);
   const long steps_est = static_cast<long>(std::ceil(T / dt_nominal)) + 1;
   const long gauge_every = std::max(1L, steps_est / 20000);
 
@@ -318,7 +327,7 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
   while (next_ev < events.size()) {
     const double t_ev = events[next_ev];
     const double dt_stab = stable_dt(E_current(), vmax);
-    double dt = dt_user > 0.0 ? dt_user : s.rod.cfl * dt_stab;
+    double dt = dt_user > 0.0 ? dt_user : auto_dt(E_current(), vmax);
     if (dt > dt_stab * (1.0 + 1e-9) && !s.solver.force_dt)
       throw SolverError("mpm", "cfl", 0, "STEP_ABOVE_STABLE_LIMIT", t,
                         "solver.dt exceeds h / (C + |v|max) during the run");

@@ -19,6 +19,7 @@ namespace smawave::mpm {
 struct Linear {
   static constexpr int K = 2;
   static constexpr bool domains = false;  // the particle half-length l is not used
+  static constexpr bool smooth = false;   // gradients jump when a particle crosses a node
   static constexpr const char* name = "linear";
   static inline int eval(double x, double /*l*/, double inv_h, double* w, double* g) noexcept {
     const double s = x * inv_h;
@@ -37,6 +38,7 @@ struct Gimp {
   // The particle domains [x - l, x + l] tile the rod: the kernel tracks their n + 1 corners
   // (Kernel::corners), so that they stay contiguous.
   static constexpr bool domains = true;
+  static constexpr bool smooth = true;  // continuous weight gradients
   static constexpr const char* name = "gimp";
   // The particle [x - l, x + l] touches at most three nodes n - 1, n, n + 1 with n the
   // nearest node. With xi = x/h - n in [-1/2, 1/2] and lh = l/h <= 1/2, the closed forms are
@@ -84,6 +86,7 @@ struct Gimp {
 struct BSpline2 {
   static constexpr int K = 3;
   static constexpr bool domains = false;
+  static constexpr bool smooth = true;
   static constexpr const char* name = "bspline2";
   static inline void weights(double s, int ic, double inv_h, double* w, double* g) noexcept {
     // xi_k = s - (ic - 1 + k), |xi_1| <= 1/2.
