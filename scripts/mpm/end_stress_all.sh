@@ -11,6 +11,6 @@ for c in verify_elastic verify_bilinear_soft verify_bilinear_stiff verify_rate_i
          fig12_elastic_reflection fig13_high_stress_reflection fig15_tension fig15_compression \
          fig17_rate_500 fig17_rate_1500 fig17_rate_2100 fig17_rate_3000; do
   build/release/smawave run cases/$c.toml --set solver.rod=mpm --set rod.cells=$N --set output.plots=false \
-    --set solver.point_integrator=return-map --set "output.gauges_m=[$g2,$g1]" --out /tmp/end_${N}_$c >/dev/null
+    --set solver.point_integrator=return-map --set "output.gauges_m=[$g2,$g1]" --out /tmp/end_${N}_$c >/dev/null 2>&1
   /usr/bin/python3 scripts/mpm/end_stress.py /tmp/end_${N}_$c "$MULT"
 done

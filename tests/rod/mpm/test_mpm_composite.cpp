@@ -41,7 +41,7 @@ BOOST_AUTO_TEST_CASE(composite_shock_speed_with_and_without_a_threshold_above_th
   BOOST_REQUIRE(std::isfinite(exact));
   // Without a threshold within reach of the ringing the MPM shock has the exact speed ...
   BOOST_TEST(std::abs(no_p / exact - 1.0) < 0.005);
-  // ... with it the ringing adds plastic strain and the shock runs slow (-1.8%, c_E = 0).
+  // ... with it the ringing adds plastic strain and the shock runs slow (-1.9%, c_E = 0).
   BOOST_TEST(with_p / exact - 1.0 < -0.01);
   // The default extrema-switched viscosity (c_E = 0.5) damps the ringing where it is, next to
   // new extrema of the grid velocity, and the shock gets its exact speed back with the
