@@ -465,8 +465,10 @@ const std::vector<Key>& schema() {
                        [](S& s) -> std::string& { return s.solver.mpm_update; }, {"usl", "usf", "musl"}));
     k.push_back(choice("solver", "mpm_shape", "MPM shape functions: linear hats, GIMP, quadratic B-splines",
                        [](S& s) -> std::string& { return s.solver.mpm_shape; }, {"linear", "gimp", "bspline2"}));
-    k.push_back(choice("solver", "mpm_traction", "how the MPM rod applies the end traction: at the boundary node or over layers (eq. 48)",
-                       [](S& s) -> std::string& { return s.solver.mpm_traction; }, {"boundary_node", "layers"}));
+    k.push_back(choice("solver", "mpm_traction",
+                       "how the MPM rod applies the end traction: surface (at the rod's current end), layers (eq. 48) "
+                       "or the boundary node",
+                       [](S& s) -> std::string& { return s.solver.mpm_traction; }, {"surface", "layers", "boundary_node"}));
     k.push_back(integer("solver", "mpm_traction_layers", "h of eq. (48)",
                         [](S& s) -> int& { return s.solver.mpm_traction_layers; }, 1));
     k.push_back(choice("solver", "mpm_strain", "reference (dv/dX, small strain) | current (dv/dx, eq. 61)",

@@ -29,7 +29,7 @@
 namespace smawave::mpm {
 
 enum class Update { usl, usf, musl };
-enum class TractionMode { boundary_node, layers };
+enum class TractionMode { boundary_node, layers, surface };
 
 struct Particles {
   std::vector<double> X;      // m, reference position (from the fixed end)
@@ -75,6 +75,9 @@ template <class Shape>
 class Kernel {
  public:
   static constexpr int K = Shape::K;
+  // Linear hats have no surface weights (point particles: the end lies beyond the last centre,
+  // where a node can carry no mass at all): their surface mode is the layer rule of eq. (48).
+  static constexpr bool has_surface = requires(double* w) { Shape::surface(0.0, 0.0, w); };
 
   Kernel(Particles& P, Grid& G, Update order, TractionMode traction, double layer_X0,
          bool reference_strain)
@@ -88,7 +91,14 @@ class Kernel {
     w_.resize(n * K);
     g_.resize(n * K);
     rate_.resize(n);
-    if (traction_ == TractionMode::layers) {
+    if constexpr (Shape::domains) {
+      // Corner k is the left edge of particle k (k < n) and the loaded end (k = n).
+      corner_.resize(n + 1);
+      for (std::size_t p = 0; p < n; ++p) corner_[p] = P_.x[p] - P_.l[p];
+      corner_[n] = end_position();
+      area_ = P_.V[0] / (2.0 * P_.l[0]);
+    }
+    if (traction_ == TractionMode::layers || (traction_ == TractionMode::surface && !has_surface)) {
       double M = 0.0;
       for (std::size_t p = 0; p < n; ++p)
         if (P_.X[p] > layer_X0) M += P_.m[p];
@@ -127,7 +137,7 @@ class Kernel {
     const std::size_t n = P_.size();
     // Every particle centre must lie in [0, max_end): a particle beyond the fixed end or far beyond
     // the loaded end (or a non-finite position) means the run has gone unstable.
-    if (!(x_min_ >= 0.0 && x_max_ < max_end_ && end_position() < max_end_))
+    if (!(x_min_ >= 0.0 && x_max_ < max_end_ && end_position() >= 0.0 && end_position() < max_end_))
       throw SolverError("mpm", "step", 0, "PARTICLE_OUT_OF_RANGE", t,
                         "a particle left [0, " + std::to_string(max_end_) +
                             "] m (min x " + std::to_string(x_min_) + ", max x " +
@@ -198,7 +208,10 @@ class Kernel {
     // G2P: FLIP velocity, positions with the grid velocity; for MUSL the updated momenta are
     // re-mapped with the same weights in the same pass.
     const bool musl = order_ == Update::musl;
-    if (musl) std::fill_n(gp, nn, 0.0);
+    // The updated momenta are re-mapped for MUSL's strain rate and, with tracked domains, for
+    // the corner velocities of every update order.
+    const bool remap = musl || Shape::domains;
+    if (remap) std::fill_n(gp, nn, 0.0);
     double vmax = 0.0, xmin = P_.x[0], xmax = 0.0;
     const double pic = pic_;
     for (std::size_t p = 0; p < n; ++p) {
@@ -213,7 +226,7 @@ class Kernel {
       P_.v[p] = vp;
       const double xp = P_.x[p] + dt * vx;
       P_.x[p] = xp;
-      if (musl) {
+      if (remap) {
         const double mv = P_.m[p] * vp;
         for (int k = 0; k < K; ++k) gp[i0 + k] += mv * w[k];
       }
@@ -225,14 +238,20 @@ class Kernel {
     x_min_ = xmin;
     x_max_ = xmax;
 
-    if (order_ == Update::usl) {
-      update_stress(gvL, dt, law);
-    } else if (musl) {
+    if (remap) {
       for (std::size_t i = 0; i < nn; ++i) gv[i] = gm[i] > m_tiny ? gp[i] / gm[i] : 0.0;
       gv[0] = 0.0;
       if (load.velocity) constrain_end(gv, load.v_end, nullptr);
+    }
+    if (order_ == Update::usl) {
+      update_stress(gvL, dt, law);
+    } else if (musl) {
       update_stress(gv, dt, law);
     }
+    // The domain corners move with the re-mapped velocities (for MUSL those of the strain rate),
+    // not with v^L: at a node that the end of the rod has only just reached (mass ~ its overlap
+    // squared, force ~ its overlap) v^L is large, and the end corner would take its share of it.
+    if constexpr (Shape::domains) move_corners(gv, dt);
     return rep;
   }
 
@@ -297,10 +316,42 @@ class Kernel {
         P_.q[p] = q;
         visc_work_ += q * d * P_.V[p] * dt;
       }
-      const double s = 1.0 + d * dt;
-      P_.V[p] *= s;
-      P_.l[p] *= s;
+      if constexpr (!Shape::domains) {
+        const double s = 1.0 + d * dt;
+        P_.V[p] *= s;
+        P_.l[p] *= s;
+      }
     }
+  }
+
+  // Contiguous particle domains: each corner moves with the grid velocity gv interpolated by the
+  // hats at the corner, and every particle is re-derived from its two corners (centre, half-length,
+  // volume). Moving centres and half-lengths separately (x_p with the particle's GIMP-averaged
+  // velocity, l_p with its strain rate) lets gaps and overlaps open between neighbouring domains;
+  // nothing restores them and on Fig. 10 at 4000 cells they grew from 1e-3 h to detachment of the
+  // loaded end within 0.15 ms (docs/mpm.md).
+  void move_corners(const double* gv, double dt) {
+    const std::size_t n = P_.size();
+    const std::size_t last = G_.size() - 2;
+    for (double& c : corner_) {
+      const double s = c * G_.inv_h;
+      // A corner outside the grid (an unstable run, caught at the next step) holds still.
+      if (!(s >= 0.0 && s < static_cast<double>(last))) continue;
+      const std::size_t i = static_cast<std::size_t>(s);
+      const double f = s - static_cast<double>(i);
+      c += dt * ((1.0 - f) * gv[i] + f * gv[i + 1]);
+    }
+    double xmin = 0.5 * (corner_[0] + corner_[1]), xmax = corner_[n];
+    for (std::size_t p = 0; p < n; ++p) {
+      const double a = corner_[p], b = corner_[p + 1];
+      P_.x[p] = 0.5 * (a + b);
+      P_.l[p] = 0.5 * (b - a);
+      P_.V[p] = area_ * (b - a);
+      xmin = std::min(xmin, P_.x[p]);
+      xmax = std::max(xmax, b);
+    }
+    x_min_ = xmin;
+    x_max_ = xmax;
   }
 
   void add_traction(double F) {
@@ -310,6 +361,21 @@ class Kernel {
       ext_hi_ = ext_lo_ + 1;
       ext_[0] = F;
       G_.f[ext_lo_] += F;
+      return;
+    }
+    if constexpr (has_surface)
+    if (traction_ == TractionMode::surface) {
+      // A surface force at the current end of the rod, mapped with the shape's surface weights:
+      // consistent with the internal force, so a uniform stress equal to the traction is in
+      // equilibrium up to the last particle (no boundary layer).
+      double w[K];
+      const int i0 = Shape::surface(end_position(), G_.inv_h, w);
+      ext_lo_ = static_cast<std::size_t>(i0);
+      ext_hi_ = ext_lo_ + K;
+      for (int k = 0; k < K; ++k) {
+        ext_[static_cast<std::size_t>(k)] = F * w[k];
+        G_.f[ext_lo_ + static_cast<std::size_t>(k)] += F * w[k];
+      }
       return;
     }
     // Eq. (48): the load shared by the particles of the last h cell layers (by mass), mapped
@@ -356,6 +422,8 @@ class Kernel {
   Update order_;
   TractionMode traction_;
   bool ref_strain_;
+  std::vector<double> corner_;  // m, particle domain edges (Shape::domains only)
+  double area_ = 0.0;           // m^2, V_p = area * domain length
   std::vector<int> i0_;
   std::vector<double> w_, g_, rate_;
   std::vector<double> layer_share_;
