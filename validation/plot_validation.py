@@ -61,7 +61,7 @@ def plot_figure(root, fig, scenes):
     n = len(names)
     cols = 1 if n == 1 else 2
     rows = (n + cols - 1) // cols
-    f, axes = plt.subplots(rows, cols, figsize=(6.5 * cols, 3.6 * rows), squeeze=False)
+    f, axes = plt.subplots(rows, cols, figsize=(6.5 * cols, 4.2 * rows), squeeze=False)
     for k, name in enumerate(names):
         ax = axes[k // cols][k % cols]
         sc = scenes[name]
@@ -79,16 +79,16 @@ def plot_figure(root, fig, scenes):
                 label = f"{solver}, t = {tt:g} ms"
                 ax.plot(x, s, label=label, **st)
         failed = [f"{s['solver']}: {s['status']}" for s in sc["solvers"] if s["status"] != "ok"]
-        ax.set_title(name + ("  (" + ", ".join(failed) + ")" if failed else ""), fontsize=9)
-        ax.set_xlabel("x (m), fixed end at 0")
-        ax.set_ylabel("stress (MPa)")
+        ax.set_title(name + ("  (" + ", ".join(failed) + ")" if failed else ""), fontsize=11)
+        ax.set_xlabel("x (m), fixed end at 0", fontsize=10)
+        ax.set_ylabel("stress (MPa)", fontsize=10)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=9, framealpha=0.85)
     for k in range(n, rows * cols):
         axes[k // cols][k % cols].axis("off")
-    f.suptitle(fig["title"], fontsize=10)
+    f.suptitle(fig["title"], fontsize=12)
     f.tight_layout()
-    f.savefig(os.path.join(root, fig["name"] + ".png"), dpi=110)
+    f.savefig(os.path.join(root, fig["name"] + ".png"), dpi=150)
     plt.close(f)
 
 
@@ -96,7 +96,8 @@ def plot_xt(root, sc):
     solvers = ok_solvers(sc)
     if not solvers:
         return
-    f, axes = plt.subplots(1, len(solvers), figsize=(4.2 * len(solvers), 3.6), squeeze=False, sharey=True)
+    f, axes = plt.subplots(1, len(solvers), figsize=(3.0 * len(solvers) + 1.2, 3.8), squeeze=False, sharey=True,
+                           constrained_layout=True)
     vmax = 0.0
     fields = []
     for solver in solvers:
@@ -114,8 +115,8 @@ def plot_xt(root, sc):
         vmax = max(vmax, float(np.max(np.abs(s))) if s.size else 0.0)
         fields.append((x, t, s))
     for ax, solver, fld in zip(axes[0], solvers, fields):
-        ax.set_title(f"{sc['name']}: {solver}", fontsize=9)
-        ax.set_xlabel("x (m)")
+        ax.set_title(f"{sc['name']}: {solver}", fontsize=10)
+        ax.set_xlabel("x (m)", fontsize=10)
         if fld is None:
             ax.text(0.5, 0.5, "no x-t field", ha="center", transform=ax.transAxes)
             continue
@@ -124,7 +125,7 @@ def plot_xt(root, sc):
     axes[0][0].set_ylabel("t (ms)")
     if vmax > 0:
         f.colorbar(im, ax=axes[0].tolist(), label="stress (MPa)")
-    f.savefig(os.path.join(root, sc["name"] + "_xt.png"), dpi=100)
+    f.savefig(os.path.join(root, sc["name"] + "_xt.png"), dpi=150, bbox_inches="tight")
     plt.close(f)
 
 

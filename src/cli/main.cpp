@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <unistd.h>
 #include <iostream>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -274,19 +275,31 @@ int main(int argc, char** argv) {
       opt.plots = lc.scene.output.plots;
       std::vector<std::string> notes;
       std::size_t n = 0, failed = 0, inaccurate = 0;
+      std::size_t n_rows = 0;
       if (study_kind == "work-precision") {
         const auto rows = io::study_work_precision(lc, opt, stage, notes);
-        n = rows.size();
-        for (const auto& r : rows) failed += r.failed ? 1 : 0;
+        n_rows = rows.size();
+        // A run that serves two sweeps (the base tolerance at the base resolution) is one run
+        // and a row in each sweep: count runs as the progress bar does.
+        std::set<std::string> runs, failed_runs;
+        for (const auto& r : rows) {
+          const std::string key = fmt::format("{}|{}|{}|{}|{}|{}|{}", r.level, r.problem, r.solver, r.method,
+                                              r.tolerance, r.dt, r.cells);
+          runs.insert(key);
+          if (r.failed) failed_runs.insert(key);
+        }
+        n = runs.size();
+        failed = failed_runs.size();
       } else {
         const auto rows = io::study_stability(lc, opt, stage, notes);
-        n = rows.size();
+        n = n_rows = rows.size();
         for (const auto& r : rows) {
           failed += r.outcome == "failed" ? 1 : 0;
           inaccurate += r.outcome == "inaccurate" ? 1 : 0;
         }
       }
-      std::printf("%s: %zu runs, %zu failed, %zu inaccurate\n", info.command.c_str(), n, failed, inaccurate);
+      std::printf("%s: %zu runs (%zu table rows), %zu failed, %zu inaccurate\n", info.command.c_str(), n, n_rows,
+                  failed, inaccurate);
       return finish(lc, stage, notes, study_c.strict_plots);
     }
   } catch (const InputError& e) {
