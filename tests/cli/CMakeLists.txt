@@ -4,3 +4,5 @@ smawave_add_test(test_bad_input SOURCES test_bad_input.cpp LABELS unit LIBS smaw
 add_dependencies(test_bad_input smawave)
 smawave_add_test(test_hardening SOURCES test_hardening.cpp LABELS unit regression LIBS smawave_io)
 add_dependencies(test_hardening smawave)
+smawave_add_test(test_outputs SOURCES test_outputs.cpp LABELS regression LIBS smawave_io)
+add_dependencies(test_outputs smawave)
