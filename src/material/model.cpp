@@ -55,7 +55,7 @@ Thresholds Model1D::thresholds(double strain_rate) const noexcept {
     const double r = std::max(std::abs(strain_rate), p_.ref_strain_rate) / p_.ref_strain_rate;
     fs = 1.0 + p_.C1 * std::log(r);  // eq. (22a)
     ff = 1.0 + p_.C2 * r;            // eq. (22b), linear in the rate as printed
-    fy = 1.0 + p_.C3 * std::log(r);  // C3 on sigma_y (MODEL_NOTES)
+    fy = 1.0 + p_.C3 * std::log(r);  // C3 on sigma_y (docs/model.md)
   }
   const double dT = p_.temperature - p_.T0;
   const double m1 = p_.C_A / p_.sigma_s0_tr;
@@ -85,7 +85,7 @@ Flow Model1D::flow_tr(const State1D& y, const Thresholds& th) const noexcept {
   f.dir = sgn(y.stress - y.a);
   f.F = F_tr(y, th);
   if (!phys_.transformation) return f;
-  // Saturation: at n = 1 the flow may not increase |eps_tr| (MODEL_NOTES: n confined to [0,1]).
+  // Saturation: at n = 1 the flow may not increase |eps_tr| (docs/model.md: n confined to [0,1]).
   if (std::abs(y.eps_tr) >= p_.eps_m && f.dir * y.eps_tr > 0.0) return f;
   overstress(f.F, p_.Z1, p_.n1, p_.rate_ref, f.lambda, f.dlambda_dF);
   return f;

@@ -1,7 +1,7 @@
 // Built-in material presets: Cui et al., Materials 2018, Table 2 (tension) and Table 3
-// (compression), by their captions (MODEL_NOTES: the sentence in section 2.5 that swaps them is
+// (compression), by their captions (docs/model.md: the sentence in section 2.5 that swaps them is
 // a slip). Stresses as printed in MPa, converted to Pa. k1, k3 are printed as "-" and read as
-// MPa (back-stress moduli), k2, k4 dimensionless (MODEL_NOTES). Values not in the tables
+// MPa (back-stress moduli), k2, k4 dimensionless (docs/model.md). Values not in the tables
 // (rate_ref, nominal_strain_rate, ref_strain_rate, T0, temperature) are the project defaults of
 // MaterialParams and are documented in docs/model.md.
 #include <string>
@@ -32,9 +32,9 @@ MaterialParams tension() {
   p.C1 = 0.038;                 // -,   Table 2
   p.C2 = 0.075;                 // -,   Table 2
   p.C3 = 0.012;                 // -,   Table 2
-  p.k1 = MPa_to_Pa(400);        // "-" in Table 2, read as MPa (MODEL_NOTES)
+  p.k1 = MPa_to_Pa(400);        // "-" in Table 2, read as MPa (docs/model.md)
   p.k2 = 600;                   // -,   Table 2
-  p.k3 = MPa_to_Pa(400);        // "-" in Table 2, read as MPa (MODEL_NOTES)
+  p.k3 = MPa_to_Pa(400);        // "-" in Table 2, read as MPa (docs/model.md)
   p.k4 = 800;                   // -,   Table 2
   p.Z1 = MPa_to_Pa(10);         // MPa, Table 2 z1
   p.Z2 = MPa_to_Pa(170);        // MPa, Table 2 z2
@@ -43,7 +43,7 @@ MaterialParams tension() {
   p.m = 50;                     // -,   Table 2
   p.R1 = MPa_to_Pa(260);        // MPa, Table 2
   p.T0 = 293.15;                // K, reference temperature (not in the paper: room temperature)
-  p.temperature = p.T0;         // isothermal at T0 by default (MODEL_NOTES)
+  p.temperature = p.T0;         // isothermal at T0 by default (docs/model.md)
   return p;
 }
 

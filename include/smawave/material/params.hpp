@@ -14,7 +14,7 @@ struct Physics {
   bool elastic() const noexcept { return !transformation && !plasticity; }
 };
 
-// Where the strain rate of eqs. (22a,b) comes from (MODEL_NOTES: nominal by default).
+// Where the strain rate of eqs. (22a,b) comes from (docs/model.md: nominal by default).
 enum class RateSource { nominal, local };
 
 struct MaterialParams {
@@ -40,7 +40,7 @@ struct MaterialParams {
   double n1 = 3.0, n2 = 3.0;   // overstress exponents
   double m = 50;               // -, isotropic hardening rate, eq. (33)
   double R1 = 260e6;           // Pa, isotropic hardening saturation, eq. (33)
-  double rate_ref = 1000.0;    // 1/s, lambda_dot = rate_ref <F/Z>^n (MODEL_NOTES)
+  double rate_ref = 1000.0;    // 1/s, lambda_dot = rate_ref <F/Z>^n (docs/model.md)
   double nominal_strain_rate = 1000.0;  // 1/s, strain rate used in eqs. (22a,b)
   double ref_strain_rate = 1.0;         // 1/s, eps_dot_0 of eqs. (22a,b)
   RateSource rate_source = RateSource::nominal;

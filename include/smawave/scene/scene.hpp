@@ -12,7 +12,7 @@ namespace smawave {
 
 struct RodGeometry {
   double length = 1.0;        // m
-  double density = 6450.0;    // kg/m^3 (not given by the paper; MODEL_NOTES)
+  double density = 6450.0;    // kg/m^3 (not given by the paper; docs/model.md)
   int cells = 400;            // MOL cells, and MPM background cells
   int particles_per_cell = 2; // MPM
   double cfl = 0.5;           // safety factor on the stable time step
