@@ -132,12 +132,14 @@ int main(int argc, char** argv) {
   auto* point = app.add_subcommand("point", "drive one material point through a strain or stress path; writes point.csv");
   add_common(point, point_c, "CASE", true);
   std::string point_integrator;
-  point->add_option("--integrator", point_integrator, "point integrator (same as --set solver.point_integrator=...)");
+  point->add_option("--integrator", point_integrator, "point integrator (same as --set solver.point_integrator=...)")
+      ->check(CLI::IsMember(point_integrator_names()));
 
   auto* run = app.add_subcommand("run", "run a rod scene; writes profiles.csv, gauges.csv, summary.json, manifest.json");
   add_common(run, run_c, "CASE", true);
   std::string solver;
-  run->add_option("--solver", solver, "rod solver: mpm, mol or reference (same as --set solver.rod=...)");
+  run->add_option("--solver", solver, "rod solver (same as --set solver.rod=...)")
+      ->check(CLI::IsMember({"mpm", "mol", "reference"}));
 
   auto* validate = app.add_subcommand("validate", "run the validation suite; writes errors.csv, report.md, figures");
   add_common(validate, val_c, "SUITE", false);

@@ -17,6 +17,7 @@
 #include "smawave/core/error.hpp"
 #include "smawave/core/units.hpp"
 #include "smawave/point/integrator.hpp"
+#include "smawave/rod/mol.hpp"
 
 namespace smawave::io {
 namespace {
@@ -423,11 +424,11 @@ const std::vector<Key>& schema() {
     k.push_back(choice("solver", "point_integrator",
                        "integrator of the constitutive ODE at each material point (MPM rod, point paths)",
                        [](S& s) -> std::string& { return s.solver.point_integrator; },
-                       {"arkode-dirk", "arkode-erk", "cvode-bdf", "semi-implicit", "return-map"}));
+                       point_integrator_names()));
     k.push_back(choice("solver", "mol_integrator",
                        "time integrator of the method-of-lines rod (local: SSP at the CFL step, flowing cells relaxed per cell)",
                        [](S& s) -> std::string& { return s.solver.mol_integrator; },
-                       {"erk", "imex", "mri", "bdf", "ssp", "split", "local"}));
+                       mol_integrator_names()));
     k.push_back(choice("solver", "mol_ssp", "SSP Runge-Kutta table of mol_integrator = ssp, split or local",
                        [](S& s) -> std::string& { return s.solver.mol_ssp; }, {"ssprk104", "ssprk33"}));
     k.push_back(number("solver", "rtol", "-, relative tolerance (rod integrator and point integrator)",
