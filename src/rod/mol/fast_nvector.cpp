@@ -125,7 +125,26 @@ int linear_combination(int nv, realtype* c, N_Vector* X, N_Vector z) {
     const double c0 = c[0], c1 = c[1];
     for (sunindextype i = 0; i < n; ++i) zd[i] = c0 * x0[i] + c1 * x1[i];
   }
-  for (int k = 2; k < nv; ++k) {
+  // The remaining vectors four at a time: one pass over z per four vectors instead of one per
+  // vector, the additions in the same order (z + c2 X2) + c3 X3 + ..., so bit-identical.
+  int k = 2;
+  for (; k + 4 <= nv; k += 4) {
+    const double* x0 = dat(X[k]);
+    const double* x1 = dat(X[k + 1]);
+    const double* x2 = dat(X[k + 2]);
+    const double* x3 = dat(X[k + 3]);
+    const double c0 = c[k], c1 = c[k + 1], c2 = c[k + 2], c3 = c[k + 3];
+    for (sunindextype i = 0; i < n; ++i)
+      zd[i] = (((zd[i] + c0 * x0[i]) + c1 * x1[i]) + c2 * x2[i]) + c3 * x3[i];
+  }
+  if (k + 2 <= nv) {
+    const double* x0 = dat(X[k]);
+    const double* x1 = dat(X[k + 1]);
+    const double c0 = c[k], c1 = c[k + 1];
+    for (sunindextype i = 0; i < n; ++i) zd[i] = (zd[i] + c0 * x0[i]) + c1 * x1[i];
+    k += 2;
+  }
+  if (k < nv) {
     const double* xk = dat(X[k]);
     const double ck = c[k];
     for (sunindextype i = 0; i < n; ++i) zd[i] = zd[i] + ck * xk[i];

@@ -136,36 +136,37 @@ void RodSystem::modulus_and_impedance(const double* y) {
 namespace {
 
 // The limiters as function objects, so that the reconstruction loop inlines one of them. They
-// are written without branches (selects), so that the loop does not mispredict at every
-// extremum of the solution.
+// are written without branches and without sign tests: min/max by value (std::min/max return
+// references), the sign test folded into a max with 0 of b times the sign of a (negative when
+// a and b differ in sign). g++ 12 vectorises the reconstruction loops with them (with a select
+// on a * b > 0 it reports "control flow in loop"). Same values as the textbook forms.
+inline double vmin(double a, double b) noexcept { return b < a ? b : a; }  // as std::min
+inline double vmax(double a, double b) noexcept { return a < b ? b : a; }  // as std::max
 struct Minmod {
   double operator()(double a, double b) const noexcept {
-    const double keep = static_cast<double>(a * b > 0.0);
-    return std::copysign(std::min(std::abs(a), std::abs(b)), a) * keep;
+    const double x = std::abs(a), y = std::copysign(1.0, a) * b;
+    return std::copysign(vmax(0.0, vmin(x, y)), a);
   }
 };
 struct Mc {
   double operator()(double a, double b) const noexcept {
-    const double keep = static_cast<double>(a * b > 0.0);
     const double c = 0.5 * (a + b);
-    const double m2 = 2.0 * std::min(std::abs(a), std::abs(b));
-    return std::copysign(std::min(std::abs(c), m2), c) * keep;
+    const double m2 = 2.0 * vmax(0.0, vmin(std::abs(a), std::copysign(1.0, a) * b));
+    return std::copysign(vmin(std::abs(c), m2), c);
   }
 };
 struct Superbee {
   // max(minmod(2a, b), minmod(a, 2b)): the most compressive TVD limiter.
   double operator()(double a, double b) const noexcept {
-    const double keep = static_cast<double>(a * b > 0.0);
-    const double x = std::abs(a), y = std::abs(b);
-    return std::copysign(std::max(std::min(2.0 * x, y), std::min(x, 2.0 * y)), a) * keep;
+    const double x = std::abs(a), y = std::copysign(1.0, a) * b;
+    return std::copysign(vmax(0.0, vmax(vmin(2.0 * x, y), vmin(x, 2.0 * y))), a);
   }
 };
 struct VanLeer {
-  // 2ab/(a+b) where a, b have one sign, written as 2|a||b|/(|a|+|b|) with the sign of a.
+  // 2ab/(a+b) where a, b have one sign, 0 otherwise: (a|b| + |a|b) / (|a| + |b|).
   double operator()(double a, double b) const noexcept {
-    const double p = std::max(a * b, 0.0);
-    const double q = std::max(std::abs(a) + std::abs(b), std::numeric_limits<double>::min());
-    return std::copysign(2.0 * p / q, a);
+    const double q = vmax(std::numeric_limits<double>::min(), std::abs(a) + std::abs(b));
+    return (a * std::abs(b) + std::abs(a) * b) / q;
   }
 };
 
@@ -208,22 +209,86 @@ void RodSystem::reconstruct_at(const Lim& lim, const double* y, double g, int i)
   reconstruct_cell(lim, sm, vm, c[0], c[lay_.iv], sp, vp, Z_[i], iZ_[i], sL_[i], sR_[i], vL_[i], vR_[i]);
 }
 
-template <class Lim>
-void RodSystem::reconstruct_with(const Lim& lim, const double* y, double g) {
-  const int N = lay_.cells, m = lay_.per_cell, iv = lay_.iv;
-  reconstruct_at(lim, y, g, 0);  // the end cells are peeled: no ghost tests in the loop
-  double* sL = sL_.data();
-  double* sR = sR_.data();
-  double* vL = vL_.data();
-  double* vR = vR_.data();
-  const double* Z = Z_.data();
-  const double* iZ = iZ_.data();
+namespace {
+// The interior cells 1..N-2. M > 0: the cell stride known at compile time (the elastic layout
+// [sigma, v], M = 2, IV = 1), so that g++ vectorises the loop (interleaved loads); M = 0: the
+// run-time stride m and velocity index iv of an inelastic layout.
+template <int M, int IV, class Lim>
+__attribute__((noinline)) void reconstruct_interior(const Lim& lim, const double* __restrict y, int N, int m, int iv,
+                          const double* __restrict Z, const double* __restrict iZ,
+                          double* __restrict sL, double* __restrict sR, double* __restrict vL,
+                          double* __restrict vR) noexcept {
+  if constexpr (M > 0) { m = M; iv = IV; }
   for (int i = 1; i < N - 1; ++i) {
     const double* c = y + i * m;
     reconstruct_cell(lim, c[-m], c[iv - m], c[0], c[iv], c[m], c[m + iv], Z[i], iZ[i], sL[i],
                      sR[i], vL[i], vR[i]);
   }
+}
+}  // namespace
+
+template <class Lim>
+void RodSystem::reconstruct_with(const Lim& lim, const double* y, double g) {
+  const int N = lay_.cells, m = lay_.per_cell, iv = lay_.iv;
+  reconstruct_at(lim, y, g, 0);  // the end cells are peeled: no ghost tests in the loop
+  if (m == 2 && iv == 1)
+    reconstruct_interior<2, 1>(lim, y, N, m, iv, Z_.data(), iZ_.data(), sL_.data(), sR_.data(),
+                               vL_.data(), vR_.data());
+  else
+    reconstruct_interior<0, 0>(lim, y, N, m, iv, Z_.data(), iZ_.data(), sL_.data(), sR_.data(),
+                               vL_.data(), vR_.data());
   reconstruct_at(lim, y, g, N - 1);
+}
+
+namespace {
+// fluxes_elastic's interior cells 1..N-2 of the [sigma, v] layout: the invariants at the faces,
+// A_i = (sigma + Z v)_i - wm_i / 2 at the left face, B_i = (sigma - Z v)_i + wp_i / 2 at the
+// right face (wm, wp the limited slopes of sigma + Z v and sigma - Z v; the same values as
+// sL + Z vL and sR - Z vR of reconstruct_cell). Not inlined, to keep the __restrict.
+template <class Lim>
+__attribute__((noinline)) void invariants_interior(const Lim& lim, const double* __restrict y, int N,
+                                                   double Z, double* __restrict A,
+                                                   double* __restrict B) noexcept {
+  for (int i = 1; i < N - 1; ++i) {
+    const double* c = y + 2 * i;
+    const double sm = c[-2], vm = c[-1], s = c[0], v = c[1], sp = c[2], vp = c[3];
+    const double dsl = s - sm, dvl = v - vm, dsr = sp - s, dvr = vp - v;
+    const double wp = lim(dsl - Z * dvl, dsr - Z * dvr);
+    const double wm = lim(dsl + Z * dvl, dsr + Z * dvr);
+    A[i] = (s + Z * v) - 0.5 * wm;
+    B[i] = (s - Z * v) + 0.5 * wp;
+  }
+}
+}  // namespace
+
+template <class Lim>
+void RodSystem::fluxes_elastic(const Lim& lim, double g, const double* y) {
+  const int N = lay_.cells;
+  const double Z = Z_[0];
+  double* A = sL_.data();  // reused as the face invariants
+  double* B = sR_.data();
+  // The end cells with their ghosts, as reconstruct() does them.
+  reconstruct_at(lim, y, g, 0);
+  const double A0 = sL_[0] + Z * vL_[0], B0 = sR_[0] - Z * vR_[0];
+  reconstruct_at(lim, y, g, N - 1);
+  const double AN = sL_[N - 1] + Z * vL_[N - 1], BN = sR_[N - 1] - Z * vR_[N - 1];
+  invariants_interior(lim, y, N, Z, A, B);
+  A[0] = A0; B[0] = B0;
+  A[N - 1] = AN; B[N - 1] = BN;
+  double* __restrict vs = vstar_.data();
+  double* __restrict ss = sstar_.data();
+  const double h = 0.5 / Z;  // 1 / (Z_L + Z_R)
+  vs[0] = 0.0;  // fixed end
+  ss[0] = A[0];
+  for (int j = 1; j < N; ++j) {
+    ss[j] = 0.5 * (A[j] + B[j - 1]);
+    vs[j] = (A[j] - B[j - 1]) * h;
+  }
+  if (traction_) { ss[N] = g; vs[N] = (g - B[N - 1]) / Z; }
+  else { vs[N] = g; ss[N] = B[N - 1] + Z * g; }
+  const double idx = 1.0 / dx_;
+  double* __restrict D = D_.data();
+  for (int i = 0; i < N; ++i) D[i] = (vs[i + 1] - vs[i]) * idx;
 }
 
 bool RodSystem::has_flowed(const double* y, int i) const noexcept {
@@ -266,6 +331,15 @@ void RodSystem::reconstruct(const double* y, double g) {
 void RodSystem::fluxes(double t, const double* y) {
   const int N = lay_.cells;
   const double g = load(t);
+  if (!lay_.inelastic() && scheme_ == Scheme::muscl && N >= 3) {
+    switch (limiter_) {  // hybrid is superbee on an elastic scene: nothing has flowed
+      case Limiter::minmod: fluxes_elastic(Minmod{}, g, y); return;
+      case Limiter::mc: fluxes_elastic(Mc{}, g, y); return;
+      case Limiter::vanleer: fluxes_elastic(VanLeer{}, g, y); return;
+      case Limiter::superbee:
+      case Limiter::hybrid: fluxes_elastic(Superbee{}, g, y); return;
+    }
+  }
   modulus_and_impedance(y);
   reconstruct(y, g);
   const double* __restrict Z = Z_.data();

@@ -106,6 +106,11 @@ class RodSystem {
   // Cell i carries inelastic strain (eps_tr or eps_p nonzero): it has flowed at some time.
   bool has_flowed(const double* y, int i) const noexcept;
   void fluxes(double t, const double* y);  // fills vstar_, sstar_, D_
+  // The same on an elastic scene with MUSCL (one impedance Z_A everywhere): each face takes the
+  // left-going invariant sigma + Z v of its right cell and the right-going sigma - Z v of its
+  // left cell, reconstructed straight from the limited characteristic slopes (no face states).
+  template <class Lim>
+  void fluxes_elastic(const Lim& lim, double g, const double* y);
 
   Scene scene_;
   Model1D model_;
