@@ -444,6 +444,7 @@ class ButcherTable {
 // cell's state at the start of the step and the strain increment of the stage.
 enum class Mode { ssp, split, local };
 
+template <bool StepEnd>
 int relax_stage_cb(realtype t, N_Vector y, void* ud);
 
 class FixedStep final : public Base {
@@ -480,23 +481,58 @@ class FixedStep final : public Base {
     }
     if (local_) {
       cb_.fixed = this;
-      ck(ERKStepSetPostprocessStageFn(m, relax_stage_cb), F, "ERKStepSetPostprocessStageFn", 0.0);
-      ck(ERKStepSetPostprocessStepFn(m, relax_stage_cb), F, "ERKStepSetPostprocessStepFn", 0.0);
+      ck(ERKStepSetPostprocessStageFn(m, relax_stage_cb<false>), F, "ERKStepSetPostprocessStageFn", 0.0);
+      ck(ERKStepSetPostprocessStepFn(m, relax_stage_cb<true>), F, "ERKStepSetPostprocessStepFn", 0.0);
     }
   }
   // local: the stage value y at time t of the current step, cell by cell: the point integrator
   // advances the cell's state at the start of the step (yprev_) over t - t_ with the strain
   // increment of the stage; elastic trials are exact and cost one test.
-  void relax_stage(double t, double* y) {
+  //
+  // A stage whose time repeats an earlier stage time of the same step (SSPRK(10,4): c = 1/3,
+  // 1/2, 2/3 and 1 come twice) is not solved again: its strain increment differs from the
+  // earlier one by O(h^2) (two approximations of the same strain), so each relaxed cell takes
+  // the earlier stage's relaxed state with the stress moved along the return map's consistent
+  // tangent, sigma = sigma_j + E_t (de - de_j), an O(h^4) error in a stage value (the step's
+  // result is always solved in full: step_end).
+  void relax_stage(double t, double* y, bool step_end) {
     const double dt = t - t_;
     if (!(dt > 0.0)) return;
     const Model1D& model = sys_.model();
     const Layout& lay = sys_.layout();
-    const bool end = t >= t_ + h_now_ * (1.0 - 1e-12);
+    const bool end = step_end;
+    const int N = lay.cells;
+    int slot = -1;
+    bool reuse = false;
+    if (!end) {
+      for (std::size_t k = 0; k < cache_dt_.size(); ++k)
+        if (std::abs(dt - cache_dt_[k]) <= 1e-9 * dt) { slot = static_cast<int>(k); reuse = true; }
+      if (!reuse && cache_dt_.size() < kCacheSlots) {
+        slot = static_cast<int>(cache_dt_.size());
+        cache_dt_.push_back(dt);
+        const std::size_t n = static_cast<std::size_t>(N) * kCacheSlots;
+        if (cache_state_.size() != n) {
+          cache_state_.resize(n);
+          cache_de_.resize(n);
+          cache_tan_.resize(n);
+          cache_has_.resize(n);
+        }
+        std::fill_n(cache_has_.begin() + static_cast<long>(slot) * N, N, 0);
+      }
+    }
+    const std::size_t base = slot >= 0 ? static_cast<std::size_t>(slot) * N : 0;
     double dis = 0.0, hyp = 0.0;
-    for (int i = 0; i < lay.cells; ++i) {
+    for (int i = 0; i < N; ++i) {
       const State1D& s0 = s0_[i];
-      const double rate = (sys_.strain(y, i) - eps0_[i]) / dt;
+      const double de = sys_.strain(y, i) - eps0_[i];
+      if (reuse && cache_has_[base + i]) {
+        State1D st = cache_state_[base + i];
+        st.stress += cache_tan_[base + i] * (de - cache_de_[base + i]);
+        sys_.set_cell_state(y, i, st);
+        ++relax_reused_;
+        continue;
+      }
+      const double rate = de / dt;
       State1D st = s0;
       double E = 0.0;
       if (model.elastic_step(st, rate, dt, E)) {
@@ -506,7 +542,14 @@ class FixedStep final : public Base {
         continue;
       }
       st = s0;
-      (end ? point_ : point_stage_)->advance(st, rate, dt);
+      PointIntegrator& pi = end ? *point_ : *point_stage_;
+      pi.advance(st, rate, dt);
+      if (slot >= 0 && !reuse) {
+        cache_state_[base + i] = st;
+        cache_de_[base + i] = de;
+        cache_tan_[base + i] = pi.tangent();
+        cache_has_[base + i] = 1;
+      }
       touched_[i] = 1;
       ++relax_cells_;
       if (end) {
@@ -574,6 +617,7 @@ class FixedStep final : public Base {
       s["nonlin_iters"] = double(p.nonlin_iters);
       s["relax_point_steps"] = double(p.steps);
       s["relax_not_converged"] = double(p.not_converged);
+      s["relax_reused"] = double(relax_reused_);
     }
   }
 
@@ -627,6 +671,7 @@ class FixedStep final : public Base {
     s0_.resize(static_cast<std::size_t>(N));
     eps0_.resize(s0_.size());
     touched_.assign(s0_.size(), 0);
+    cache_dt_.clear();
     const double* y0 = ycur_.data();
     for (int i = 0; i < N; ++i) {
       s0_[i] = sys_.cell_state(y0, i);
@@ -639,6 +684,12 @@ class FixedStep final : public Base {
   std::vector<State1D> s0_;
   std::vector<double> eps0_;
   std::vector<unsigned char> touched_;
+  // Relaxed stage states of this step by stage time (see relax_stage), kCacheSlots x cells.
+  static constexpr std::size_t kCacheSlots = 12;
+  std::vector<double> cache_dt_, cache_de_, cache_tan_;
+  std::vector<State1D> cache_state_;
+  std::vector<unsigned char> cache_has_;
+  long relax_reused_ = 0;
   ButcherTable table_;
   Vector ycur_, yprev_;
   ErkMemory mem_;
@@ -648,10 +699,11 @@ class FixedStep final : public Base {
   long steps_ = 0, relax_cells_ = 0, relax_counted_ = 0;
 };
 
+template <bool StepEnd>
 int relax_stage_cb(realtype t, N_Vector y, void* ud) {
   auto* c = static_cast<Callback*>(ud);
   try {
-    c->fixed->relax_stage(t, N_VGetArrayPointer(y));
+    c->fixed->relax_stage(t, N_VGetArrayPointer(y), StepEnd);
     return 0;
   } catch (...) {
     c->err = std::current_exception();

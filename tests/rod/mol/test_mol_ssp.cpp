@@ -139,6 +139,14 @@ BOOST_AUTO_TEST_CASE(stiff_transformation_costs_what_table2_stiffness_costs) {
   BOOST_TEST_MESSAGE("relaxed cell-stages: Z1 = 0.01 MPa " << st.stats.at("relax_cells") << ", 10 MPa "
                                                           << t2.stats.at("relax_cells"));
   BOOST_TEST(st.stats.at("relax_cells") < 3.0 * t2.stats.at("relax_cells"));
+  // SSPRK(10,4) has the stage times c = 1/3, 1/2, 2/3 twice: their second stage value reuses
+  // the first one's return map (FixedStep::relax_stage); SSPRK(3,3) (c = 0, 1, 1/2) has none.
+  BOOST_TEST(st.stats.at("relax_reused") > 0.2 * st.stats.at("relax_cells"));
+  Scene s33 = stiff_transformation(100, 10e6);
+  s33.solver.mol_ssp = "ssprk33";
+  const RodResult r33 = run_mol(s33);
+  BOOST_TEST(r33.stats.at("relax_cells") > 0.0);
+  BOOST_TEST(r33.stats.at("relax_reused") == 0.0);
   const Profile& p = st.profiles.at(0);
   auto first_above = [&](double level) {  // from the fixed end
     for (std::size_t i = 1; i < p.x.size(); ++i)
