@@ -5,6 +5,9 @@
 // Results and targets: docs/perf/point.md.
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
+#include <vector>
+
 #include "smawave/point/driver.hpp"
 
 using namespace smawave;
@@ -29,6 +32,15 @@ State1D state_at(double strain) {
   return y;
 }
 
+// Counters per advance() call (per point in a batch).
+void per_call_counters(benchmark::State& st, const PointStats& s) {
+  const double c = static_cast<double>(std::max(1L, s.calls));
+  st.counters["steps"] = static_cast<double>(s.steps) / c;
+  st.counters["rhs"] = static_cast<double>(s.rhs_evals) / c;
+  st.counters["etf"] = static_cast<double>(s.error_test_fails) / c;
+  st.counters["skips"] = static_cast<double>(s.elastic_skips) / c;
+}
+
 void bench(benchmark::State& st, std::string name, double strain) {
   PointIntegratorOptions o;
   o.rtol = 1e-6;
@@ -43,15 +55,65 @@ void bench(benchmark::State& st, std::string name, double strain) {
     it->advance(y, 1000.0, 1e-7, &hint);
     benchmark::DoNotOptimize(y);
   }
+  per_call_counters(st, it->stats());
+}
+
+// A batch of n points in one advance_batch() call (the MPM rod's use): half transforming, half
+// plastic, each with a slightly different strain rate; time per point = time / n.
+void bench_batch(benchmark::State& st, std::string name, bool batch, int n) {
+  PointIntegratorOptions o;
+  o.rtol = 1e-6;
+  o.batch = batch;
+  if (const char* t = std::getenv("SMAWAVE_BENCH_TABLE"); t && name == "arkode-dirk") o.butcher_table = t;
+  auto it = make_point_integrator(name, model(), o);
+  const State1D tr = state_at(0.03), pl = state_at(0.11);
+  std::vector<State1D> base(static_cast<std::size_t>(n)), y;
+  std::vector<double> rate(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    base[static_cast<std::size_t>(i)] = i % 2 ? pl : tr;
+    rate[static_cast<std::size_t>(i)] = 1000.0 * (1.0 + 0.2 * i / n);
+  }
+  std::vector<PointHint> hints(static_cast<std::size_t>(n));
+  std::vector<PointHint*> hp;
+  std::vector<State1D*> yp;
+  y = base;
+  for (int i = 0; i < n; ++i) {
+    yp.push_back(&y[static_cast<std::size_t>(i)]);
+    hp.push_back(&hints[static_cast<std::size_t>(i)]);
+  }
+  PointHint bh;
+  it->advance_batch(yp.data(), rate.data(), hp.data(), yp.size(), 1e-7, &bh);  // warm the hints
+  it->reset_stats();
+  for (auto _ : st) {
+    y = base;
+    it->advance_batch(yp.data(), rate.data(), hp.data(), yp.size(), 1e-7, &bh);
+    benchmark::DoNotOptimize(y.data());
+  }
+  st.SetItemsProcessed(st.iterations() * n);
   const auto& s = it->stats();
   const double c = static_cast<double>(std::max(1L, s.calls));
-  st.counters["steps"] = static_cast<double>(s.steps) / c;
-  st.counters["rhs"] = static_cast<double>(s.rhs_evals) / c;
-  st.counters["etf"] = static_cast<double>(s.error_test_fails) / c;
-  st.counters["skips"] = static_cast<double>(s.elastic_skips) / c;
+  per_call_counters(st, s);
+  st.counters["jac"] = static_cast<double>(s.jac_evals) / c;
+  st.counters["nni"] = static_cast<double>(s.nonlin_iters) / c;
+  st.counters["ncf"] = static_cast<double>(s.conv_fails) / c;
+  st.counters["ns_per_point"] =
+      benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
+                                                     benchmark::Counter::kInvert);
 }
 
 const int registered = [] {
+  for (const auto& name : point_integrator_names())
+    for (int n : {1, 64, 1024})
+      for (bool batch : {false, true}) {
+        if (batch && (name == "semi-implicit" || name == "return-map")) continue;
+        benchmark::RegisterBenchmark(
+            ("batch/" + name + (batch ? "/batched/" : "/per-point/") + std::to_string(n)).c_str(),
+            bench_batch, name, batch, n);
+      }
+  return 0;
+}();
+
+const int registered_single = [] {
   for (const auto& name : point_integrator_names())
     for (auto [label, strain] : {std::pair{"elastic", 0.0}, std::pair{"transforming", 0.03},
                                  std::pair{"plastic", 0.11}})

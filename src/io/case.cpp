@@ -446,6 +446,10 @@ const std::vector<Key>& schema() {
                        [](S& s) -> double& { return s.solver.point.iter_tol; }, 1.0, positive));
     k.push_back(boolean("solver", "rootfinding", "locate flow switching and n = 1 by rootfinding",
                         [](S& s) -> bool& { return s.solver.point.rootfinding; }));
+    k.push_back(boolean("solver", "point_batch",
+                        "MPM with arkode-dirk, arkode-erk or cvode-bdf: the inelastic points of a step in one SUNDIALS solve "
+                        "(task-local Newton, worst-point error control, no rootfinding; default false: one solve per point)",
+                        [](S& s) -> bool& { return s.solver.point.batch; }));
     k.push_back(choice("solver", "mpm_update", "usl | usf | musl",
                        [](S& s) -> std::string& { return s.solver.mpm_update; }, {"usl", "usf", "musl"}));
     k.push_back(choice("solver", "mpm_shape", "linear | gimp | bspline2",

@@ -21,6 +21,11 @@ PointStats& PointStats::operator+=(const PointStats& o) noexcept {
   return *this;
 }
 
+void PointIntegrator::advance_batch(State1D* const* y, const double* eps_dot, PointHint* const* hint,
+                                    std::size_t n, double dt, PointHint*) {
+  for (std::size_t i = 0; i < n; ++i) advance(*y[i], eps_dot[i], dt, hint ? hint[i] : nullptr);
+}
+
 const std::vector<std::string>& point_integrator_names() {
   static const std::vector<std::string> names = {"arkode-dirk", "arkode-erk", "cvode-bdf",
                                                  "semi-implicit", "return-map"};

@@ -17,7 +17,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
+#include "batch.hpp"
 #include "common.hpp"
 #include "sundials_util.hpp"
 
@@ -75,7 +77,53 @@ class SundialsBase : public PointIntegrator {
     if (hint) hint->h_last = last_step_;
   }
 
+ void advance_batch(State1D* const* y, const double* eps_dot, PointHint* const* hint,
+                     std::size_t n, double dt, PointHint* batch_hint) final {
+    if (!opts_.batch) {
+      PointIntegrator::advance_batch(y, eps_dot, hint, n, dt, batch_hint);
+      return;
+    }
+    active_.clear();
+    rates_.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (elastic_trial(model_, stats_, *y[i], eps_dot[i], dt, tangent_)) continue;
+      if (!smooth(*y[i], eps_dot[i], dt)) {
+        // A flow may switch within the step: one solve of its own with rootfinding, so that
+        // the kink does not cut the step of the whole batch.
+        --stats_.calls;  // advance() counts the call again
+        advance(*y[i], eps_dot[i], dt, hint ? hint[i] : nullptr);
+        continue;
+      }
+      active_.push_back(y[i]);
+      rates_.push_back(eps_dot[i]);
+    }
+    if (active_.empty()) return;
+    if (!batch_) batch_ = make_batch_engine(batch_kind(), std::string(name()), model_, opts_);
+    double h = batch_hint ? batch_hint->h_last : 0.0;
+    batch_->solve(active_.data(), rates_.data(), active_.size(), dt, h, stats_);
+    tangent_ = model_.modulus(*active_.back());
+    if (batch_hint) batch_hint->h_last = h;
+  }
+
  protected:
+  // True when no flow is expected to switch on or off within the step: the flows active at the
+  // start are those active at the end of the elastic trial, and the transformation cannot reach
+  // n = 1 within |eps_dot| dt. (A heuristic that sorts the points; it never changes a result's
+  // accuracy, only which solve integrates the point.)
+  bool smooth(const State1D& y, double eps_dot, double dt) const noexcept {
+    const Thresholds th = model_.thresholds_for(eps_dot);
+    State1D e = y;
+    e.stress += model_.modulus(y) * eps_dot * dt;
+    const bool tr0 = model_.flow_tr(y, th).lambda > 0.0, tr1 = model_.flow_tr(e, th).lambda > 0.0;
+    const bool p0 = model_.flow_p(y, th).lambda > 0.0, p1 = model_.flow_p(e, th).lambda > 0.0;
+    if (tr0 != tr1 || p0 != p1) return false;
+    return !(tr0 && std::abs(y.eps_tr) + std::abs(eps_dot) * dt >= model_.params().eps_m);
+  }
+  virtual BatchKind batch_kind() const noexcept = 0;
+  std::unique_ptr<BatchEngine> batch_;
+  std::vector<State1D*> active_;
+  std::vector<double> rates_;
+
   static int rhs(sunrealtype, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<SundialsBase*>(user);
     try {
@@ -176,12 +224,6 @@ class SundialsBase : public PointIntegrator {
 };
 
 // --------------------------------------------------------------------------------------------
-void free_arkode(void* mem) { ARKStepFree(&mem); }
-void free_erk(void* mem) { ERKStepFree(&mem); }
-void free_cvode(void* mem) { CVodeFree(&mem); }
-using ArkMem = Owner<void*, free_arkode>;
-using ErkMem = Owner<void*, free_erk>;
-using CvMem = Owner<void*, free_cvode>;
 
 class ArkodeDirk final : public SundialsBase {
  public:
@@ -196,20 +238,13 @@ class ArkodeDirk final : public SundialsBase {
     if (!A_ || !LS_) throw SolverError("arkode-dirk", "SUNLinSol_Dense", -1, "SUN_ERR_MEM", 0.0);
     check(ARKStepSetLinearSolver(a, LS_.get(), A_.get()), "ARKStepSetLinearSolver");
     check(ARKStepSetJacFn(a, jac), "ARKStepSetJacFn");
-    if (!opts_.butcher_table.empty())
-      check(ARKStepSetTableName(a, opts_.butcher_table.c_str(), "ARKODE_ERK_NONE"),
-            "ARKStepSetTableName");
-    else if (opts_.order > 0)
-      check(ARKStepSetOrder(a, opts_.order), "ARKStepSetOrder");
-    check(ARKStepSetMaxNumSteps(a, opts_.max_steps), "ARKStepSetMaxNumSteps");
-    if (opts_.fixed_step > 0.0) {
-      // A fixed step cannot shrink after a Newton failure: let Newton iterate to convergence.
-      check(ARKStepSetFixedStep(a, opts_.fixed_step), "ARKStepSetFixedStep");
+    configure_arkstep(a, opts_, [this](int f, const char* fn) { check(f, fn); });
+    // A fixed step cannot shrink after a Newton failure: let Newton iterate to convergence.
+    if (opts_.fixed_step > 0.0)
       check(ARKStepSetMaxNonlinIters(a, std::max(opts_.max_iters, 3)), "ARKStepSetMaxNonlinIters");
-    }
-    check(ARKStepSetErrFile(a, nullptr), "ARKStepSetErrFile");  // SolverError reports instead
   }
   std::string_view name() const noexcept override { return "arkode-dirk"; }
+  BatchKind batch_kind() const noexcept override { return BatchKind::dirk; }
 
  private:
   void reinit(double t0, double h0, double tstop) override {
@@ -261,15 +296,10 @@ class ArkodeErk final : public SundialsBase {
     void* a = mem_.get();
     check(ERKStepSetUserData(a, this), "ERKStepSetUserData");
     check(ERKStepSVtolerances(a, opts_.rtol, atol_.get()), "ERKStepSVtolerances");
-    if (!opts_.butcher_table.empty())
-      check(ERKStepSetTableName(a, opts_.butcher_table.c_str()), "ERKStepSetTableName");
-    else if (opts_.order > 0)
-      check(ERKStepSetOrder(a, opts_.order), "ERKStepSetOrder");
-    check(ERKStepSetMaxNumSteps(a, opts_.max_steps), "ERKStepSetMaxNumSteps");
-    if (opts_.fixed_step > 0.0) check(ERKStepSetFixedStep(a, opts_.fixed_step), "ERKStepSetFixedStep");
-    check(ERKStepSetErrFile(a, nullptr), "ERKStepSetErrFile");
+    configure_erkstep(a, opts_, [this](int f, const char* fn) { check(f, fn); });
   }
   std::string_view name() const noexcept override { return "arkode-erk"; }
+  BatchKind batch_kind() const noexcept override { return BatchKind::erk; }
 
  private:
   void reinit(double t0, double h0, double tstop) override {
@@ -327,6 +357,7 @@ class CvodeBdf final : public SundialsBase {
     check(CVodeSetErrFile(c, nullptr), "CVodeSetErrFile");
   }
   std::string_view name() const noexcept override { return "cvode-bdf"; }
+  BatchKind batch_kind() const noexcept override { return BatchKind::bdf; }
 
  private:
   void reinit(double t0, double h0, double tstop) override {

@@ -5,6 +5,9 @@
 #include <string>
 #include <utility>
 
+#include <arkode/arkode_arkstep.h>
+#include <arkode/arkode_erkstep.h>
+#include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_linearsolver.h>
@@ -13,6 +16,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "smawave/core/error.hpp"
+#include "smawave/point/integrator.hpp"
 
 namespace smawave::detail {
 
@@ -51,6 +55,13 @@ using NVector = Owner<N_Vector, free_nvector>;
 using Matrix = Owner<SUNMatrix, free_matrix>;
 using LinSol = Owner<SUNLinearSolver, free_linsol>;
 
+inline void free_arkode(void* mem) { ARKStepFree(&mem); }
+inline void free_erk(void* mem) { ERKStepFree(&mem); }
+inline void free_cvode(void* mem) { CVodeFree(&mem); }
+using ArkMem = Owner<void*, free_arkode>;
+using ErkMem = Owner<void*, free_erk>;
+using CvMem = Owner<void*, free_cvode>;
+
 inline Context make_context() {
   SUNContext c = nullptr;
   if (SUNContext_Create(nullptr, &c) != 0 || !c)
@@ -72,5 +83,27 @@ struct CallbackGuard {
     if (error) std::rethrow_exception(std::exchange(error, nullptr));
   }
 };
+
+// Options shared by the per-point and the batched ARKODE integrators; check(flag, fn) throws.
+template <class Check>
+void configure_arkstep(void* a, const PointIntegratorOptions& o, Check&& check) {
+  if (!o.butcher_table.empty())
+    check(ARKStepSetTableName(a, o.butcher_table.c_str(), "ARKODE_ERK_NONE"), "ARKStepSetTableName");
+  else if (o.order > 0)
+    check(ARKStepSetOrder(a, o.order), "ARKStepSetOrder");
+  check(ARKStepSetMaxNumSteps(a, o.max_steps), "ARKStepSetMaxNumSteps");
+  if (o.fixed_step > 0.0) check(ARKStepSetFixedStep(a, o.fixed_step), "ARKStepSetFixedStep");
+  check(ARKStepSetErrFile(a, nullptr), "ARKStepSetErrFile");  // SolverError reports instead
+}
+template <class Check>
+void configure_erkstep(void* a, const PointIntegratorOptions& o, Check&& check) {
+  if (!o.butcher_table.empty())
+    check(ERKStepSetTableName(a, o.butcher_table.c_str()), "ERKStepSetTableName");
+  else if (o.order > 0)
+    check(ERKStepSetOrder(a, o.order), "ERKStepSetOrder");
+  check(ERKStepSetMaxNumSteps(a, o.max_steps), "ERKStepSetMaxNumSteps");
+  if (o.fixed_step > 0.0) check(ERKStepSetFixedStep(a, o.fixed_step), "ERKStepSetFixedStep");
+  check(ERKStepSetErrFile(a, nullptr), "ERKStepSetErrFile");
+}
 
 }  // namespace smawave::detail

@@ -46,6 +46,12 @@ struct PointIntegratorOptions {
   int max_substeps = 4096;    // semi-implicit / return-map: sub-steps (step halvings) per call
   double iter_tol = 1e-10;    // semi-implicit eq. (46) err / return-map Newton tolerance
   bool rootfinding = true;    // locate flow switching and n = 1 instead of grinding through
+  // arkode-dirk / arkode-erk / cvode-bdf: advance_batch() integrates the inelastic points of the
+  // call whose flows do not switch within the step in one SUNDIALS solve (task-local Newton,
+  // worst-point error control, no rootfinding); false: advance_batch() calls advance() for
+  // each point. Off by default: on the Fig. 10 rod the worst point sets the step of the whole
+  // batch and the batched run is 2-3x dearer (docs/perf/point.md).
+  bool batch = false;
 };
 
 struct PointHint {
@@ -57,6 +63,13 @@ class PointIntegrator {
   virtual ~PointIntegrator() = default;
   virtual std::string_view name() const noexcept = 0;
   virtual void advance(State1D& y, double eps_dot, double dt, PointHint* hint = nullptr) = 0;
+  // Advances the n points *y[i] at strain rates eps_dot[i] over the same dt. The default calls
+  // advance(*y[i], eps_dot[i], dt, hint[i]) for each; the SUNDIALS integrators with
+  // options.batch integrate the points that are not elastic in one solve, starting from
+  // batch_hint (the batch's step; per-point hints are then not used). On throw the states that
+  // were not yet written are unchanged (the batched solve writes none).
+  virtual void advance_batch(State1D* const* y, const double* eps_dot, PointHint* const* hint,
+                             std::size_t n, double dt, PointHint* batch_hint);
   // Algorithmic tangent d sigma(t+dt) / d eps(t+dt) of the last advance() (Pa); return-map gives
   // the consistent tangent, others may return E(n) or a finite-difference estimate.
   virtual double tangent() const noexcept = 0;

@@ -301,6 +301,7 @@ class Kernel {
       P_.V[p] *= s;
       P_.l[p] *= s;
     }
+    if constexpr (requires { law.finish(dt); }) law.finish(dt);  // a batched law's solve
   }
 
   void add_traction(double F) {

@@ -122,10 +122,44 @@ struct PointLaw {
   double dissipated = 0.0;   // J
   double hypoelastic = 0.0;  // J
   double E_max = 0.0;        // Pa, over the points after the step
+  // Batched (solver.point_batch): operator() only queues the point; finish() (called by the
+  // kernel after its particle loop) advances the queue in one advance_batch() call.
+  bool batch = false;
+  PointHint batch_hint{};
+  std::vector<State1D*> queue_y{};
+  std::vector<PointHint*> queue_h{};
+  std::vector<double> queue_rate{}, queue_etr{}, queue_ep{};
+  std::vector<std::size_t> queue_p{};
   void operator()(std::size_t p, double eps_dot, double dt) {
     State1D& y = state[p];
+    if (batch) {
+      queue_p.push_back(p);
+      queue_y.push_back(&y);
+      queue_h.push_back(&hint[p]);
+      queue_rate.push_back(eps_dot);
+      queue_etr.push_back(y.eps_tr);
+      queue_ep.push_back(y.eps_p);
+      return;
+    }
     const double etr = y.eps_tr, ep = y.eps_p;
     integ.advance(y, eps_dot, dt, &hint[p]);
+    record(p, eps_dot, dt, etr, ep);
+  }
+  void finish(double dt) {
+    if (queue_p.empty()) return;
+    integ.advance_batch(queue_y.data(), queue_rate.data(), queue_h.data(), queue_y.size(), dt,
+                        &batch_hint);
+    for (std::size_t k = 0; k < queue_p.size(); ++k)
+      record(queue_p[k], queue_rate[k], dt, queue_etr[k], queue_ep[k]);
+    queue_p.clear();
+    queue_y.clear();
+    queue_h.clear();
+    queue_rate.clear();
+    queue_etr.clear();
+    queue_ep.clear();
+  }
+  void record(std::size_t p, double eps_dot, double dt, double etr, double ep) {
+    const State1D& y = state[p];
     double D = 0.0, H = 0.0;
     if (y.eps_tr != etr || y.eps_p != ep) {
       // Trapezoidal rule; the start values are those of the end of the point's previous step
@@ -430,6 +464,10 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
   PointLaw law{*integ, model, state, hint, P, ref_vol, std::vector<double>(P.size(), 0.0),
                std::vector<double>(P.size(), 0.0)};
   law.E_max = std::max(s.material.E_A, model.modulus(state[0]));
+  // Batched point integration for the SUNDIALS integrators (the others gain nothing from it).
+  law.batch = s.solver.point.batch && (s.solver.point_integrator == "arkode-dirk" ||
+                                       s.solver.point_integrator == "arkode-erk" ||
+                                       s.solver.point_integrator == "cvode-bdf");
   auto stored = [&] {
     double U = 0.0;
     for (std::size_t p = 0; p < P.size(); ++p) U += volume(p) * model.stored_energy(state[p]);
@@ -451,7 +489,9 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
   res.stats["point_not_converged"] = static_cast<double>(ps.not_converged);
   if (ps.not_converged > 0)
     res.notes.push_back("point integrator: " + std::to_string(ps.not_converged) +
-                        " local iterations did not converge");
+                        " local iterations did not converge and were retried with sub-steps "
+                        "(step halvings); every retry converged (a point that does not is a "
+                        "solver failure)");
   return res;
 }
 

@@ -1,0 +1,465 @@
+// Batched SUNDIALS integration of the inelastic points of one rod step: see batch.hpp.
+//
+// Vectors have room for `cap` blocks (a power of two >= 8); the m active points fill the first
+// m blocks, the rest are inert padding (zero rates, zero error). The solver memory is rebuilt
+// only when m exceeds cap or falls below cap / 4, so a rod whose active set changes slowly
+// rebuilds a few times per run, never per call at a steady size.
+#include "batch.hpp"
+
+#include <arkode/arkode_arkstep.h>
+#include <arkode/arkode_erkstep.h>
+#include <cvode/cvode.h>
+#include <sundials/sundials_nonlinearsolver.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <vector>
+
+#include "common.hpp"
+#include "sundials_util.hpp"
+
+namespace smawave::detail {
+
+namespace {
+
+constexpr int B = State1D::size;  // block size
+
+inline void free_nls(SUNNonlinearSolver s) {
+  s->content = nullptr;
+  SUNNonlinSolFreeEmpty(s);
+}
+using Nls = Owner<SUNNonlinearSolver, free_nls>;
+
+// Worst block's weighted RMS norm: max over blocks of sqrt(sum_6 (x w)^2 / 6), over the
+// components with id > 0 when a mask is given.
+realtype block_max_wrms_masked(N_Vector x, N_Vector w, N_Vector id) {
+  const double* xd = NV_DATA_S(x);
+  const double* wd = NV_DATA_S(w);
+  const double* md = id ? NV_DATA_S(id) : nullptr;
+  const sunindextype n = NV_LENGTH_S(x);
+  double worst = 0.0;
+  for (sunindextype k = 0; k < n; k += B) {
+    double s = 0.0;
+    for (int i = 0; i < B; ++i) {
+      const double v = (!md || md[k + i] > 0.0) ? xd[k + i] * wd[k + i] : 0.0;
+      s += v * v;
+    }
+    worst = std::max(worst, s);
+  }
+  return std::sqrt(worst / B);
+}
+realtype block_max_wrms(N_Vector x, N_Vector w) { return block_max_wrms_masked(x, w, nullptr); }
+
+// LU with partial pivoting of a 6x6 (row-major), in place (the diagonal of U stored inverted);
+// perm receives the row permutation: (P b)_i = b[perm[i]]. False if singular or not finite.
+bool lu6(double* A, int* perm) noexcept {
+  int piv[B];
+  for (int k = 0; k < B; ++k) {
+    int p = k;
+    double best = std::abs(A[k * B + k]);
+    for (int i = k + 1; i < B; ++i)
+      if (std::abs(A[i * B + k]) > best) { best = std::abs(A[i * B + k]); p = i; }
+    if (!(best > 0.0) || !std::isfinite(best)) return false;
+    piv[k] = p;
+    if (p != k)
+      for (int j = 0; j < B; ++j) std::swap(A[k * B + j], A[p * B + j]);
+    const double inv = 1.0 / A[k * B + k];
+    A[k * B + k] = inv;  // stored inverted for the solve
+    for (int i = k + 1; i < B; ++i) {
+      const double l = A[i * B + k] * inv;
+      A[i * B + k] = l;
+      if (l != 0.0)
+        for (int j = k + 1; j < B; ++j) A[i * B + j] -= l * A[k * B + j];
+    }
+  }
+  // The factorisation swapped whole rows (multipliers included), in the order k = 0..5.
+  for (int i = 0; i < B; ++i) perm[i] = i;
+  for (int k = 0; k < B; ++k) std::swap(perm[k], perm[piv[k]]);
+  return true;
+}
+void lu6_solve(const double* A, const int* piv, double* xv) noexcept {
+  // Fully unrolled so that x stays in registers (a loop over a stack array stalled on store
+  // forwarding: perf showed the solve as the hot spot of the batched Newton).
+  // piv is the row permutation of P A = L U (lu6): (P b)_i = b[piv[i]].
+  double x[B];
+#pragma GCC unroll 6
+  for (int i = 0; i < B; ++i) x[i] = xv[piv[i]];
+#pragma GCC unroll 6
+  for (int k = 0; k < B; ++k)
+#pragma GCC unroll 6
+    for (int i = k + 1; i < B; ++i) x[i] -= A[i * B + k] * x[k];
+#pragma GCC unroll 6
+  for (int k = B - 1; k >= 0; --k) {
+    double s = x[k];
+#pragma GCC unroll 6
+    for (int j = k + 1; j < B; ++j) s -= A[k * B + j] * x[j];
+    x[k] = s * A[k * B + k];  // the diagonal holds 1 / U_kk
+  }
+#pragma GCC unroll 6
+  for (int i = 0; i < B; ++i) xv[i] = x[i];
+}
+
+class Engine final : public BatchEngine {
+ public:
+  Engine(BatchKind kind, std::string name, const Model1D& m, const PointIntegratorOptions& o)
+      : kind_(kind), name_(std::move(name)), model_(m), opts_(o), ctx_(make_context()) {}
+
+  void solve(State1D* const* y, const double* eps_dot, std::size_t m, double dt, double& h_hint,
+             PointStats& stats) override {
+    if (m == 0) return;
+    if (m > cap_ || (cap_ > kMinCap && 4 * m < cap_)) build(std::max<std::size_t>(kMinCap, std::bit_ceil(m)));
+    m_ = m;
+    double* v = NV_DATA_S(y_.get());
+    for (std::size_t i = 0; i < m; ++i) {
+      y[i]->store(v + B * i);
+      eps_[i] = eps_dot[i];
+    }
+    std::fill(v + B * m, v + B * cap_, 0.0);
+    for (auto& blk : blocks_) blk.valid = false;  // new points in the slots
+    const double h0 = (opts_.fixed_step <= 0.0 && h_hint > 0.0) ? std::min(h_hint, dt) : 0.0;
+    reinit(h0, dt);
+    double t = 0.0;
+    const long nls_rhs0 = nls_rhs_, nls_jac0 = nls_jac_, nls_it0 = nls_iters_;
+    int flag = 0;
+    while (t < dt) {
+      flag = evolve(dt, t);
+      guard_.rethrow_if_any();
+      if (flag < 0) break;
+    }
+    Counters c = counters();
+    const long lm = static_cast<long>(m);
+    stats.steps += c.nst * lm;
+    stats.rhs_evals += c.nfe * lm + (nls_rhs_ - nls_rhs0);
+    stats.jac_evals += nls_jac_ - nls_jac0;
+    stats.nonlin_iters += nls_iters_ - nls_it0;
+    stats.lin_setups += nls_jac_ - nls_jac0;
+    stats.error_test_fails += c.netf;
+    stats.conv_fails += c.ncf;
+    if (flag < 0) throw SolverError(name_, evolve_name(), flag, flag_name(flag), t);
+    for (std::size_t i = 0; i < m; ++i) {
+      State1D s = State1D::unpack(v + B * i);
+      snap_saturation(model_, s);
+      require_finite(s, name_, t);
+    }
+    for (std::size_t i = 0; i < m; ++i) {
+      State1D s = State1D::unpack(v + B * i);
+      snap_saturation(model_, s);
+      *y[i] = s;
+    }
+    if (c.hcur > 0.0) h_hint = c.hcur;
+  }
+
+ private:
+  static constexpr std::size_t kMinCap = 8;
+
+  struct Block {
+    double A[B * B];  // LU of I - gamma J
+    int piv[B];
+    double gamma = 0.0;
+    bool valid = false;
+  };
+  struct Counters {
+    long nst = 0, nfe = 0, netf = 0, ncf = 0;
+    double hcur = 0.0;
+  };
+
+  void check(int flag, const char* fn) const {
+    if (flag < 0) throw SolverError(name_, fn, flag, "flag " + std::to_string(flag), 0.0);
+  }
+
+  void build(std::size_t cap) {
+    ark_ = ArkMem();
+    erk_ = ErkMem();
+    cv_ = CvMem();
+    nls_ = Nls();
+    cap_ = cap;
+    const sunindextype n = static_cast<sunindextype>(B * cap);
+    y_ = NVector(N_VNew_Serial(n, ctx_.get()));
+    if (!y_) throw SolverError(name_, "N_VNew_Serial", -1, "SUN_ERR_MEM", 0.0);
+    // Clones (every internal vector of the integrator) copy these operations.
+    y_.get()->ops->nvwrmsnorm = block_max_wrms;
+    y_.get()->ops->nvwrmsnormmask = block_max_wrms_masked;
+    atol_ = NVector(N_VClone(y_.get()));
+    if (!atol_) throw SolverError(name_, "N_VClone", -1, "SUN_ERR_MEM", 0.0);
+    double* a = NV_DATA_S(atol_.get());
+    for (std::size_t k = 0; k < cap; ++k)
+      for (int i = 0; i < B; ++i) a[B * k + i] = opts_.atol[static_cast<std::size_t>(i)];
+    N_VConst(0.0, y_.get());
+    eps_.assign(cap, 0.0);
+    blocks_.assign(cap, Block{});
+    if (kind_ != BatchKind::erk) make_nls();
+    if (kind_ == BatchKind::dirk) {
+      ark_ = ArkMem(ARKStepCreate(nullptr, rhs, 0.0, y_.get(), ctx_.get()));
+      if (!ark_) throw SolverError(name_, "ARKStepCreate", -1, "ARK_MEM_NULL", 0.0);
+      void* m = ark_.get();
+      check(ARKStepSetUserData(m, this), "ARKStepSetUserData");
+      check(ARKStepSVtolerances(m, opts_.rtol, atol_.get()), "ARKStepSVtolerances");
+      check(ARKStepSetNonlinearSolver(m, nls_.get()), "ARKStepSetNonlinearSolver");
+      check(ARKStepSetDeduceImplicitRhs(m, SUNTRUE), "ARKStepSetDeduceImplicitRhs");
+      // The same table as the per-point path (ARKODE's default SDIRK_5_3_4 unless named);
+      // ARKODE_ESDIRK324L2SA_4_2_3 is the cheap L-stable choice (docs/perf/point.md).
+      configure_arkstep(m, opts_, [this](int f, const char* fn) { check(f, fn); });
+      max_iters_ = opts_.fixed_step > 0.0 ? std::max(opts_.max_iters, 3) : 3;
+      check(ARKStepSetMaxNonlinIters(m, max_iters_), "ARKStepSetMaxNonlinIters");
+    } else if (kind_ == BatchKind::erk) {
+      erk_ = ErkMem(ERKStepCreate(rhs, 0.0, y_.get(), ctx_.get()));
+      if (!erk_) throw SolverError(name_, "ERKStepCreate", -1, "ARK_MEM_NULL", 0.0);
+      void* m = erk_.get();
+      check(ERKStepSetUserData(m, this), "ERKStepSetUserData");
+      check(ERKStepSVtolerances(m, opts_.rtol, atol_.get()), "ERKStepSVtolerances");
+      configure_erkstep(m, opts_, [this](int f, const char* fn) { check(f, fn); });
+    } else {
+      cv_ = CvMem(CVodeCreate(CV_BDF, ctx_.get()));
+      if (!cv_) throw SolverError(name_, "CVodeCreate", -1, "CV_MEM_NULL", 0.0);
+      void* m = cv_.get();
+      check(CVodeInit(m, rhs, 0.0, y_.get()), "CVodeInit");
+      check(CVodeSetUserData(m, this), "CVodeSetUserData");
+      check(CVodeSVtolerances(m, opts_.rtol, atol_.get()), "CVodeSVtolerances");
+      check(CVodeSetNonlinearSolver(m, nls_.get()), "CVodeSetNonlinearSolver");
+      if (opts_.order > 0) check(CVodeSetMaxOrd(m, std::min(opts_.order, 5)), "CVodeSetMaxOrd");
+      check(CVodeSetMaxNumSteps(m, opts_.max_steps), "CVodeSetMaxNumSteps");
+      max_iters_ = 3;
+      check(CVodeSetErrFile(m, nullptr), "CVodeSetErrFile");
+    }
+    base_ = {};
+  }
+
+  void make_nls() {
+    SUNNonlinearSolver s = SUNNonlinSolNewEmpty(ctx_.get());
+    if (!s) throw SolverError(name_, "SUNNonlinSolNewEmpty", -1, "SUN_ERR_MEM", 0.0);
+    s->content = this;
+    s->ops->gettype = [](SUNNonlinearSolver) { return SUNNONLINEARSOLVER_ROOTFIND; };
+    s->ops->solve = nls_solve;
+    s->ops->setsysfn = [](SUNNonlinearSolver, SUNNonlinSolSysFn) { return SUN_NLS_SUCCESS; };
+    s->ops->setctestfn = [](SUNNonlinearSolver, SUNNonlinSolConvTestFn, void*) { return SUN_NLS_SUCCESS; };
+    s->ops->setmaxiters = [](SUNNonlinearSolver n, int k) {
+      static_cast<Engine*>(n->content)->max_iters_ = k;
+      return SUN_NLS_SUCCESS;
+    };
+    s->ops->getnumiters = [](SUNNonlinearSolver n, long* k) {
+      *k = static_cast<Engine*>(n->content)->last_iters_;
+      return SUN_NLS_SUCCESS;
+    };
+    s->ops->getnumconvfails = [](SUNNonlinearSolver n, long* k) {
+      *k = static_cast<Engine*>(n->content)->last_fails_;
+      return SUN_NLS_SUCCESS;
+    };
+    s->ops->free = nullptr;  // owned here (free_nls)
+    nls_ = Nls(s);
+  }
+
+  void reinit(double h0, double tstop) {
+    if (kind_ == BatchKind::dirk) {
+      void* m = ark_.get();
+      check(ARKStepReset(m, 0.0, y_.get()), "ARKStepReset");
+      if (opts_.fixed_step <= 0.0) check(ARKStepSetInitStep(m, h0), "ARKStepSetInitStep");
+      check(ARKStepSetStopTime(m, tstop), "ARKStepSetStopTime");
+    } else if (kind_ == BatchKind::erk) {
+      void* m = erk_.get();
+      check(ERKStepReset(m, 0.0, y_.get()), "ERKStepReset");
+      if (opts_.fixed_step <= 0.0) check(ERKStepSetInitStep(m, h0), "ERKStepSetInitStep");
+      check(ERKStepSetStopTime(m, tstop), "ERKStepSetStopTime");
+    } else {
+      void* m = cv_.get();
+      check(CVodeReInit(m, 0.0, y_.get()), "CVodeReInit");
+      base_ = {};
+      check(CVodeSetInitStep(m, h0), "CVodeSetInitStep");
+      check(CVodeSetStopTime(m, tstop), "CVodeSetStopTime");
+    }
+  }
+
+  int evolve(double tout, double& t) {
+    if (kind_ == BatchKind::dirk) return ARKStepEvolve(ark_.get(), tout, y_.get(), &t, ARK_NORMAL);
+    if (kind_ == BatchKind::erk) return ERKStepEvolve(erk_.get(), tout, y_.get(), &t, ARK_NORMAL);
+    return CVode(cv_.get(), tout, y_.get(), &t, CV_NORMAL);
+  }
+  const char* evolve_name() const noexcept {
+    return kind_ == BatchKind::dirk ? "ARKStepEvolve" : kind_ == BatchKind::erk ? "ERKStepEvolve" : "CVode";
+  }
+  std::string flag_name(int flag) const {
+    if (kind_ == BatchKind::dirk) return take_name(ARKStepGetReturnFlagName(flag));
+    if (kind_ == BatchKind::erk) return take_name(ERKStepGetReturnFlagName(flag));
+    return take_name(CVodeGetReturnFlagName(flag));
+  }
+
+  // Counter differences since the last call (cumulative in ARKODE after Reset; CVodeReInit zeroes).
+  Counters counters() {
+    Counters now;
+    if (kind_ == BatchKind::dirk) {
+      void* m = ark_.get();
+      long nfe = 0, nfi = 0;
+      ARKStepGetNumSteps(m, &now.nst);
+      ARKStepGetNumRhsEvals(m, &nfe, &nfi);
+      now.nfe = nfe + nfi;
+      ARKStepGetNumErrTestFails(m, &now.netf);
+      ARKStepGetNumNonlinSolvConvFails(m, &now.ncf);
+      ARKStepGetCurrentStep(m, &now.hcur);
+    } else if (kind_ == BatchKind::erk) {
+      void* m = erk_.get();
+      ERKStepGetNumSteps(m, &now.nst);
+      ERKStepGetNumRhsEvals(m, &now.nfe);
+      ERKStepGetNumErrTestFails(m, &now.netf);
+      ERKStepGetCurrentStep(m, &now.hcur);
+    } else {
+      void* m = cv_.get();
+      CVodeGetNumSteps(m, &now.nst);
+      CVodeGetNumRhsEvals(m, &now.nfe);
+      CVodeGetNumErrTestFails(m, &now.netf);
+      CVodeGetNumNonlinSolvConvFails(m, &now.ncf);
+      CVodeGetCurrentStep(m, &now.hcur);
+    }
+    Counters d{now.nst - base_.nst, now.nfe - base_.nfe, now.netf - base_.netf,
+               now.ncf - base_.ncf, now.hcur};
+    base_ = now;
+    return d;
+  }
+
+  static int rhs(sunrealtype, N_Vector yv, N_Vector ydot, void* user) {
+    auto* self = static_cast<Engine*>(user);
+    try {
+      const double* y = NV_DATA_S(yv);
+      double* f = NV_DATA_S(ydot);
+      for (std::size_t k = 0; k < self->m_; ++k) {
+        State1D d;
+        self->model_.rates(State1D::unpack(y + B * k), self->eps_[k], d);
+        if (!finite(d)) return 1;
+        d.store(f + B * k);
+      }
+      std::fill(f + B * self->m_, f + B * self->cap_, 0.0);
+      return 0;
+    } catch (...) {
+      self->guard_.error = std::current_exception();
+      return -1;
+    }
+  }
+
+  // Task-local Newton: every block solves r_b(c) = c - gamma f_b(pred_b + c) - s_b = 0 with its
+  // own (possibly reused) LU of I - gamma J_b and its own convergence test (SUNDIALS' test:
+  // del min(1, crate) <= tol, divergence when del > 2 del_prev); converged blocks stop.
+  // ARKStep: s = sdata; CVODE: s = -rl1 zn1.
+  static int nls_solve(SUNNonlinearSolver S, N_Vector, N_Vector ycor, N_Vector w, realtype tol,
+                       booleantype, void* mem) {
+    auto* self = static_cast<Engine*>(S->content);
+    try {
+      return self->newton(ycor, w, tol, mem);
+    } catch (...) {
+      self->guard_.error = std::current_exception();
+      return SUN_NLS_EXT_FAIL;
+    }
+  }
+
+  int newton(N_Vector ycor, N_Vector w, double tol, void* mem) {
+    double tcur = 0.0, gamma = 0.0, rl1 = 0.0;
+    N_Vector pred = nullptr, z = nullptr, Fi = nullptr, sv = nullptr;
+    void* ud = nullptr;
+    if (kind_ == BatchKind::dirk) {
+      if (ARKStepGetNonlinearSystemData(mem, &tcur, &pred, &z, &Fi, &gamma, &sv, &ud) != ARK_SUCCESS)
+        return SUN_NLS_MEM_NULL;
+    } else {
+      if (CVodeGetNonlinearSystemData(mem, &tcur, &pred, &z, &Fi, &gamma, &rl1, &sv, &ud) != CV_SUCCESS)
+        return SUN_NLS_MEM_NULL;
+    }
+    const double* pd = NV_DATA_S(pred);
+    const double* sd = NV_DATA_S(sv);
+    const double* wd = NV_DATA_S(w);
+    double* cd = NV_DATA_S(ycor);
+    const double ssign = kind_ == BatchKind::dirk ? 1.0 : -rl1;
+    last_iters_ = 0;
+    last_fails_ = 0;
+    for (std::size_t k = 0; k < m_; ++k) {
+      const int r = block_newton(k, pd + B * k, sd + B * k, ssign, wd + B * k, cd + B * k, gamma, tol);
+      if (r != SUN_NLS_SUCCESS) {
+        last_fails_ = 1;
+        return r;
+      }
+    }
+    return SUN_NLS_SUCCESS;
+  }
+
+  void factor(Block& blk, const double* x, double eps_dot, double gamma) {
+    Jacobian6 J;
+    model_.jacobian(State1D::unpack(x), eps_dot, J);
+    for (int i = 0; i < B; ++i)
+      for (int j = 0; j < B; ++j)
+        blk.A[i * B + j] = (i == j ? 1.0 : 0.0) - gamma * J[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+    blk.valid = lu6(blk.A, blk.piv);
+    blk.gamma = gamma;
+    ++nls_jac_;
+  }
+
+  int block_newton(std::size_t k, const double* pred, const double* s, double ssign, const double* w,
+                   double* c, double gamma, double tol) {
+    Block& blk = blocks_[k];
+    double c0[B];
+    std::copy(c, c + B, c0);
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      bool fresh = false;
+      if (!blk.valid || std::abs(gamma / blk.gamma - 1.0) > 0.2 || attempt > 0) {
+        double x[B];
+        for (int i = 0; i < B; ++i) x[i] = pred[i] + c[i];
+        factor(blk, x, eps_[k], gamma);
+        if (!blk.valid) return SUN_NLS_CONV_RECVR;
+        fresh = true;
+      }
+      double crate = 1.0, delp = 0.0;
+      bool ok = false;
+      for (int it = 0; it < max_iters_; ++it) {
+        double x[B], d[B];
+        for (int i = 0; i < B; ++i) x[i] = pred[i] + c[i];
+        State1D f;
+        model_.rates(State1D::unpack(x), eps_[k], f);
+        ++nls_rhs_;
+        ++nls_iters_;
+        ++last_iters_;
+        const auto fv = f.pack();
+        for (int i = 0; i < B; ++i) d[i] = -(c[i] - gamma * fv[static_cast<std::size_t>(i)] - ssign * s[i]);
+        lu6_solve(blk.A, blk.piv, d);
+        double del = 0.0;
+        for (int i = 0; i < B; ++i) {
+          c[i] += d[i];
+          del += (d[i] * w[i]) * (d[i] * w[i]);
+        }
+        del = std::sqrt(del / B);
+        if (!std::isfinite(del)) break;
+        if (it > 0) crate = std::max(0.3 * crate, del / delp);
+        if (del * std::min(1.0, crate) <= tol) { ok = true; break; }
+        if (it > 0 && del > 2.0 * delp) break;
+        delp = del;
+      }
+      if (ok) return SUN_NLS_SUCCESS;
+      std::copy(c0, c0 + B, c);
+      if (fresh) break;  // a fresh Jacobian did not help: let the integrator cut the step
+    }
+    blk.valid = false;
+    return SUN_NLS_CONV_RECVR;
+  }
+
+  BatchKind kind_;
+  std::string name_;
+  const Model1D& model_;
+  PointIntegratorOptions opts_;
+  Context ctx_;
+  NVector y_, atol_;
+  ArkMem ark_;
+  ErkMem erk_;
+  CvMem cv_;
+  Nls nls_;
+  CallbackGuard guard_;
+  std::size_t cap_ = 0, m_ = 0;
+  std::vector<double> eps_;
+  std::vector<Block> blocks_;
+  Counters base_;
+  int max_iters_ = 3;
+  long last_iters_ = 0, last_fails_ = 0;
+  long nls_rhs_ = 0, nls_jac_ = 0, nls_iters_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<BatchEngine> make_batch_engine(BatchKind kind, std::string name, const Model1D& m,
+                                               const PointIntegratorOptions& o) {
+  return std::make_unique<Engine>(kind, std::move(name), m, o);
+}
+
+}  // namespace smawave::detail
