@@ -31,6 +31,9 @@ inline void free_nls(SUNNonlinearSolver s) {
 }
 using Nls = Owner<SUNNonlinearSolver, free_nls>;
 
+class Engine;
+thread_local std::vector<double>* tl_block_norms = nullptr;  // the solving engine's record
+
 // Worst block's weighted RMS norm: max over blocks of sqrt(sum_6 (x w)^2 / 6), over the
 // components with id > 0 when a mask is given.
 realtype block_max_wrms_masked(N_Vector x, N_Vector w, N_Vector id) {
@@ -39,12 +42,17 @@ realtype block_max_wrms_masked(N_Vector x, N_Vector w, N_Vector id) {
   const double* md = id ? NV_DATA_S(id) : nullptr;
   const sunindextype n = NV_LENGTH_S(x);
   double worst = 0.0;
+  // Each block's norm is kept for the per-point step estimate (the last call of a step is
+  // ARKODE's error test).
+  double* rec = (tl_block_norms && !md && tl_block_norms->size() * B >= static_cast<std::size_t>(n))
+                    ? tl_block_norms->data() : nullptr;
   for (sunindextype k = 0; k < n; k += B) {
     double s = 0.0;
     for (int i = 0; i < B; ++i) {
       const double v = (!md || md[k + i] > 0.0) ? xd[k + i] * wd[k + i] : 0.0;
       s += v * v;
     }
+    if (rec) rec[k / B] = s;
     worst = std::max(worst, s);
   }
   return std::sqrt(worst / B);
@@ -106,7 +114,7 @@ class Engine final : public BatchEngine {
       : kind_(kind), name_(std::move(name)), model_(m), opts_(o), ctx_(make_context()) {}
 
   void solve(State1D* const* y, const double* eps_dot, std::size_t m, double dt, double& h_hint,
-             PointStats& stats) override {
+             double* h_point, PointStats& stats) override {
     if (m == 0) return;
     if (m > cap_ || (cap_ > kMinCap && 4 * m < cap_)) build(std::max<std::size_t>(kMinCap, std::bit_ceil(m)));
     m_ = m;
@@ -122,11 +130,14 @@ class Engine final : public BatchEngine {
     double t = 0.0;
     const long nls_rhs0 = nls_rhs_, nls_jac0 = nls_jac_, nls_it0 = nls_iters_;
     int flag = 0;
+    std::fill(norms_.begin(), norms_.end(), -1.0);
+    tl_block_norms = &norms_;
     while (t < dt) {
       flag = evolve(dt, t);
-      guard_.rethrow_if_any();
       if (flag < 0) break;
     }
+    tl_block_norms = nullptr;
+    guard_.rethrow_if_any();
     Counters c = counters();
     const long lm = static_cast<long>(m);
     stats.steps += c.nst * lm;
@@ -148,6 +159,19 @@ class Engine final : public BatchEngine {
       *y[i] = s;
     }
     if (c.hcur > 0.0) h_hint = c.hcur;
+    double hl = 0.0;
+    if (kind_ == BatchKind::dirk) ARKStepGetLastStep(ark_.get(), &hl);
+    if (kind_ == BatchKind::erk) ERKStepGetLastStep(erk_.get(), &hl);
+    for (std::size_t i = 0; i < m; ++i) {
+      const double e = norms_[i];  // squared mean block norm times B
+      if (hl > 0.0 && opts_.fixed_step <= 0.0 && e >= 0.0) {
+        const double err = std::sqrt(e / B);
+        const double f = err > 0.0 ? 0.9 * std::cbrt(1.0 / err) : 10.0;
+        h_point[i] = hl * std::clamp(f, 0.1, 10.0);
+      } else {
+        h_point[i] = h_hint;
+      }
+    }
   }
 
  private:
@@ -187,6 +211,7 @@ class Engine final : public BatchEngine {
       for (int i = 0; i < B; ++i) a[B * k + i] = opts_.atol[static_cast<std::size_t>(i)];
     N_VConst(0.0, y_.get());
     eps_.assign(cap, 0.0);
+    norms_.assign(cap, -1.0);
     blocks_.assign(cap, Block{});
     if (kind_ != BatchKind::erk) make_nls();
     if (kind_ == BatchKind::dirk) {
@@ -447,7 +472,7 @@ class Engine final : public BatchEngine {
   Nls nls_;
   CallbackGuard guard_;
   std::size_t cap_ = 0, m_ = 0;
-  std::vector<double> eps_;
+  std::vector<double> eps_, norms_;
   std::vector<Block> blocks_;
   Counters base_;
   int max_iters_ = 3;

@@ -85,9 +85,12 @@ class SundialsBase : public PointIntegrator {
     }
     active_.clear();
     rates_.clear();
+    active_hint_.clear();
     for (std::size_t i = 0; i < n; ++i) {
       if (elastic_trial(model_, stats_, *y[i], eps_dot[i], dt, tangent_)) continue;
-      if (!smooth(*y[i], eps_dot[i], dt)) {
+      // A point whose own step (its hint) is shorter than the call goes alone too: it would
+      // set the step of the whole batch.
+      if (!smooth(*y[i], eps_dot[i], dt) || (hint && hint[i] && hint[i]->h_last < dt)) {
         // A flow may switch within the step: one solve of its own with rootfinding, so that
         // the kink does not cut the step of the whole batch.
         --stats_.calls;  // advance() counts the call again
@@ -96,13 +99,17 @@ class SundialsBase : public PointIntegrator {
       }
       active_.push_back(y[i]);
       rates_.push_back(eps_dot[i]);
+      active_hint_.push_back(hint ? hint[i] : nullptr);
     }
     if (active_.empty()) return;
     if (!batch_) batch_ = make_batch_engine(batch_kind(), std::string(name()), model_, opts_);
     double h = batch_hint ? batch_hint->h_last : 0.0;
-    batch_->solve(active_.data(), rates_.data(), active_.size(), dt, h, stats_);
+    h_point_.resize(active_.size());
+    batch_->solve(active_.data(), rates_.data(), active_.size(), dt, h, h_point_.data(), stats_);
     tangent_ = model_.modulus(*active_.back());
     if (batch_hint) batch_hint->h_last = h;
+    for (std::size_t k = 0; k < active_.size(); ++k)
+      if (active_hint_[k]) active_hint_[k]->h_last = h_point_[k];
   }
 
  protected:
@@ -122,7 +129,8 @@ class SundialsBase : public PointIntegrator {
   virtual BatchKind batch_kind() const noexcept = 0;
   std::unique_ptr<BatchEngine> batch_;
   std::vector<State1D*> active_;
-  std::vector<double> rates_;
+  std::vector<double> rates_, h_point_;
+  std::vector<PointHint*> active_hint_;
 
   static int rhs(sunrealtype, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<SundialsBase*>(user);

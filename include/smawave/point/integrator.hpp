@@ -47,10 +47,10 @@ struct PointIntegratorOptions {
   double iter_tol = 1e-10;    // semi-implicit eq. (46) err / return-map Newton tolerance
   bool rootfinding = true;    // locate flow switching and n = 1 instead of grinding through
   // arkode-dirk / arkode-erk / cvode-bdf: advance_batch() integrates the inelastic points of the
-  // call whose flows do not switch within the step in one SUNDIALS solve (task-local Newton,
-  // worst-point error control, no rootfinding); false: advance_batch() calls advance() for
-  // each point. Off by default: on the Fig. 10 rod the worst point sets the step of the whole
-  // batch and the batched run is 2-3x dearer (docs/perf/point.md).
+  // call whose flows do not switch within the step and whose own step is not shorter than the
+  // call in one SUNDIALS solve (task-local Newton, worst-point error control, no rootfinding);
+  // the others alone. false: advance_batch() calls advance() for each point. Off by default:
+  // it pays only for arkode-dirk on fine rods (docs/perf/point.md).
   bool batch = false;
 };
 
