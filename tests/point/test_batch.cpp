@@ -129,7 +129,9 @@ BOOST_AUTO_TEST_CASE(mixed_batch_elastic_onset_plastic) {
     auto it = make_point_integrator(name, m, opts(1e-9, true));
     std::vector<State1D> y = y0, z = y0;
     std::vector<State1D*> yp{&y[0], &y[1], &y[2], &y[3]};
-    std::vector<PointHint> h(4);
+    // Hints of a step longer than the call: the smooth points (c, d) go into the batch, the
+    // onset point (b) alone.
+    std::vector<PointHint> h(4, PointHint{1e-6});
     std::vector<PointHint*> hp{&h[0], &h[1], &h[2], &h[3]};
     PointHint bh;
     it->advance_batch(yp.data(), rate.data(), hp.data(), 4, 1e-7, &bh);
@@ -142,5 +144,8 @@ BOOST_AUTO_TEST_CASE(mixed_batch_elastic_onset_plastic) {
       BOOST_TEST(std::abs(y[i].eps_tr - z[i].eps_tr) < 1e-9);
     }
     BOOST_TEST(y[0].stress == a.stress + m.modulus(a) * 1000.0 * 1e-7);
+    // Every inelastic point leaves with its own next step in its hint.
+    BOOST_TEST(h[2].h_last != 1e-6);
+    BOOST_TEST(h[3].h_last != 1e-6);
   }
 }
