@@ -322,6 +322,7 @@ class Kernel {
         P_.l[p] *= s;
       }
     }
+    if constexpr (requires { law.finish(dt); }) law.finish(dt);  // a batched law's solve
   }
 
   // Contiguous particle domains: each corner moves with the grid velocity gv interpolated by the
