@@ -127,7 +127,7 @@ std::string short_status(bool failed, const std::string& message) {
 
 std::string num(double v) {
   if (!std::isfinite(v)) return "";
-  return fmt::format("{:.6g}", v);
+  return fmt::format("{:.6g}", v + 0.0);  // + 0.0: no -0 in a table
 }
 
 std::string csv_text(const std::string& s) {

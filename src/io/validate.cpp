@@ -681,7 +681,8 @@ std::string csv_field(const std::string& s) {
 }
 
 std::string num(const std::optional<double>& v, const char* f = "{:.6g}") {
-  return v ? fmt::format(fmt::runtime(f), finite(*v, "validation table value")) : std::string();
+  // + 0.0 turns -0.0 into 0 (docs/outputs.md)
+  return v ? fmt::format(fmt::runtime(f), finite(*v, "validation table value") + 0.0) : std::string();
 }
 
 std::string pass_text(const std::optional<bool>& p) { return p ? (*p ? "yes" : "no") : ""; }
