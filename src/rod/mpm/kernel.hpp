@@ -41,7 +41,7 @@ struct Particles {
   std::vector<double> l;      // m, current half-length (GIMP domain)
   std::vector<double> sigma;  // Pa
   std::vector<double> eps;    // strain in the chosen measure
-  std::vector<double> q;      // Pa, artificial viscous stress (0 unless switched on)
+  std::vector<double> q;      // Pa m^3, artificial viscous stress times V_p (0 unless switched on)
   std::size_t size() const noexcept { return X.size(); }
 };
 
@@ -91,6 +91,8 @@ class Kernel {
     w_.resize(n * K);
     g_.resize(n * K);
     rate_.resize(n);
+    inv_V0_.resize(n);
+    for (std::size_t p = 0; p < n; ++p) inv_V0_[p] = 1.0 / P_.V0[p];
     if constexpr (Shape::domains) {
       // Corner k is the left edge of particle k (k < n) and the loaded end (k = n).
       corner_.resize(n + 1);
@@ -164,7 +166,7 @@ class Kernel {
           i0 = Shape::fold_wall(w, g, &mass_extra);
       }
       i0_[p] = i0;
-      const double mp = P_.m[p], mv = mp * P_.v[p], vs = -P_.V[p] * (P_.sigma[p] + P_.q[p]);
+      const double mp = P_.m[p], mv = mp * P_.v[p], vs = -(P_.V[p] * P_.sigma[p] + P_.q[p]);
       for (int k = 0; k < K; ++k) {
         gm[i0 + k] += mp * w[k];
         gp[i0 + k] += mv * w[k];
@@ -178,9 +180,9 @@ class Kernel {
     if (load.velocity) constrain_end(G_.v.data(), load.v_start, nullptr);
 
     if (usf) {
-      update_stress(G_.v.data(), dt, law);
+      update_stress<false>(G_.v.data(), dt, law);
       for (std::size_t p = 0; p < n; ++p) {
-        const double vs = -P_.V[p] * (P_.sigma[p] + P_.q[p]);
+        const double vs = -(P_.V[p] * P_.sigma[p] + P_.q[p]);
         const double* g = &g_[p * K];
         const int i0 = i0_[p];
         for (int k = 0; k < K; ++k) gf[i0 + k] += vs * g[k];
@@ -243,15 +245,17 @@ class Kernel {
       gv[0] = 0.0;
       if (load.velocity) constrain_end(gv, load.v_end, nullptr);
     }
-    if (order_ == Update::usl) {
-      update_stress(gvL, dt, law);
-    } else if (musl) {
-      update_stress(gv, dt, law);
-    }
     // The domain corners move with the re-mapped velocities (for MUSL those of the strain rate),
     // not with v^L: at a node that the end of the rod has only just reached (mass ~ its overlap
     // squared, force ~ its overlap) v^L is large, and the end corner would take its share of it.
-    if constexpr (Shape::domains) move_corners(gv, dt);
+    // For MUSL the corners move in the stress pass (the same velocities, one pass fewer).
+    if (order_ == Update::usl) {
+      update_stress<false>(gvL, dt, law);
+    } else if (musl) {
+      update_stress<Shape::domains>(gv, dt, law);
+    }
+    if constexpr (Shape::domains)
+      if (!musl) move_corners(gv, dt);
     return rep;
   }
 
@@ -280,48 +284,91 @@ class Kernel {
  private:
   // Strain rate sum_i g_ip v_i from the grid velocities gv, then the constitutive update, the
   // artificial viscosity and the particle's volume and half-length.
-  template <class Law>
+  // With Corners (tracked domains, MUSL: gv is also the corners' velocity), each particle's
+  // right corner moves in the same pass and the particle is re-derived from its corners after
+  // its update (move_corners() otherwise).
+  template <bool Corners, class Law>
   void update_stress(const double* gv, double dt, Law& law) {
     const std::size_t n = P_.size();
+    const std::size_t nn = G_.size();
     if (cE_ > 0.0) {
       // Local extrema of the grid velocity, above round-off of the largest velocity jump.
-      const std::size_t nn = G_.v.size();
-      extremum_.assign(nn, 0);
+      extremum_.resize(nn);
       double dmax = 0.0;
       for (std::size_t i = 1; i < nn; ++i) dmax = std::max(dmax, std::abs(gv[i] - gv[i - 1]));
       const double tol = 1e-3 * dmax;
+      extremum_[0] = 0;
+      extremum_[nn - 1] = 0;
       for (std::size_t i = 1; i + 1 < nn; ++i) {
         const double a = gv[i] - gv[i - 1], b = gv[i + 1] - gv[i];
-        if (a * b < 0.0 && std::min(std::abs(a), std::abs(b)) > tol) extremum_[i] = 1;
+        extremum_[i] = (a * b < 0.0) & (std::min(std::abs(a), std::abs(b)) > tol);
       }
+    }
+    const unsigned char* ext = extremum_.data();
+    // q V_p = m_p h (c C + c_Q h |d|) d: no division by the volume.
+    const double hC = G_.h * C_, hhQ = G_.h * G_.h * cQ_;
+    const std::size_t last = nn - 2;
+    double c_next = 0.0, xmin = 0.0, xmax = 0.0;
+    if constexpr (Corners) {
+      c_next = move_corner(corner_[0], gv, dt, last);
+      corner_[0] = c_next;
+      xmin = 0.5 * (corner_[0] + corner_[1]);
+      xmax = corner_[n];
     }
     for (std::size_t p = 0; p < n; ++p) {
       const double* g = &g_[p * K];
       const int i0 = i0_[p];
       double d = 0.0;  // dv/dx
       for (int k = 0; k < K; ++k) d += g[k] * gv[i0 + k];
-      const double e = ref_strain_ ? d * (P_.V[p] / P_.V0[p]) : d;  // measure handed on
+      const double e = ref_strain_ ? d * (P_.V[p] * inv_V0_[p]) : d;  // measure handed on
       rate_[p] = e;
       law(p, e, dt);
       P_.eps[p] += e * dt;
       if (visc_) {
         // q = rho h (c_L C + c_Q h |d|) d: resists extension and compression alike (the fronts
         // of this rod are tension fronts), power q d V.
-        const double rho = P_.m[p] / P_.V[p];
         double cl = cL_;
-        if (cE_ > 0.0)
-          for (int k = 0; k < K; ++k)
-            if (extremum_[static_cast<std::size_t>(i0 + k)]) { cl += cE_; break; }
-        const double q = rho * G_.h * (cl * C_ + cQ_ * G_.h * std::abs(d)) * d;
-        P_.q[p] = q;
-        visc_work_ += q * d * P_.V[p] * dt;
+        if (cE_ > 0.0) {
+          unsigned char any = 0;
+          for (int k = 0; k < K; ++k) any |= ext[static_cast<std::size_t>(i0 + k)];
+          cl += any ? cE_ : 0.0;
+        }
+        const double qV = P_.m[p] * (cl * hC + hhQ * std::abs(d)) * d;
+        P_.q[p] = qV;
+        visc_work_ += qV * d * dt;
       }
-      if constexpr (!Shape::domains) {
+      if constexpr (Corners) {
+        const double a = c_next;
+        const double b = move_corner(corner_[p + 1], gv, dt, last);
+        corner_[p + 1] = b;
+        c_next = b;
+        const double xp = 0.5 * (a + b);
+        P_.x[p] = xp;
+        P_.l[p] = 0.5 * (b - a);
+        P_.V[p] = area_ * (b - a);
+        xmin = std::min(xmin, xp);
+        xmax = std::max(xmax, b);
+      } else if constexpr (!Shape::domains) {
         const double s = 1.0 + d * dt;
         P_.V[p] *= s;
         P_.l[p] *= s;
       }
     }
+    if constexpr (Corners) {
+      x_min_ = xmin;
+      x_max_ = xmax;
+    }
+  }
+
+  // A corner c moved with the hat-interpolated grid velocity gv; a corner outside the grid (an
+  // unstable run, caught at the next step) holds still.
+  double move_corner(double c, const double* gv, double dt, std::size_t last) const noexcept {
+    const double s = c * G_.inv_h;
+    if (!(s >= 0.0 && s < static_cast<double>(last))) [[unlikely]]
+      return c;
+    const std::size_t i = static_cast<std::size_t>(s);
+    const double f = s - static_cast<double>(i);
+    return c + dt * ((1.0 - f) * gv[i] + f * gv[i + 1]);
   }
 
   // Contiguous particle domains: each corner moves with the grid velocity gv interpolated by the
@@ -333,14 +380,7 @@ class Kernel {
   void move_corners(const double* gv, double dt) {
     const std::size_t n = P_.size();
     const std::size_t last = G_.size() - 2;
-    for (double& c : corner_) {
-      const double s = c * G_.inv_h;
-      // A corner outside the grid (an unstable run, caught at the next step) holds still.
-      if (!(s >= 0.0 && s < static_cast<double>(last))) continue;
-      const std::size_t i = static_cast<std::size_t>(s);
-      const double f = s - static_cast<double>(i);
-      c += dt * ((1.0 - f) * gv[i] + f * gv[i + 1]);
-    }
+    for (double& c : corner_) c = move_corner(c, gv, dt, last);
     double xmin = 0.5 * (corner_[0] + corner_[1]), xmax = corner_[n];
     for (std::size_t p = 0; p < n; ++p) {
       const double a = corner_[p], b = corner_[p + 1];
@@ -425,7 +465,7 @@ class Kernel {
   std::vector<double> corner_;  // m, particle domain edges (Shape::domains only)
   double area_ = 0.0;           // m^2, V_p = area * domain length
   std::vector<int> i0_;
-  std::vector<double> w_, g_, rate_;
+  std::vector<double> w_, g_, rate_, inv_V0_;
   std::vector<double> layer_share_;
   std::size_t layer_first_ = 0;
   std::size_t ext_lo_ = 0, ext_hi_ = 0;

@@ -12,6 +12,7 @@
 //            velocity image about x = 0, the image method of a rigid wall): the ghost node -1
 //            is folded into node 1 with a minus sign for velocities and forces and a plus sign
 //            for mass (see fold_wall()).
+#include <algorithm>
 #include <cmath>
 
 namespace smawave::mpm {
@@ -44,18 +45,22 @@ struct Gimp {
   // nearest node. With xi = x/h - n in [-1/2, 1/2] and lh = l/h <= 1/2, the closed forms are
   //   S_{n+1} = xi if xi >= lh, (lh + xi)^2 / (4 lh) if |xi| < lh, else 0 (mirror for n - 1),
   //   S_n = 1 - S_{n-1} - S_{n+1} (partition of unity), likewise for the gradients.
+  // Branch-free (min/max): with 2 particles per cell the centres sit at xi = +-lh, exactly
+  // where the cases switch, and the branches of the case form were unpredictable. With
+  // u = max(0, lh + xi) and c = min(u, 2 lh): S_{n+1} = c^2 / (4 lh) + (u - c), its gradient
+  // c / (2 lh) / h (the same three cases).
   static inline int eval(double x, double l, double inv_h, double* w, double* g) noexcept {
     const double s = x * inv_h;
     const double lh = l * inv_h;
-    const double nf = std::floor(s + 0.5);
-    const double xi = s - nf;
-    const double inv4 = 0.25 / lh;
-    const double wr = xi >= lh ? xi : (xi > -lh ? (lh + xi) * (lh + xi) * inv4 : 0.0);
-    const double gr = xi >= lh ? 1.0 : (xi > -lh ? (lh + xi) * 2.0 * inv4 : 0.0);
-    const double wl = -xi >= lh ? -xi : (-xi > -lh ? (lh - xi) * (lh - xi) * inv4 : 0.0);
-    const double gl = -xi >= lh ? -1.0 : (-xi > -lh ? -(lh - xi) * 2.0 * inv4 : 0.0);
-    const int i0 = static_cast<int>(nf) - 1;
-    if (i0 < 0) {
+    const int n = static_cast<int>(s + 0.5);  // floor(s + 1/2): the kernel keeps x >= 0
+    const double xi = s - static_cast<double>(n);
+    const double inv4 = 0.25 / lh, l2 = 2.0 * lh;
+    const double ur = std::max(0.0, lh + xi), cr = std::min(ur, l2);
+    const double ul = std::max(0.0, lh - xi), cl = std::min(ul, l2);
+    const double wr = cr * cr * inv4 + (ur - cr), gr = 2.0 * cr * inv4;
+    const double wl = cl * cl * inv4 + (ul - cl), gl = -2.0 * cl * inv4;
+    const int i0 = n - 1;
+    if (i0 < 0) [[unlikely]] {
       // Nearest node is the fixed end: node -1 has no weight (the domain stays in x >= 0).
       w[0] = 1.0 - wr;
       g[0] = -gr * inv_h;
