@@ -15,6 +15,7 @@
 #include <toml++/toml.h>
 
 #include "smawave/core/error.hpp"
+#include "smawave/core/text.hpp"
 #include "smawave/core/units.hpp"
 #include "smawave/point/integrator.hpp"
 #include "smawave/rod/mol.hpp"
@@ -571,20 +572,6 @@ const std::vector<std::string>& meta_keys() {
   return k;
 }
 
-std::size_t levenshtein(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t sub = prev[j - 1] + (std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1);
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
 const Key* find_key(const std::string& path) {
   for (const auto& k : schema())
     if (k.path() == path) return &k;
@@ -633,14 +620,7 @@ void apply_override(toml::table& root, const std::string& spec, Origins& origins
 }  // namespace
 
 std::string nearest(const std::string& word, const std::vector<std::string>& candidates) {
-  std::string best;
-  std::size_t best_d = std::string::npos;
-  for (const auto& c : candidates) {
-    const std::size_t d = levenshtein(word, c);
-    if (d < best_d) { best_d = d; best = c; }
-  }
-  const std::size_t limit = std::max<std::size_t>(2, word.size() / 3);
-  return best_d <= limit ? best : std::string{};
+  return nearest_name(word, candidates);
 }
 
 namespace {

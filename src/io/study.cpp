@@ -22,7 +22,9 @@
 
 #include <fmt/format.h>
 
+#include "smawave/core/clock.hpp"
 #include "smawave/core/error.hpp"
+#include "smawave/core/text.hpp"
 #include "smawave/material/model.hpp"
 #include "smawave/point/integrator.hpp"
 #include "smawave/rod/mol.hpp"
@@ -35,11 +37,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-double thread_cpu_seconds() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 template <class T>
 std::vector<T> pick(const std::optional<std::vector<T>>& given, std::vector<T> short_default,
@@ -130,16 +127,7 @@ std::string num(double v) {
   return fmt::format("{:.6g}", v + 0.0);  // + 0.0: no -0 in a table
 }
 
-std::string csv_text(const std::string& s) {
-  bool quote = s.find_first_of(",\"\n\r") != std::string::npos;
-  std::string out;
-  for (char c : s) {
-    if (c == '\n' || c == '\r') c = ' ';
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return quote ? "\"" + out + "\"" : out;
-}
+std::string csv_text(const std::string& s) { return csv_field(s); }
 
 bool is_fixed_step(const std::string& method) { return method == "semi-implicit" || method == "return-map"; }
 bool is_arkode(const std::string& method) { return method.rfind("arkode-", 0) == 0; }

@@ -20,6 +20,7 @@
 
 #include "smawave/analysis/fronts.hpp"
 #include "smawave/core/error.hpp"
+#include "smawave/core/text.hpp"
 #include "smawave/reference/reference.hpp"
 #include "smawave/core/units.hpp"
 #include "smawave/io/commands.hpp"
@@ -670,15 +671,6 @@ std::vector<ErrorRow> build_rows(const Suite& suite, const std::vector<JobResult
 
 namespace {
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += c == '\n' ? ' ' : c;
-  }
-  return out + "\"";
-}
 
 std::string num(const std::optional<double>& v, const char* f = "{:.6g}") {
   // + 0.0 turns -0.0 into 0 (docs/outputs.md)

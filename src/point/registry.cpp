@@ -4,6 +4,7 @@
 
 #include "common.hpp"
 #include "smawave/core/error.hpp"
+#include "smawave/core/text.hpp"
 
 namespace smawave {
 
@@ -32,19 +33,6 @@ const std::vector<std::string>& point_integrator_names() {
   return names;
 }
 
-namespace {
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0u : 1u)});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-}  // namespace
 
 std::unique_ptr<PointIntegrator> make_point_integrator(std::string_view name, const Model1D& model,
                                                        const PointIntegratorOptions& opts) {

@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "rod_system.hpp"
+#include "smawave/core/clock.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/core/units.hpp"
 #include "steppers.hpp"
@@ -79,6 +80,7 @@ RodResult run_mol(const Scene& scene) {
     throw InputError(scene.source, "output.end_time_ms", fmt::format("{:g}", units::s_to_ms(scene.output.end_time)),
                      "must be positive");
   const auto wall0 = std::chrono::steady_clock::now();
+  const double cpu0 = thread_cpu_seconds();
 
   mol::RodSystem sys(scene);
   const auto& lay = sys.layout();
@@ -198,8 +200,10 @@ RodResult run_mol(const Scene& scene) {
   stepper->stats(res.stats);
   res.sundials_stats_table = stepper->print_stats(false);
   res.sundials_stats_csv = stepper->print_stats(true);
-  const double cpu = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  // cpu_s is thread CPU time in every solver (wall_s the wall time).
+  const double cpu = thread_cpu_seconds() - cpu0;
   res.stats["cpu_s"] = cpu;
+  res.stats["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   res.stats["cells"] = N;
   res.stats["unknowns"] = static_cast<double>(lay.size());
   res.stats["unknowns_per_cell"] = lay.per_cell;

@@ -20,6 +20,7 @@
 #include <string>
 
 #include "kernel.hpp"
+#include "smawave/core/clock.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/core/progress.hpp"
 #include "smawave/core/units.hpp"
@@ -31,11 +32,6 @@ namespace {
 
 using mpm::Particles;
 
-double thread_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 InputError bad(const Scene& s, const std::string& key, const std::string& value,
                const std::string& reason) {
