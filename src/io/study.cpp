@@ -24,6 +24,7 @@
 
 #include "smawave/core/clock.hpp"
 #include "smawave/core/error.hpp"
+#include "smawave/core/task_pool.hpp"
 #include "smawave/core/text.hpp"
 #include "smawave/material/model.hpp"
 #include "smawave/point/integrator.hpp"
@@ -46,7 +47,7 @@ std::vector<T> pick(const std::optional<std::vector<T>>& given, std::vector<T> s
 }
 
 // ---------------------------------------------------------------------------------------------
-// A simple thread pool over a fixed list of tasks, with progress on stdout.
+// The runs of a study on the project's task pool (core/task_pool.hpp), with progress on stdout.
 
 struct Task {
   std::string label;
@@ -54,53 +55,19 @@ struct Task {
 };
 
 void run_tasks(std::vector<Task>& tasks, int jobs, bool progress) {
-  const std::size_t n = tasks.size();
-  if (n == 0) return;
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t nj = std::min<std::size_t>(jobs > 0 ? static_cast<std::size_t>(jobs) : hw, n);
-  const bool tty = progress && ::isatty(::fileno(stdout));
-  std::atomic<std::size_t> next{0};
-  std::mutex mu;
-  std::size_t done = 0;
-  if (progress) {
-    std::printf("study: %zu runs on %zu thread%s\n", n, nj, nj == 1 ? "" : "s");
-    std::fflush(stdout);
-  }
-  auto worker = [&] {
-    for (;;) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= n) return;
-      const auto w0 = std::chrono::steady_clock::now();
-      std::string status;
-      try {
-        status = tasks[i].run();
-      } catch (const std::exception& e) {  // tasks catch their own failures; this is a safety net
-        status = std::string("failed: ") + e.what();
-      } catch (...) {
-        status = "failed: unknown exception";
-      }
-      const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-      std::lock_guard<std::mutex> lock(mu);
-      ++done;
-      if (!progress) continue;
-      if (status.size() > 90) status = status.substr(0, 87) + "...";
-      if (tty) {
-        constexpr int width = 30;
-        const int fill = static_cast<int>(width * static_cast<double>(done) / static_cast<double>(n));
-        std::printf("\r\033[K[%s%s] %zu/%zu %s: %s", std::string(static_cast<std::size_t>(fill), '#').c_str(),
-                    std::string(static_cast<std::size_t>(width - fill), '.').c_str(), done, n,
-                    tasks[i].label.c_str(), status.c_str());
-        if (done == n) std::printf("\n");
-      } else {
-        std::printf("[%zu/%zu] %s: %s (%.2f s)\n", done, n, tasks[i].label.c_str(), status.c_str(), w);
-      }
-      std::fflush(stdout);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t k = 1; k < nj; ++k) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  TaskPoolOptions po;
+  po.term = progress ? stdout : nullptr;
+  po.header = "study";
+  run_task_pool(
+      tasks.size(), jobs, [&](std::size_t i) { return tasks[i].label; },
+      [&](std::size_t i) {
+        const auto w0 = std::chrono::steady_clock::now();
+        std::string status = tasks[i].run();
+        if (status.size() > 90) status = status.substr(0, 87) + "...";
+        const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+        return fmt::format("{}: {} ({:.2f} s)", tasks[i].label, status, w);
+      },
+      po);
 }
 
 // The message of any failure of a run, with the solver's own diagnosis.

@@ -20,6 +20,7 @@
 
 #include "smawave/analysis/fronts.hpp"
 #include "smawave/core/error.hpp"
+#include "smawave/core/task_pool.hpp"
 #include "smawave/core/text.hpp"
 #include "smawave/reference/reference.hpp"
 #include "smawave/core/units.hpp"
@@ -799,50 +800,6 @@ struct Job {
   LoadedCase lc;
 };
 
-class Progress {
- public:
-  Progress(std::FILE* term, bool bar, std::size_t total) : term_(term), bar_(bar && term), total_(total) {}
-  void start(const std::string& what) {
-    std::lock_guard<std::mutex> lock(m_);
-    running_.insert(what);
-    draw();
-  }
-  void done(const std::string& what, const std::string& line) {
-    std::lock_guard<std::mutex> lock(m_);
-    running_.erase(what);
-    ++done_;
-    if (!term_) return;
-    if (bar_) std::fputs("\r\033[K", term_);
-    std::fprintf(term_, "%s\n", line.c_str());
-    draw();
-    std::fflush(term_);
-  }
-  void finish() {
-    std::lock_guard<std::mutex> lock(m_);
-    if (bar_ && term_) {
-      std::fputs("\r\033[K", term_);
-      std::fflush(term_);
-    }
-  }
-
- private:
-  void draw() {
-    if (!bar_ || !term_) return;
-    const int width = 30;
-    const int fill = total_ ? static_cast<int>(width * done_ / total_) : width;
-    std::string names;
-    for (const auto& r : running_) names += (names.empty() ? "" : " ") + r;
-    if (names.size() > 40) names = names.substr(0, 37) + "...";
-    std::fprintf(term_, "\r\033[K[%s%s] %zu/%zu %s", std::string(static_cast<std::size_t>(fill), '#').c_str(),
-                 std::string(static_cast<std::size_t>(width - fill), '.').c_str(), done_, total_, names.c_str());
-    std::fflush(term_);
-  }
-  std::FILE* term_;
-  bool bar_;
-  std::size_t total_, done_ = 0;
-  std::set<std::string> running_;
-  std::mutex m_;
-};
 
 void run_job(const Job& job, const OutputStage& top, const RunInfo& info, JobResult& out) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -951,39 +908,25 @@ ValidationReport run_validation(const Suite& suite, const ValidateOptions& opt, 
   rep.jobs.resize(jobs.size());
   rep.command_line = join(opt.info.argv, " ");
   const auto t_start = std::chrono::steady_clock::now();
-  unsigned hw = std::thread::hardware_concurrency();
-  std::size_t nthreads = opt.jobs > 0 ? static_cast<std::size_t>(opt.jobs) : (hw ? hw : 1u);
-  nthreads = std::max<std::size_t>(1, std::min(nthreads, jobs.size()));
-  if (opt.term)
-    std::fprintf(opt.term, "%s: %zu jobs on %zu threads (%s resolution)\n", suite.title.c_str(), jobs.size(), nthreads,
-                 opt.full ? "full" : "default");
-  Progress progress(opt.term, opt.progress, jobs.size());
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (;;) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= jobs.size()) return;
-      const std::string what = jobs[i].scene->name + "/" + jobs[i].solver;
-      progress.start(what);
-      run_job(jobs[i], stage, opt.info, rep.jobs[i]);
-      const JobResult& r = rep.jobs[i];
-      std::string line;
-      if (r.status == "ok") {
-        line = fmt::format("  {:<28} {:<9} ok     {:7.1f} s  {} waves", jobs[i].scene->name, jobs[i].solver, r.wall_s,
-                           r.result.waves.size());
-      } else {
+  TaskPoolOptions po;
+  po.term = opt.term;
+  po.bar = opt.progress;
+  po.header = fmt::format("{} ({} resolution)", suite.title, opt.full ? "full" : "default");
+  po.unit = "jobs";
+  run_task_pool(
+      jobs.size(), opt.jobs, [&](std::size_t i) { return jobs[i].scene->name + "/" + jobs[i].solver; },
+      [&](std::size_t i) {
+        run_job(jobs[i], stage, opt.info, rep.jobs[i]);
+        const JobResult& r = rep.jobs[i];
+        if (r.status == "ok")
+          return fmt::format("  {:<28} {:<9} ok     {:7.1f} s  {} waves", jobs[i].scene->name, jobs[i].solver, r.wall_s,
+                             r.result.waves.size());
         std::string msg = r.message;
         if (msg.size() > 160) msg = msg.substr(0, 157) + "...";
-        line = fmt::format("  {:<28} {:<9} {:<6} {:7.1f} s  {}", jobs[i].scene->name, jobs[i].solver, r.status, r.wall_s, msg);
-      }
-      progress.done(what, line);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t t = 0; t + 1 < nthreads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  progress.finish();
+        return fmt::format("  {:<28} {:<9} {:<6} {:7.1f} s  {}", jobs[i].scene->name, jobs[i].solver, r.status, r.wall_s,
+                           msg);
+      },
+      po);
 
   rep.rows = build_rows(suite, rep.jobs, opt.full);
   for (const auto& r : rep.rows)
