@@ -4,3 +4,6 @@ smawave_add_test(test_point
 smawave_add_test(test_point_batch
   SOURCES test_batch.cpp
   LABELS unit verification LIBS smawave_point)
+smawave_add_test(test_point_stiff
+  SOURCES test_return_map_stiff.cpp
+  LABELS unit verification LIBS smawave_point)
