@@ -47,7 +47,8 @@ BOOST_AUTO_TEST_CASE(a_rod_run_writes_integers_units_and_every_figure) {
   for (const auto& k : keys) BOOST_TEST(!ends_with(k, "_J"), k << ": energies are per unit area, _J_per_m2");
   BOOST_TEST(s["energy"][0].contains("kinetic_J_per_m2"));
   BOOST_TEST(s["reference"].contains("exact"));
-  for (const auto& f : json::parse(slurp(tmp / "mpm" / "manifest.json"))["figures"]) BOOST_TEST(f["ok"].get<bool>());
+  const json manifest = json::parse(slurp(tmp / "mpm" / "manifest.json"));  // kept: the loop reads into it
+  for (const auto& f : manifest["figures"]) BOOST_TEST(f["ok"].get<bool>());
   // The statistics are printed at the end, SUNDIALS' own table for MOL.
   BOOST_TEST(r.output.find("statistics") != std::string::npos);
   const auto m = run_smawave({"run", source("cases/fig10_three_wave.toml"), "--solver", "mol", "--set", "rod.cells=100",

@@ -667,6 +667,7 @@ class FixedStep final : public Base {
   void relax(double dt) {
     const Model1D& model = sys_.model();
     const Layout& lay = sys_.layout();
+    if (!lay.inelastic()) return;  // an elastic scene has no relaxation and no D, H slots
     double* y = ycur_.data();
     double dis = 0.0, hyp = 0.0;
     for (int i = 0; i < lay.cells; ++i) {
