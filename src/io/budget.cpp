@@ -10,6 +10,7 @@
 
 #include "smawave/core/error.hpp"
 #include "smawave/core/units.hpp"
+#include "smawave/io/case.hpp"
 
 namespace smawave::io {
 
@@ -27,20 +28,6 @@ struct Component {
   std::string key, what;
 };
 
-std::string value_of(const Scene& s, const std::string& key) {
-  if (key == "rod.cells") return std::to_string(s.rod.cells);
-  if (key == "rod.particles_per_cell") return std::to_string(s.rod.particles_per_cell);
-  if (key == "rod.cfl") return fmt::format("{:g}", s.rod.cfl);
-  if (key == "solver.dt_us") return fmt::format("{:g}", s.solver.dt * 1e6);
-  if (key == "output.xt_interval_ms") return fmt::format("{:g}", units::s_to_ms(s.output.xt_interval));
-  if (key == "output.profile_points") return std::to_string(s.output.profile_points);
-  if (key == "output.end_time_ms") return fmt::format("{:g}", units::s_to_ms(s.output.end_time));
-  if (key == "point.samples") return std::to_string(s.point.samples);
-  if (key == "point.strain_max") return fmt::format("{:g}", s.point.strain_max);
-  if (key == "point.stress_max_MPa") return fmt::format("{:g}", units::Pa_to_MPa(s.point.stress_max));
-  if (key == "solver.fixed_step_us") return fmt::format("{:g}", s.solver.point.fixed_step * 1e6);
-  return "";
-}
 
 std::string size_text(double bytes) {
   if (bytes >= 1024.0 * 1024.0 * 1024.0) return fmt::format("{:.3g} GiB", bytes / (1024.0 * 1024.0 * 1024.0));
@@ -141,17 +128,18 @@ void check_budget(const Scene& s, RunKind kind) {
   const Limits& lim = s.limits;
   const double limit_bytes = lim.memory_GiB * 1024.0 * 1024.0 * 1024.0;
   if (c.bytes > limit_bytes)
-    throw InputError(s.source, c.bytes_key, value_of(s, c.bytes_key),
+    throw InputError(s.source, c.bytes_key, key_value_text(s, c.bytes_key),
                      fmt::format("needs about {} for {}; the limit is {} (raise limits.memory_GiB if you mean it)",
                                  size_text(c.bytes), c.bytes_what, size_text(limit_bytes)));
   const char* unit = kind == RunKind::point ? "integrator calls" : "time steps";
   if (c.steps > lim.steps)
-    throw InputError(s.source, c.steps_key, value_of(s, c.steps_key),
+    throw InputError(s.source, c.steps_key, key_value_text(s, c.steps_key),
                      fmt::format("needs about {:.3g} {}; the limit is {:.3g} (raise limits.steps if you mean it)",
                                  c.steps, unit, lim.steps));
+  // Cells x steps past the limit: blame the resolution unless something else drives the steps.
+  const std::string work_key = c.steps_key == "output.end_time_ms" ? "rod.cells" : c.steps_key;
   if (c.cell_steps > lim.cell_steps)
-    throw InputError(s.source, c.steps_key == "output.end_time_ms" ? "rod.cells" : c.steps_key,
-                     value_of(s, c.steps_key == "output.end_time_ms" ? "rod.cells" : c.steps_key),
+    throw InputError(s.source, work_key, key_value_text(s, work_key),
                      fmt::format("needs about {:.3g} cell updates ({:.3g} {}); the limit is {:.3g} "
                                  "(raise limits.cell_steps if you mean it)",
                                  c.cell_steps, c.steps, unit, lim.cell_steps));

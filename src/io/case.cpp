@@ -675,6 +675,15 @@ std::vector<KeyInfo> key_infos() {
   return out;
 }
 
+std::string key_value_text(const Scene& s, const std::string& path) {
+  const Key* k = find_key(path);
+  if (!k) return {};
+  toml::table t;
+  k->get(s, t);
+  const toml::node* n = t.get(k->name);
+  return n ? short_toml(*n) : std::string{};
+}
+
 std::string case_template() {
   std::ostringstream os;
   os << "# A complete smawave case file: every key with its default (smawave keys --template).\n"

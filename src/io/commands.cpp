@@ -39,7 +39,7 @@ RodResult run_scene(const LoadedCase& lc, const OutputStage& stage, std::vector<
   write_summary_json(stage.file("summary.json"), r, s);
   write_stats_csv(stage.file("stats.csv"), r.stats);
   if (!r.sundials_stats_csv.empty()) {
-    std::ofstream out(stage.file("sundials_stats.csv"));
+    auto out = open_out(stage.file("sundials_stats.csv"));
     out << r.sundials_stats_csv;
   }
   for (const auto& n : r.notes) notes.push_back(n);
@@ -65,8 +65,7 @@ std::string run_point(const LoadedCase& lc, const OutputStage& stage, std::vecto
   path.unload = s.point.unload;
   path.samples = s.point.samples;
   const auto rows = drive_point(model, *integ, path, s.rod.density);
-  std::ofstream out(stage.file("point.csv"));
-  if (!out) throw InputError("", "--out", stage.final_dir().string(), "cannot write point.csv");
+  auto out = open_out(stage.file("point.csv"));
   out << "time_ms,strain,stress_MPa,eps_tr,eps_p,n,R_MPa,stage,speed_m_per_s\n";
   for (const auto& r : rows)
     out << fmt::format("{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.6g},{:.6g},{},{:.6g}\n",
@@ -105,8 +104,7 @@ std::string run_point(const LoadedCase& lc, const OutputStage& stage, std::vecto
 }
 
 void write_stats_csv(const std::filesystem::path& file, const std::map<std::string, double>& stats) {
-  std::ofstream out(file);
-  if (!out) throw InputError("", "--out", file.parent_path().string(), "cannot write " + file.filename().string());
+  auto out = open_out(file);
   out << "name,value\n";
   for (const auto& [k, v] : stats) out << k << ',' << fmt::format("{:.10g}", finite(v, "statistic " + k)) << '\n';
 }

@@ -147,6 +147,12 @@ void OutputStage::commit() {
   committed_ = true;
 }
 
+std::ofstream open_out(const fs::path& file) {
+  std::ofstream out(file);
+  if (!out) throw InputError("", "--out", file.string(), "cannot write the file");
+  return out;  // every number is written by fmt or the JSON library, never by operator<<
+}
+
 double clean(double v, double tiny) {
   return std::abs(v) < tiny ? 0.0 : v;  // also turns -0.0 into 0
 }
@@ -179,12 +185,6 @@ std::string iso_time(std::chrono::system_clock::time_point tp) {
   return buf;
 }
 
-std::ofstream open_out(const fs::path& file) {
-  std::ofstream out(file);
-  if (!out) throw InputError(file.string(), "--out", file.string(), "cannot write the file");
-  out.precision(10);
-  return out;
-}
 
 // A statistic whose name carries no unit and whose value is a whole number is a counter, written
 // as a JSON integer ("cells": 1000, not 1000.0).

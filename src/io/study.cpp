@@ -437,8 +437,7 @@ void plot(const OutputStage& stage, const std::string& kind, const StudyOptions&
 // ---------------------------------------------------------------------------------------------
 
 void write_work_precision_csv(const fs::path& file, const std::vector<WorkPrecisionRow>& rows) {
-  std::ofstream out(file);
-  if (!out) throw InputError(file.string(), "--out", file.string(), "cannot write the file");
+  auto out = open_out(file);
   out << "level,problem,solver,method,sweep,setting,tolerance,dt_s,cells,outcome,error,error_arrival,"
          "error_profile,cpu_s,cpu_per_update_s,updates,rhs_evals,steps,failures,reference,message\n";
   for (const auto& r : rows)
@@ -451,8 +450,7 @@ void write_work_precision_csv(const fs::path& file, const std::vector<WorkPrecis
 }
 
 void write_stability_csv(const fs::path& file, const std::vector<StabilityRow>& rows) {
-  std::ofstream out(file);
-  if (!out) throw InputError(file.string(), "--out", file.string(), "cannot write the file");
+  auto out = open_out(file);
   out << "level,solver,method,parameter,value,outcome,error,cpu_s,rhs_evals,steps,message\n";
   for (const auto& r : rows)
     out << fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", r.level, r.solver, r.method, r.parameter, num(r.value),

@@ -682,16 +682,10 @@ std::string pass_text(const std::optional<bool>& p) { return p ? (*p ? "yes" : "
 
 std::string pct_text(const std::optional<double>& v) { return v ? fmt::format("{:+.2f}%", 100 * *v) : ""; }
 
-std::ofstream open_file(const fs::path& file) {
-  std::ofstream out(file);
-  if (!out) throw InputError(file.string(), "--out", file.string(), "cannot write the file");
-  return out;
-}
-
 }  // namespace
 
 void write_errors_csv(const fs::path& file, const std::vector<ErrorRow>& rows) {
-  auto out = open_file(file);
+  auto out = open_out(file);
   out << "scene,quantity,unit,reference,mpm,mpm_rel_error,mol,mol_rel_error,paper,bekker,band,pass,"
          "mpm_mol_rel_error,reference_rel_error,rel_to,note\n";
   for (const auto& r : rows)
@@ -702,7 +696,7 @@ void write_errors_csv(const fs::path& file, const std::vector<ErrorRow>& rows) {
 }
 
 void write_report_md(const fs::path& file, const Suite& suite, const ValidationReport& rep, bool full) {
-  auto out = open_file(file);
+  auto out = open_out(file);
   out << "# " << suite.title << "\n\n";
   out << fmt::format("smawave {} · suite `{}` · {} resolution · `{}` · {:.1f} s\n\n", version_string(), suite.path,
                      full ? "full" : "default", rep.command_line, rep.wall_s);
@@ -774,7 +768,7 @@ std::string tex(const std::string& s) {
 }  // namespace
 
 void write_report_tex(const fs::path& file, const std::vector<ErrorRow>& rows) {
-  auto out = open_file(file);
+  auto out = open_out(file);
   out << "% smawave validation: the error table (errors.csv). Needs \\usepackage{booktabs,longtable}.\n"
          "% Compile standalone with pdflatex report.tex, or \\input the longtable into a document.\n"
          "\\documentclass{article}\n\\usepackage[margin=1.5cm,landscape]{geometry}\n\\usepackage{booktabs,longtable}\n"

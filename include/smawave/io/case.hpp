@@ -31,6 +31,9 @@ struct KeyInfo {
   std::string description;
 };
 std::vector<KeyInfo> key_infos();
+// A scene's value of one key, in the key's unit, as TOML text (the schema's own conversion;
+// "" for an unknown key). For messages about a resolved scene (io::check_budget).
+std::string key_value_text(const Scene& s, const std::string& path);
 // A complete commented case file with every default (`smawave keys --template`); it runs as
 // it is (with an example load).
 std::string case_template();

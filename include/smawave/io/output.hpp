@@ -3,6 +3,7 @@
 // moved into --out only when the command succeeds, so a failure leaves nothing half-written.
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -48,6 +49,8 @@ struct RunInfo {
 // The one finite check of every number smawave writes (CSV and JSON): a NaN or an infinity is a
 // solver failure (SolverError, exit 3) and, since outputs are staged, nothing is written.
 double finite(double v, std::string_view what);
+// A file of the staged output, opened for writing (InputError naming it when it cannot be).
+std::ofstream open_out(const std::filesystem::path& file);
 // Values below these magnitudes are written as 0 (round-off, not results: 4.9e-262 MPa ahead of a
 // front, -0.0 in a table); docs/outputs.md.
 inline constexpr double kTinyMPa = 1e-9, kTinyVelocity = 1e-12, kTinyStrain = 1e-15;
