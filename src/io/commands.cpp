@@ -1,47 +1,34 @@
 #include "smawave/io/commands.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <fstream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "smawave/analysis/fronts.hpp"
-#include "smawave/analysis/resolution.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/core/units.hpp"
-#include "smawave/io/budget.hpp"
-#include "smawave/rod/run.hpp"
+#include "smawave/io/workflows.hpp"
 
-#if __has_include("smawave/point/driver.hpp")
-#include "smawave/point/driver.hpp"
-#define SMAWAVE_HAVE_POINT_DRIVER 1
-#endif
 
 namespace smawave::io {
 
-RodResult run_scene(const LoadedCase& lc, const OutputStage& stage, std::vector<std::string>& notes) {
-  const Scene& s = lc.scene;
-  if (s.loading.history.empty())
-    throw InputError(s.source, "loading.times_ms", "", "missing required key (a rod scene needs a [loading] history)");
-  check_budget(s, RunKind::rod);
-  const auto t0 = std::chrono::steady_clock::now();
-  RodResult r = run_rod(s);
-  const double cpu = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!r.stats.count("wall_s")) r.stats["wall_s"] = cpu;
-  if (r.solver != "reference" && r.waves.empty() && !r.xt.t.empty()) r.waves = measure_waves(r.xt, s);
-  if (r.solver != "reference") flag_unresolved(r.waves, s);
-  if (!r.reflection.present && !r.xt.t.empty()) r.reflection = measure_reflection(r.xt, r.waves, s);
+void write_run(const LoadedCase& lc, const RodResult& r, const OutputStage& stage) {
   write_profiles_csv(stage.file("profiles.csv"), r);
   write_gauges_csv(stage.file("gauges.csv"), r);
   write_xt_csv(stage.file("xt.csv"), r);
-  write_summary_json(stage.file("summary.json"), r, s);
+  write_summary_json(stage.file("summary.json"), r, lc.scene);
   write_stats_csv(stage.file("stats.csv"), r.stats);
   if (!r.sundials_stats_csv.empty()) {
     auto out = open_out(stage.file("sundials_stats.csv"));
     out << r.sundials_stats_csv;
   }
+}
+
+RodResult run_scene(const LoadedCase& lc, const OutputStage& stage, std::vector<std::string>& notes) {
+  const Scene& s = lc.scene;
+  RodResult r = run(s);
+  write_run(lc, r, stage);
   for (const auto& n : r.notes) notes.push_back(n);
   if (s.output.plots) {
     std::string note;
@@ -52,22 +39,11 @@ RodResult run_scene(const LoadedCase& lc, const OutputStage& stage, std::vector<
 }
 
 std::string run_point(const LoadedCase& lc, const OutputStage& stage, std::vector<std::string>& /*notes*/) {
-#ifdef SMAWAVE_HAVE_POINT_DRIVER
   const Scene& s = lc.scene;
-  check_budget(s, RunKind::point);
-  Model1D model(s.material, s.physics);
-  auto integ = make_point_integrator(s.solver.point_integrator, model, s.solver.point);
-  PointPath path;
-  path.control = s.point.control;
-  path.strain_rate = s.point.strain_rate;
-  path.strain_max = s.point.strain_max;
-  path.stress_max = s.point.stress_max;
-  path.unload = s.point.unload;
-  path.samples = s.point.samples;
-  const auto rows = drive_point(model, *integ, path, s.rod.density);
+  const PointOutput p = point(s);
   auto out = open_out(stage.file("point.csv"));
   out << "time_ms,strain,stress_MPa,eps_tr,eps_p,n,R_MPa,stage,speed_m_per_s\n";
-  for (const auto& r : rows)
+  for (const auto& r : p.rows)
     out << fmt::format("{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.6g},{:.6g},{},{:.6g}\n",
                        units::s_to_ms(finite(r.t, "point time")), clean(finite(r.strain, "point strain"), kTinyStrain),
                        clean(units::Pa_to_MPa(finite(r.stress, "point stress")), kTinyMPa),
@@ -75,32 +51,23 @@ std::string run_point(const LoadedCase& lc, const OutputStage& stage, std::vecto
                        clean(finite(r.n, "point n"), kTinyStrain), clean(units::Pa_to_MPa(finite(r.R, "point R")), kTinyMPa),
                        stage_name(r.stage), finite(r.speed, "point speed"));
   out.close();
-  const auto& st = integ->stats();
+  const auto stats = point_stats_map(p.stats);
   write_json_file(stage.file("point_stats.json"),
-                  nlohmann::json{{"integrator", std::string(integ->name())},
-                                 {"calls", st.calls},
-                                 {"elastic_skips", st.elastic_skips},
-                                 {"steps", st.steps},
-                                 {"rhs_evals", st.rhs_evals},
-                                 {"jac_evals", st.jac_evals},
-                                 {"nonlin_iters", st.nonlin_iters},
-                                 {"error_test_fails", st.error_test_fails},
-                                 {"conv_fails", st.conv_fails},
-                                 {"not_converged", st.not_converged}});
+                  nlohmann::json{{"integrator", p.integrator},
+                                 {"calls", p.stats.calls},
+                                 {"elastic_skips", p.stats.elastic_skips},
+                                 {"steps", p.stats.steps},
+                                 {"rhs_evals", p.stats.rhs_evals},
+                                 {"jac_evals", p.stats.jac_evals},
+                                 {"nonlin_iters", p.stats.nonlin_iters},
+                                 {"error_test_fails", p.stats.error_test_fails},
+                                 {"conv_fails", p.stats.conv_fails},
+                                 {"not_converged", p.stats.not_converged}});
   if (s.output.plots) {
     std::string note;
     run_plot_script("plot_point.py", {stage.dir().string(), s.title.empty() ? s.name : s.title}, note);  // recorded in figure_log()
   }
-  return std::string(integ->name()) + " statistics:\n" +
-         stats_table({{"calls", st.calls}, {"elastic_skips", st.elastic_skips}, {"steps", st.steps},
-                      {"rhs_evals", st.rhs_evals}, {"jac_evals", st.jac_evals}, {"nonlin_iters", st.nonlin_iters},
-                      {"error_test_fails", st.error_test_fails}, {"conv_fails", st.conv_fails},
-                      {"not_converged", st.not_converged}});
-#else
-  (void)lc;
-  (void)stage;
-  throw NotImplemented("smawave point is not available yet: the point driver of issue [model] is not built");
-#endif
+  return p.integrator + " statistics:\n" + stats_table(stats);
 }
 
 void write_stats_csv(const std::filesystem::path& file, const std::map<std::string, double>& stats) {

@@ -283,7 +283,7 @@ void write_xt_csv(const fs::path& file, const RodResult& r) {
                          clean(units::Pa_to_MPa(finite(xt.at(it, ix), "x-t stress")), kTinyMPa));
 }
 
-void write_summary_json(const fs::path& file, const RodResult& r, const Scene& s) {
+json summary_json(const RodResult& r, const Scene& s) {
   json j;
   j["scene"] = s.name;
   j["solver"] = r.solver;
@@ -330,7 +330,11 @@ void write_summary_json(const fs::path& file, const RodResult& r, const Scene& s
   j["notes"] = r.notes;
   const ReferenceValidity rv = reference_validity(s);
   j["reference"] = {{"exact", rv.exact}, {"note", rv.why}};
-  write_json_file(file, j);
+  return j;
+}
+
+void write_summary_json(const fs::path& file, const RodResult& r, const Scene& s) {
+  write_json_file(file, summary_json(r, s));
 }
 
 namespace {

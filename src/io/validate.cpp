@@ -10,6 +10,7 @@
 #include <fstream>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -25,6 +26,7 @@
 #include "smawave/reference/reference.hpp"
 #include "smawave/core/units.hpp"
 #include "smawave/io/commands.hpp"
+#include "smawave/io/workflows.hpp"
 
 namespace smawave::io {
 namespace fs = std::filesystem;
@@ -795,26 +797,29 @@ struct Job {
 };
 
 
-void run_job(const Job& job, const OutputStage& top, const RunInfo& info, JobResult& out) {
+void run_job(const Job& job, const OutputStage* top, const RunInfo& info, JobResult& out) {
   const auto t0 = std::chrono::steady_clock::now();
   out.scene = job.scene->name;
   out.solver = job.solver;
   out.reference = reference_validity(job.lc.scene).why;
   try {
-    OutputStage js(top.dir() / job.scene->name / job.solver);
-    std::vector<std::string> notes;
-    out.result = run_scene(job.lc, js, notes);
+    std::optional<OutputStage> js;
+    if (top) js.emplace(top->dir() / job.scene->name / job.solver);
+    out.result = run(job.lc.scene);
     const Scene& s = job.lc.scene;
     out.xcorr.clear();
     for (const auto& w : out.result.waves)
       out.xcorr.push_back(wave_speed_from_gauges(out.result.gauges, w, s.rod.length, s.output.end_time));
-    RunInfo ri = info;
-    ri.command = "validate";
-    ri.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    write_manifest(js.file("manifest.json"), job.lc, ri);
-    js.commit();
+    if (js) {
+      write_run(job.lc, out.result, *js);
+      RunInfo ri = info;
+      ri.command = "validate";
+      ri.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      write_manifest(js->file("manifest.json"), job.lc, ri);
+      js->commit();
+    }
     out.status = "ok";
-    out.message = join(notes, "; ");
+    out.message = join(out.result.notes, "; ");
   } catch (const NotImplemented& e) {
     out.status = "unavailable";
     out.message = e.what();
@@ -872,6 +877,10 @@ void write_suite_json(const fs::path& file, const Suite& suite, const std::vecto
 }  // namespace
 
 ValidationReport run_validation(const Suite& suite, const ValidateOptions& opt, const OutputStage& stage) {
+  return validate(suite, opt, &stage);
+}
+
+ValidationReport validate(const Suite& suite, const ValidateOptions& opt, const OutputStage* stage) {
   // Load every job's case first: bad input stops the suite before anything runs.
   std::vector<Job> jobs;
   for (const auto& sc : suite.scenes) {
@@ -896,7 +905,8 @@ ValidationReport run_validation(const Suite& suite, const ValidateOptions& opt, 
       jobs.push_back(std::move(j));
     }
   }
-  for (const auto& sc : suite.scenes) fs::create_directories(stage.dir() / sc.name);
+  if (stage)
+    for (const auto& sc : suite.scenes) fs::create_directories(stage->dir() / sc.name);
 
   ValidationReport rep;
   rep.jobs.resize(jobs.size());
@@ -928,15 +938,19 @@ ValidationReport run_validation(const Suite& suite, const ValidateOptions& opt, 
       ++rep.bands_checked;
       rep.bands_failed += !*r.pass;
     }
-  write_errors_csv(stage.file("errors.csv"), rep.rows);
-  write_suite_json(stage.file("suite.json"), suite, jobs, rep.jobs, opt.full);
+  if (!stage) {
+    rep.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    return rep;
+  }
+  write_errors_csv(stage->file("errors.csv"), rep.rows);
+  write_suite_json(stage->file("suite.json"), suite, jobs, rep.jobs, opt.full);
   if (opt.plots) {
     std::string note;
-    run_plot_script("../validation/plot_validation.py", {stage.dir().string()}, note);  // recorded in figure_log()
+    run_plot_script("../validation/plot_validation.py", {stage->dir().string()}, note);  // recorded in figure_log()
   }
   rep.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  write_report_md(stage.file("report.md"), suite, rep, opt.full);
-  write_report_tex(stage.file("report.tex"), rep.rows);
+  write_report_md(stage->file("report.md"), suite, rep, opt.full);
+  write_report_tex(stage->file("report.tex"), rep.rows);
   return rep;
 }
 

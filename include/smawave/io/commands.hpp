@@ -1,6 +1,7 @@
 #pragma once
-// The work behind each subcommand, callable from tests and from the validation suite.
-// The CLI only parses arguments, calls these, and reports.
+// The work behind each subcommand, callable from tests and from the validation suite: the typed
+// workflow (io/workflows.hpp) and then the files. The CLI only parses arguments, calls these, and
+// reports.
 #include <filesystem>
 #include <map>
 #include <string>
@@ -15,6 +16,9 @@ namespace smawave::io {
 // Run the scene's rod solver, measure the wave table (MPM, MOL) and write every output of a
 // run into the stage: profiles.csv, gauges.csv, xt.csv, summary.json, plots. Returns the result.
 RodResult run_scene(const LoadedCase& lc, const OutputStage& stage, std::vector<std::string>& notes);
+
+// Every file of a run (the CSVs, summary.json, stats.csv, sundials_stats.csv), no plots.
+void write_run(const LoadedCase& lc, const RodResult& r, const OutputStage& stage);
 
 // Drive one material point through the scene's [point] path; writes point.csv and plots.
 // Returns the integrator's statistics as a table for the terminal.
