@@ -16,7 +16,9 @@ endif()
 option(SMAWAVE_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(SMAWAVE_BUILD_TESTS "Build the Boost.Test suite" ON)
 option(SMAWAVE_BUILD_BENCHMARKS "Build the Google Benchmark programs (if installed)" ON)
+option(SMAWAVE_BUILD_PYTHON "Build the Python module (pybind11, python3-dev)" ON)
 
+include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)
 include(cmake/Layers.cmake)
 
@@ -29,6 +31,8 @@ add_subdirectory(src/rod)
 add_subdirectory(src/analysis)
 add_subdirectory(src/io)
 add_subdirectory(src/cli)
+add_subdirectory(python)
+include(cmake/Install.cmake)
 
 if(SMAWAVE_BUILD_TESTS)
   enable_testing()

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <cerrno>
 #include <csignal>
+#include <dlfcn.h>
 #include <unistd.h>
 #include <mutex>
 
@@ -171,6 +172,22 @@ std::string version_string() {
 
 fs::path source_dir() {
   if (const char* home = std::getenv("SMAWAVE_HOME")) return home;
+  // An installed smawave (cmake --install) keeps its data in PREFIX/share/smawave: look for it
+  // above the file this code was loaded from (PREFIX/bin/smawave, or the Python module in
+  // PREFIX/lib/python3/dist-packages/smawave), so that a moved prefix still works.
+  static const fs::path installed = [] {
+    Dl_info info{};
+    if (::dladdr(reinterpret_cast<void*>(&source_dir), &info) == 0 || !info.dli_fname) return fs::path();
+    std::error_code ec;
+    const fs::path self = fs::canonical(info.dli_fname, ec);
+    if (ec) return fs::path();
+    fs::path dir = self.parent_path();
+    for (int up = 0; up < 5 && dir.has_parent_path() && dir != dir.parent_path(); ++up, dir = dir.parent_path())
+      if (fs::is_regular_file(dir / "share" / "smawave" / "scripts" / "plot_run.py", ec))
+        return dir / "share" / "smawave";
+    return fs::path();
+  }();
+  if (!installed.empty()) return installed;
   return SMAWAVE_SOURCE_DIR;
 }
 
@@ -223,6 +240,7 @@ void write_manifest(const fs::path& file, const LoadedCase& lc, const RunInfo& i
   m["command"] = info.command;
   m["argv"] = info.argv;
   m["case_file"] = lc.scene.source;
+  m["data_dir"] = source_dir().string();  // where the plot scripts and default suite came from
   m["scene"] = json::parse(lc.resolved_json);
   m["scene_toml"] = lc.resolved_toml;
   m["start_time_utc"] = iso_time(info.start);

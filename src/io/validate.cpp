@@ -802,6 +802,7 @@ void run_job(const Job& job, const OutputStage* top, const RunInfo& info, JobRes
   out.scene = job.scene->name;
   out.solver = job.solver;
   out.reference = reference_validity(job.lc.scene).why;
+  out.resolved = job.lc.scene;
   try {
     std::optional<OutputStage> js;
     if (top) js.emplace(top->dir() / job.scene->name / job.solver);

@@ -78,7 +78,8 @@ void clear_figure_log();
 // Run scripts/<script> with python3 (no shell: posix_spawn with an argv array) on the staged files; returns false (and a note) if
 // matplotlib is missing or the script fails; plots are never required for a run to succeed.
 bool run_plot_script(const std::string& script, const std::vector<std::string>& args, std::string& note);
-// The directory holding cases/, scripts/, validation/ (compile-time source dir, or SMAWAVE_HOME).
+// The directory holding cases/, scripts/, validation/: SMAWAVE_HOME if set, else an installed
+// PREFIX/share/smawave above the running program (or Python module), else the source tree.
 std::filesystem::path source_dir();
 
 }  // namespace smawave::io

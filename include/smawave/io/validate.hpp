@@ -90,6 +90,7 @@ struct JobResult {
   std::string message;              // failure diagnosis
   double wall_s = 0.0;
   RodResult result;
+  Scene resolved;                   // the job's scene after every override (what it ran)
   std::vector<GaugeSpeed> xcorr;    // per result.waves entry: the cross-correlation speed
   std::string reference;            // whether the reference is exact for the scene, and why
 };
