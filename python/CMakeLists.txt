@@ -5,6 +5,11 @@
 if(NOT SMAWAVE_BUILD_PYTHON)
   return()
 endif()
+if(SMAWAVE_SANITIZE)
+  # An ASan-instrumented extension cannot be loaded by an uninstrumented python3.
+  message(STATUS "SMAWAVE_SANITIZE: the Python module is not built")
+  return()
+endif()
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for (Debian's)")
 endif()
