@@ -19,7 +19,9 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
   message(STATUS "pybind11-dev or python3-dev not found: the Python module is not built")
   return()
 endif()
-set(SMAWAVE_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+# Debian's python3 has PREFIX/lib/python3.X/dist-packages on its path for the default prefix
+# /usr/local, so `sudo cmake --install build/release` needs no PYTHONPATH.
+set(SMAWAVE_PYTHON_INSTALL_DIR lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages CACHE STRING
     "Where the Python package is installed, relative to the prefix")
 
 pybind11_add_module(smawave_python MODULE NO_EXTRAS module.cpp)  # NO_EXTRAS: no LTO pass at link

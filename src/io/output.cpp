@@ -174,7 +174,7 @@ fs::path source_dir() {
   if (const char* home = std::getenv("SMAWAVE_HOME")) return home;
   // An installed smawave (cmake --install) keeps its data in PREFIX/share/smawave: look for it
   // above the file this code was loaded from (PREFIX/bin/smawave, or the Python module in
-  // PREFIX/lib/python3/dist-packages/smawave), so that a moved prefix still works.
+  // PREFIX/lib/python3.X/dist-packages/smawave), so that a moved prefix still works.
   static const fs::path installed = [] {
     Dl_info info{};
     if (::dladdr(reinterpret_cast<void*>(&source_dir), &info) == 0 || !info.dli_fname) return fs::path();
