@@ -2,7 +2,7 @@
 
 The same case through `smawave run` (its CSVs and summary.json) and through smawave.run must
 give the same numbers, at the CSV's printed precision; bad input must raise smawave.InputError
-with the message the CLI prints; the GIL must be released while a solver runs; the README's
+and a solver failure smawave.SolverError with the message the CLI prints; the GIL must be released while a solver runs; the README's
 Python example must run. Environment (set by tests/python/CMakeLists.txt): PYTHONPATH (the
 build tree's module), SMAWAVE_BINARY, SMAWAVE_SOURCE_DIR.
 """
@@ -187,6 +187,18 @@ class SameErrorsAsTheCli(unittest.TestCase):
         with self.assertRaises(smawave.InputError) as cm:
             smawave.run(FIG10, solver="fem")
         self.assertEqual(cm.exception.key, "solver.rod")
+
+
+class SolverFailure(unittest.TestCase):
+    def test_same_diagnosis_as_the_cli(self):
+        sets = ["rod.cells=100", "solver.mol_max_steps=5", "output.plots=false"]
+        rc, _, err = cli("run", FIG10, "--solver", "mol", *[a for s in sets for a in ("--set", s)])
+        self.assertEqual(rc, 3, err)
+        with self.assertRaises(smawave.SolverError) as cm:
+            smawave.run(FIG10, solver="mol", overrides=sets)
+        self.assertIsInstance(cm.exception, RuntimeError)
+        self.assertEqual(err.strip(), "smawave: solver failure: " + str(cm.exception))
+        self.assertEqual(cm.exception.flag_name, "ARK_TOO_MUCH_WORK")
 
 
 class ReleasesTheGil(unittest.TestCase):
