@@ -185,11 +185,36 @@ namespace {
 inline double over(double x, double h) noexcept { return h > 0.0 ? x / h : 0.0; }
 }  // namespace
 
+namespace {
+// The dissipation of dissipation_rate() from the flows at y.
+double dissipation_of(const MaterialParams& p_, const State1D& y, const Flow& t, const Flow& p) noexcept;
+}  // namespace
+
+void Model1D::energy_rates(const State1D& y, double eps_dot, double& D, double& H) const noexcept {
+  D = H = 0.0;
+  if (phys_.elastic()) return;
+  const Thresholds th = thresholds_for(eps_dot);
+  const Flow t = flow_tr(y, th);
+  const Flow p = flow_p(y, th);
+  D = dissipation_of(p_, y, t, p);
+  const double ae = std::abs(y.eps_tr);
+  if (!(ae > 0.0 && ae < p_.eps_m)) return;
+  // hypoelastic_power() with the same flow: d eps_tr / dt = lambda_1 dir_1 (rates()).
+  const double n_dot = sgn(y.eps_tr) * (t.lambda * t.dir) / p_.eps_m;
+  const double E = modulus(y);
+  H = y.stress * y.stress * (p_.E_M - p_.E_A) * n_dot / (2.0 * E * E);
+}
+
 double Model1D::dissipation_rate(const State1D& y, double eps_dot) const noexcept {
   if (phys_.elastic()) return 0.0;
   const Thresholds th = thresholds_for(eps_dot);
   const Flow t = flow_tr(y, th);
   const Flow p = flow_p(y, th);
+  return dissipation_of(p_, y, t, p);
+}
+
+namespace {
+double dissipation_of(const MaterialParams& p_, const State1D& y, const Flow& t, const Flow& p) noexcept {
   // With a = H1 alpha (H1 = 3/2 k1) and stored energy a^2 / (2 H1), the intrinsic dissipation
   // of eq. (12) is (sigma - a) eps_tr_dot + (k2 / H1) lambda_1 a^2 >= 0; with R = m R1 r and
   // stored R^2 / (2 m R1), eq. (25) gives (sigma - b) eps_p_dot + (k4 / H3) lambda_2 b^2
@@ -205,6 +230,7 @@ double Model1D::dissipation_rate(const State1D& y, double eps_dot) const noexcep
                      over(y.R * y.R, p_.R1));
   return D;
 }
+}  // namespace
 
 double Model1D::stored_energy(const State1D& y) const noexcept {
   const double H1 = 1.5 * p_.k1, H3 = 1.5 * p_.k3;

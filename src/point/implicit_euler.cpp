@@ -48,6 +48,7 @@ struct Eval {
   double F1 = 0.0, F2 = 0.0;
   double F1_g1 = 0.0, F1_g2 = 0.0, F2_g1 = 0.0, F2_g2 = 0.0;  // dF_i / dg_j
   double s_g1 = 0.0, s_g2 = 0.0;                              // d sigma / dg_j
+  double nn = 0.0, dn = 0.0, a_g1 = 0.0, b_g2 = 0.0, R_g2 = 0.0;  // parts of the above
 };
 
 struct Step {
@@ -57,32 +58,50 @@ struct Step {
   Thresholds th;
   double d1 = 1.0, d2 = 1.0;
 
-  void eval(double g1, double g2, Eval& o) const noexcept {
+  // eval() in three parts, so that a solve with one flow active computes the other flow's part
+  // once (part_tr depends on g1 only, part_p on g2 only); eval() is the three in a row, with the
+  // same operations in the same order.
+  void part_tr(double g1, Eval& o) const noexcept {
     const MaterialParams& p = m.params();
-    const double H1 = 1.5 * p.k1, H3 = 1.5 * p.k3;
+    const double H1 = 1.5 * p.k1;
     State1D& y = o.y;
     y.eps_tr = yn.eps_tr + d1 * g1;
     const double ae = std::abs(y.eps_tr);
-    const double nn = std::min(ae / p.eps_m, 1.0);
-    const double dn = (ae > 0.0 && ae < p.eps_m) ? d1 * sgn(y.eps_tr) / p.eps_m : 0.0;
-    o.E = (1.0 - nn) * p.E_A + nn * p.E_M;
+    o.nn = std::min(ae / p.eps_m, 1.0);
+    o.dn = (ae > 0.0 && ae < p.eps_m) ? d1 * sgn(y.eps_tr) / p.eps_m : 0.0;
+    o.E = (1.0 - o.nn) * p.E_A + o.nn * p.E_M;
     y.a = (yn.a + H1 * d1 * g1) / (1.0 + p.k2 * g1);
-    const double a_g1 = (H1 * d1 - p.k2 * y.a) / (1.0 + p.k2 * g1);
+    o.a_g1 = (H1 * d1 - p.k2 * y.a) / (1.0 + p.k2 * g1);
+  }
+  void part_p(double g2, Eval& o) const noexcept {
+    const MaterialParams& p = m.params();
+    const double H3 = 1.5 * p.k3;
+    State1D& y = o.y;
     y.eps_p = yn.eps_p + d2 * g2;
     y.b = (yn.b + H3 * d2 * g2) / (1.0 + p.k4 * g2);
-    const double b_g2 = (H3 * d2 - p.k4 * y.b) / (1.0 + p.k4 * g2);
+    o.b_g2 = (H3 * d2 - p.k4 * y.b) / (1.0 + p.k4 * g2);
     y.R = (yn.R + p.m * p.R1 * g2) / (1.0 + p.m * g2);
-    const double R_g2 = p.m * (p.R1 - y.R) / (1.0 + p.m * g2);
+    o.R_g2 = p.m * (p.R1 - y.R) / (1.0 + p.m * g2);
+  }
+  void combine(double g1, double g2, Eval& o) const noexcept {
+    const MaterialParams& p = m.params();
+    State1D& y = o.y;
+    const double nn = o.nn, dn = o.dn;
     const double rem = de - d1 * g1 - d2 * g2;
     y.stress = yn.stress + o.E * rem;
     o.s_g1 = (p.E_M - p.E_A) * dn * rem - o.E * d1;
     o.s_g2 = -o.E * d2;
     o.F1 = d1 * (y.stress - y.a) - ((1.0 - nn) * th.sigma_s + nn * th.sigma_f);
-    o.F1_g1 = d1 * (o.s_g1 - a_g1) - (th.sigma_f - th.sigma_s) * dn;
+    o.F1_g1 = d1 * (o.s_g1 - o.a_g1) - (th.sigma_f - th.sigma_s) * dn;
     o.F1_g2 = d1 * o.s_g2;
     o.F2 = d2 * (y.stress - y.b) - th.sigma_y - y.R;
     o.F2_g1 = d2 * o.s_g1;
-    o.F2_g2 = d2 * (o.s_g2 - b_g2) - R_g2;
+    o.F2_g2 = d2 * (o.s_g2 - o.b_g2) - o.R_g2;
+  }
+  void eval(double g1, double g2, Eval& o) const noexcept {
+    part_tr(g1, o);
+    part_p(g2, o);
+    combine(g1, g2, o);
   }
 };
 
@@ -226,6 +245,8 @@ class BackwardEuler final : public PointIntegrator {
     // the threshold, the direct form halved g back below it, and the two cycled until the step
     // was halved 30 times.
     const int single = act[0] != act[1] ? (act[0] ? 0 : 1) : -1;
+    if (single == 0) return newton_single<0>(s, g1, g2, o, u0_1);
+    if (single == 1) return newton_single<1>(s, g2, g1, o, u0_2);
     double lo = 0.0, hi = HUGE_VAL;
     for (int it = 0; it < opts_.max_iters; ++it) {
       s.eval(g[0], g[1], o);
@@ -300,6 +321,73 @@ class BackwardEuler final : public PointIntegrator {
         }
         if (!std::isfinite(g[i])) return false;
       }
+    }
+    return false;
+  }
+
+  // newton() with one active flow I (0: transformation, 1: plasticity) and the other flow's
+  // multiplier g_other fixed: the 2x2 system is then diagonal, and this is the same iteration
+  // with the same arithmetic (the same iterates to the last bit) without the 2x2 bookkeeping,
+  // and with the fixed flow's part of eval() computed once (Step::part_tr / part_p). It is the
+  // common case: the rod's inelastic points mostly transform or flow plastically, not both.
+  template <int I>
+  bool newton_single(const Step& s, double& gi, double g_other, Eval& o, double u0) {
+    const MaterialParams& p = model_.params();
+    const double rh = p.rate_ref * s.h;
+    const double Z = I == 0 ? p.Z1 : p.Z2, ne = I == 0 ? p.n1 : p.n2;
+    auto power = [](double x, double n) { return n == 3.0 ? x * x * x : std::pow(x, n); };
+    if constexpr (I == 0) s.part_p(g_other, o);
+    else s.part_tr(g_other, o);
+    double g = gi, u = u0;
+    double lo = 0.0, hi = HUGE_VAL;
+    for (int it = 0; it < opts_.max_iters; ++it) {
+      if constexpr (I == 0) {
+        s.part_tr(g, o);
+        s.combine(g, g_other, o);
+      } else {
+        s.part_p(g, o);
+        s.combine(g_other, g, o);
+      }
+      ++stats_.rhs_evals;
+      ++stats_.nonlin_iters;
+      ++stats_.jac_evals;
+      const double F = I == 0 ? o.F1 : o.F2;
+      const double Fg = I == 0 ? o.F1_g1 : o.F2_g2;
+      double lam, dl;
+      Model1D::overstress(F, Z, ne, p.rate_ref, lam, dl);
+      if (g > s.h * lam) hi = std::min(hi, g);
+      else lo = std::max(lo, g);
+      const bool stiff = g > 0.0 && s.h * dl * std::abs(Fg) > 1.0;
+      double r, c = 1.0;
+      if (stiff) {
+        if (!(u > 0.0)) u = ne == 3.0 ? std::cbrt(g / rh) : std::pow(g / rh, 1.0 / ne);
+        c = ne * g / u;
+        r = F - Z * u;
+      } else {
+        u = -1.0;
+        r = g - s.h * lam;
+      }
+      const double drdg = stiff ? Fg : 1.0 - s.h * dl * Fg;
+      double J = drdg * c;
+      if (stiff) J -= Z;
+      if (!(std::abs(J) > 0.0) || !std::isfinite(J)) return false;
+      const double dx = -r / J;
+      const double g_stress = 1e-12 * std::abs(o.y.stress) / o.E;
+      if (!(std::abs(dx * c) > std::max({opts_.iter_tol * g, g_stress, 1e-18}))) {
+        gi = g;
+        return true;
+      }
+      if (stiff) {
+        u = u + dx > 0.0 ? u + dx : 0.5 * u;
+        g = rh * power(u, ne);
+      } else {
+        g = g + dx > 0.0 ? g + dx : 0.5 * g;
+      }
+      if (!(g > lo && g < hi) && hi < HUGE_VAL) {
+        g = 0.5 * (lo + hi);
+        u = -1.0;
+      }
+      if (!std::isfinite(g)) return false;
     }
     return false;
   }

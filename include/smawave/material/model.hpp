@@ -97,6 +97,9 @@ class Model1D {
   double hypoelastic_power(const State1D& y, double eps_dot) const noexcept;
   // Rate of dissipation sigma eps_in_dot - (back-stress and hardening power) (W/m^3), eqs. (12), (25).
   double dissipation_rate(const State1D& y, double eps_dot) const noexcept;
+  // Both of the above from one evaluation of the thresholds and flows (the same values).
+  void energy_rates(const State1D& y, double eps_dot, double& dissipation,
+                    double& hypoelastic) const noexcept;
   // Stored (free) energy density (J/m^3): elastic plus back-stress and hardening parts.
   double stored_energy(const State1D& y) const noexcept;
 

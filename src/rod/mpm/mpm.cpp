@@ -162,8 +162,7 @@ struct PointLaw {
       // Trapezoidal rule; the start values are those of the end of the point's previous step
       // (the rates depend on eps_dot only through the thresholds, fixed at the nominal rate).
       const double vol = reference_volume ? P.V0[p] : P.V[p];
-      D = model.dissipation_rate(y, eps_dot);
-      H = model.hypoelastic_power(y, eps_dot);
+      model.energy_rates(y, eps_dot, D, H);
       dissipated += 0.5 * (D_prev[p] + D) * dt * vol;
       hypoelastic += 0.5 * (H_prev[p] + H) * dt * vol;
     }
