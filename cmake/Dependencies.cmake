@@ -12,3 +12,7 @@ find_package(fmt 9 REQUIRED)
 # nlohmann-json3-dev: JSON output (summary.json, manifest.json) and reading it back in `validate`.
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+# libhdf5-dev (serial): output.fields = "hdf5", the full fields of a run (src/io/fields_hdf5.cpp).
+# FindHDF5 test-compiles a C program, so C is enabled for it (smawave itself is C++).
+enable_language(C)
+find_package(HDF5 REQUIRED COMPONENTS C)

@@ -52,7 +52,8 @@ CostEstimate rod_cost(const Scene& s) {
   if (solver == "reference") {
     const double nxt = s.output.xt_interval > 0.0 ? std::max(2.0, snapshots) : 201.0;
     const double npts = s.output.profile_points > 0 ? s.output.profile_points : std::max(cells, 200.0);
-    parts.push_back({nxt * 200.0 * kDouble * 2.0, xt_key, "the x-t field"});
+    const double columns = s.output.xt_columns > 0 ? s.output.xt_columns : 200.0;
+    parts.push_back({nxt * columns * kDouble * 2.0, xt_key, "the x-t field"});
     parts.push_back({ptimes * npts * 4.0 * kDouble, pp_key, "the profiles"});
     c.steps = 0.0;
   } else {
@@ -74,11 +75,20 @@ CostEstimate rod_cost(const Scene& s) {
       const double dg = std::min(dxt, T / 1000.0);
       parts.push_back({gauges * (std::floor(T / dg) + 1.0) * 3.0 * kDouble, xt_key, "the gauges"});
     }
-    const double columns = std::min(cells, 400.0);
+    const double columns = s.output.xt_columns > 0 ? std::min<double>(s.output.xt_columns, particles)
+                                                   : std::min(cells, 400.0);
     parts.push_back({snapshots * columns * kDouble * 2.0, xt_key, "the x-t field"});
     const double npts = s.output.profile_points > 0 ? s.output.profile_points : particles;
     parts.push_back({ptimes * npts * 4.0 * kDouble, pp_key, "the profiles"});
     c.cell_steps = particles * c.steps;
+    if (s.output.fields == "hdf5") {
+      // fields.h5 before compression: per snapshot and point seven float64 fields, the int8
+      // stage and (MPM) the position; snapshots every field_interval_ms or every step.
+      const double fi = s.output.field_interval;
+      const double snaps = (fi > 0.0 ? std::floor(T / fi) : c.steps) + 1.0;
+      c.disk_bytes = snaps * particles * (7.0 * kDouble + 1.0 + (solver == "mpm" ? kDouble : 0.0));
+      c.disk_key = fi > 0.0 ? "output.field_interval_ms" : "output.fields";
+    }
     if (s.solver.dt > 0.0 && solver == "mpm") c.steps_key = "solver.dt_us";
     else if (snapshots > T / dt) c.steps_key = "output.xt_interval_ms";
     else if (s.rod.cfl < 0.05) c.steps_key = "rod.cfl";
@@ -131,6 +141,12 @@ void check_budget(const Scene& s, RunKind kind) {
     throw InputError(s.source, c.bytes_key, key_value_text(s, c.bytes_key),
                      fmt::format("needs about {} for {}; the limit is {} (raise limits.memory_GiB if you mean it)",
                                  size_text(c.bytes), c.bytes_what, size_text(limit_bytes)));
+  const double limit_disk = lim.disk_GiB * 1024.0 * 1024.0 * 1024.0;
+  if (c.disk_bytes > limit_disk)
+    throw InputError(s.source, c.disk_key, key_value_text(s, c.disk_key),
+                     fmt::format("the full fields need about {} of disk (before compression); the limit is {} "
+                                 "(raise limits.disk_GiB if you mean it, or a larger output.field_interval_ms)",
+                                 size_text(c.disk_bytes), size_text(limit_disk)));
   const char* unit = kind == RunKind::point ? "integrator calls" : "time steps";
   if (c.steps > lim.steps)
     throw InputError(s.source, c.steps_key, key_value_text(s, c.steps_key),

@@ -549,6 +549,19 @@ const std::vector<Key>& schema() {
                         [](S& s) -> int& { return s.output.profile_points; }, 0));
     k.push_back(number("output", "xt_interval_ms", "ms, time between x-t snapshots (0: end time / 300)",
                        [](S& s) -> double& { return s.output.xt_interval; }, 1e-3, nonnegative));
+    k.push_back(integer("output", "xt_columns",
+                        "columns of the x-t field (xt.csv, front analysis); 0: automatic (MPM, MOL: min(cells, 400); "
+                        "reference: 200); N: N columns, at most one per cell (MOL) or particle (MPM), so "
+                        "rod.cells x particles_per_cell gives full resolution",
+                        [](S& s) -> int& { return s.output.xt_columns; }, 0));
+    k.push_back(choice("output", "fields",
+                       "full fields (stress, velocity, strain, eps_tr, eps_p, n, R, stage per cell or particle, with "
+                       "positions): none, or hdf5 = fields.h5 and fields.xmf (ParaView, VisIt), written as the run goes",
+                       [](S& s) -> std::string& { return s.output.fields; }, {"none", "hdf5"}));
+    k.push_back(number("output", "field_interval_ms",
+                       "ms, time between full-field snapshots (output.fields = hdf5); 0: every step (MPM: every time "
+                       "step; MOL: every CFL step rod.cfl dx / c_max)",
+                       [](S& s) -> double& { return s.output.field_interval; }, 1e-3, nonnegative));
     k.push_back(boolean("output", "plots", "write PNG figures",
                         [](S& s) -> bool& { return s.output.plots; }));
     // [limits] -- what a run may cost; raise them for a run that means it (docs/reliability.md).
@@ -558,6 +571,8 @@ const std::vector<Key>& schema() {
                        [](S& s) -> double& { return s.limits.steps; }, 1.0, positive));
     k.push_back(number("limits", "cell_steps", "-, largest estimated cells (or particles) x time steps of a rod run",
                        [](S& s) -> double& { return s.limits.cell_steps; }, 1.0, positive));
+    k.push_back(number("limits", "disk_GiB", "GiB, largest estimated size of the full fields (output.fields = hdf5, before compression)",
+                       [](S& s) -> double& { return s.limits.disk_GiB; }, 1.0, positive));
     k.push_back(number("limits", "budget_factor", "-, a stepping loop fails when it needs this many times its estimate",
                        [](S& s) -> double& { return s.limits.budget_factor; }, 1.0,
                        [](double v) { return v >= 1.0 ? std::string{} : std::string{"must be at least 1"}; }));
@@ -788,6 +803,17 @@ void validate(const Scene& s, const Origins& o) {
       fail("output.profile_times_ms", units::s_to_ms(s.output.profile_times[i]), "times must increase strictly");
   if (s.output.profile_points == 1)
     fail("output.profile_points", 1, "must be 0 (one sample per cell) or at least 2");
+  if (s.output.xt_columns == 1)
+    fail("output.xt_columns", 1, "must be 0 (automatic) or at least 2");
+  if (s.output.fields == "none" && s.output.field_interval > 0.0)
+    fail("output.field_interval_ms", units::s_to_ms(s.output.field_interval),
+         "only with output.fields = \"hdf5\" (output.fields is \"none\")");
+  if (s.output.field_interval > s.output.end_time * (1 + 1e-12))
+    fail("output.field_interval_ms", units::s_to_ms(s.output.field_interval),
+         fmt::format("is past end_time_ms = {:g} (no snapshot after t = 0)", units::s_to_ms(s.output.end_time)));
+  if (s.output.fields == "hdf5" && s.solver.rod == "reference")
+    o.fail("output.fields", "\"hdf5\"",
+           "the exact reference has no cells or particles to write; full fields are for solver.rod = mpm or mol");
   // Integrator choices against their registries.
   const auto& po = s.solver.point;
   if (!po.butcher_table.empty()) {

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <memory>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -12,6 +13,7 @@
 #include "smawave/core/error.hpp"
 #include "smawave/core/units.hpp"
 #include "smawave/io/budget.hpp"
+#include "smawave/io/fields_hdf5.hpp"
 #include "smawave/rod/run.hpp"
 
 #if __has_include("smawave/point/driver.hpp")
@@ -27,7 +29,12 @@ RodResult run_scene(const LoadedCase& lc, const OutputStage& stage, std::vector<
     throw InputError(s.source, "loading.times_ms", "", "missing required key (a rod scene needs a [loading] history)");
   check_budget(s, RunKind::rod);
   const auto t0 = std::chrono::steady_clock::now();
-  RodResult r = run_rod(s);
+  // output.fields = "hdf5": the solver streams every snapshot into fields.h5 as it runs.
+  std::unique_ptr<Hdf5FieldWriter> fields;
+  if (s.output.fields == "hdf5")
+    fields = std::make_unique<Hdf5FieldWriter>(stage.file("fields.h5"), stage.file("fields.xmf"), lc.resolved_toml);
+  RodResult r = run_rod(s, fields.get());
+  if (fields) r.stats["field_snapshots"] = static_cast<double>(fields->snapshots());
   const double cpu = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!r.stats.count("wall_s")) r.stats["wall_s"] = cpu;
   if (r.solver != "reference" && r.waves.empty() && !r.xt.t.empty()) r.waves = measure_waves(r.xt, s);

@@ -181,7 +181,8 @@ RodResult run_reference(const Scene& sc) {
     }
     out.gauges.push_back(std::move(g));
   }
-  for (int i = 0; i < 200; ++i) out.xt.x.push_back(L * i / 199.0);
+  const int ncol = sc.output.xt_columns > 0 ? sc.output.xt_columns : 200;  // output.xt_columns
+  for (int i = 0; i < ncol; ++i) out.xt.x.push_back(L * i / (ncol - 1.0));
   out.xt.t = xt_t;
   for (double t : xt_t) {
     const auto& s = snap(t);

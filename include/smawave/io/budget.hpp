@@ -19,6 +19,8 @@ struct CostEstimate {
   std::string bytes_key;       // the key that drives the largest memory component
   std::string bytes_what;      // that component ("the x-t field", ...)
   std::string steps_key;       // the key that drives the step count
+  double disk_bytes = 0.0;     // the full fields (output.fields = "hdf5"), uncompressed
+  std::string disk_key;        // the key that drives them
 };
 
 CostEstimate estimate_cost(const Scene& s, RunKind kind);

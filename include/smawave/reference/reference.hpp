@@ -17,7 +17,7 @@ namespace smawave {
 // scene's output times and gauges. Fills, with solver = "reference":
 //  - profiles at output.profile_times on max(rod.cells, 200) points (output.profile_points if
 //    set), gauges at output.gauges every end_time / 1000, xt on 200 x 201 points (or
-//    output.xt_interval);
+//    output.xt_columns, output.xt_interval);
 //  - waves: one entry per wave (a fan of polygon fronts is one entry; speed is its
 //    stress-weighted mean, speed_leading / speed_trailing its edges), kind from the stages it
 //    spans (composite when it bridges stages, reflected_* when it moves towards x = L);

@@ -87,6 +87,11 @@ struct OutputOptions {
   std::vector<double> gauges;              // m
   int profile_points = 0;                  // samples per profile; 0 = one per cell
   double xt_interval = 0.0;                // s between x-t snapshots for front analysis; 0 = auto
+  // Columns of the x-t field (xt.csv, front analysis); 0 = automatic (MPM, MOL: min(cells, 400);
+  // reference: 200). N: N columns, at most one per cell (MOL) or particle (MPM).
+  int xt_columns = 0;
+  std::string fields = "none";             // "none" | "hdf5": full fields (docs/outputs.md)
+  double field_interval = 0.0;             // s between field snapshots; 0 = every step
   bool plots = true;                       // write PNG figures (needs python3-matplotlib)
 };
 
@@ -97,6 +102,7 @@ struct Limits {
   double memory_GiB = 4.0;       // stored fields and solver state
   double steps = 5e6;            // time steps of a rod run, integrator calls of a point path
   double cell_steps = 2e10;      // cells (or particles) x time steps
+  double disk_GiB = 20.0;        // estimated size of the full fields (output.fields = "hdf5")
   double budget_factor = 20.0;   // a stepping loop fails past this many times its estimate
 };
 

@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "../field_buffers.hpp"
 #include "rod_system.hpp"
 #include "smawave/core/clock.hpp"
 #include "smawave/core/error.hpp"
@@ -33,9 +34,11 @@ struct Event {
   double t = 0.0;
   bool xt = false, gauge = false;
   int profile = -1;  // index into profile_times
+  bool field = false;  // a full-field snapshot (output.fields)
 };
 
-std::vector<Event> schedule(const Scene& s) {
+// field_dt: time between full-field snapshots (0: none).
+std::vector<Event> schedule(const Scene& s, double field_dt) {
   const double T = s.output.end_time;
   const double dxt = s.output.xt_interval > 0.0 ? s.output.xt_interval : T / 300.0;
   const double dg = std::min(dxt, T / 1000.0);
@@ -52,6 +55,22 @@ std::vector<Event> schedule(const Scene& s) {
       throw InputError(s.source, "output.profile_times_ms", fmt::format("{:g}", units::s_to_ms(tp)),
                        "profile time outside [0, end_time]");
     ev.push_back({std::min(tp, T), false, false, static_cast<int>(p)});
+  }
+  if (field_dt > 0.0) {
+    // Snapshot times: 0 and every field_dt; every CFL step (field_interval 0) adds the profile
+    // times, so that the series holds the profiles' states. A snapshot within round-off of a
+    // profile takes the profile's exact time and comes after it (the stable sort), so that the
+    // profile is stepped to as it is without fields.
+    std::vector<double> tf{0.0};
+    for (double t : FieldSchedule(field_dt, T).times()) tf.push_back(t);
+    if (!(s.output.field_interval > 0.0))
+      for (double tp : s.output.profile_times) tf.push_back(std::min(tp, T));
+    for (double& t : tf)
+      for (double tp : s.output.profile_times)
+        if (std::abs(t - tp) <= 1e-9 * T) t = std::min(tp, T);
+    std::sort(tf.begin(), tf.end());
+    tf.erase(std::unique(tf.begin(), tf.end()), tf.end());
+    for (double t : tf) ev.push_back({t, false, false, -1, true});
   }
   std::stable_sort(ev.begin(), ev.end(), [](const Event& a, const Event& b) { return a.t < b.t; });
   return ev;
@@ -70,7 +89,7 @@ double at_x(const std::vector<double>& xc, const std::vector<double>& f, double 
 
 }  // namespace
 
-RodResult run_mol(const Scene& scene) {
+RodResult run_mol(const Scene& scene, FieldSink* field_sink) {
   const auto& names = mol_integrator_names();
   const std::string& integ = scene.solver.mol_integrator;
   if (std::find(names.begin(), names.end(), integ) == names.end())
@@ -97,8 +116,9 @@ RodResult run_mol(const Scene& scene) {
   std::vector<double> xc(static_cast<std::size_t>(N));
   for (int i = 0; i < N; ++i) xc[i] = (i + 0.5) * dx;
 
-  // x-t field: every cell up to 400 cells, else every stride-th cell.
-  const int stride = std::max(1, (N + 399) / 400);
+  // x-t field: every cell up to 400 cells (output.xt_columns), else every stride-th cell.
+  const int columns = scene.output.xt_columns > 0 ? scene.output.xt_columns : 400;
+  const int stride = std::max(1, (N + columns - 1) / columns);
   std::vector<int> xt_cells;
   for (int i = stride / 2; i < N; i += stride) xt_cells.push_back(i);
   for (int i : xt_cells) res.xt.x.push_back(xc[i]);
@@ -121,9 +141,23 @@ RodResult run_mol(const Scene& scene) {
                           "non-finite state in cell " + std::to_string(i));
     }
   };
+  // Full fields (output.fields): at every field_interval, or every CFL step when it is 0.
+  const double T = scene.output.end_time;
+  const double field_dt = !field_sink ? 0.0
+                          : scene.output.field_interval > 0.0 ? scene.output.field_interval
+                                                              : sys.stable_step();
+  const std::vector<Event> events = schedule(scene, field_dt);
+  rod::FieldBuffers fields(field_sink, "mol", "cell", static_cast<std::size_t>(N), false,
+                           field_dt > 0.0 ? static_cast<std::size_t>(T / field_dt) + 1 : 0);
   auto record = [&](const Event& e) {
     read_fields(e.t);
     const double* yd = y.data();
+    if (e.field) {
+      // The relaxation sees the nominal strain rate's thresholds (rod_system.cpp); so does stage.
+      for (int i = 0; i < N; ++i)
+        fields.set(static_cast<std::size_t>(i), sig[i], vel[i], eps[i], sys.cell_state(yd, i), &sys.model(), 0.0);
+      fields.emit(e.t, xc);
+    }
     if (e.xt) {
       res.xt.t.push_back(e.t);
       for (int i : xt_cells) res.xt.stress.push_back(sig[i]);
@@ -168,7 +202,6 @@ RodResult run_mol(const Scene& scene) {
   };
 
   // Loading segments: restart the integrator at every breakpoint inside (0, T).
-  const double T = scene.output.end_time;
   std::vector<double> seg_ends;
   for (double b : scene.loading.history.breakpoints())
     if (b > 1e-12 * T && b < T * (1.0 - 1e-12)) seg_ends.push_back(b);
@@ -180,7 +213,7 @@ RodResult run_mol(const Scene& scene) {
   double seg_begin = 0.0, t = 0.0;
   sys.set_segment(seg_begin, seg_ends[0]);
   const double tiny = 1e-12 * T;
-  for (const Event& e : schedule(scene)) {
+  for (const Event& e : events) {
     while (e.t > seg_ends[seg] + tiny) {
       if (t < seg_ends[seg]) stepper->evolve(seg_ends[seg], seg_ends[seg], y);
       t = seg_begin = seg_ends[seg];
@@ -197,6 +230,7 @@ RodResult run_mol(const Scene& scene) {
     record(e);
   }
 
+  fields.end();
   stepper->stats(res.stats);
   res.sundials_stats_table = stepper->print_stats(false);
   res.sundials_stats_csv = stepper->print_stats(true);

@@ -19,6 +19,7 @@
 #include <memory>
 #include <string>
 
+#include "../field_buffers.hpp"
 #include "kernel.hpp"
 #include "smawave/core/clock.hpp"
 #include "smawave/core/error.hpp"
@@ -185,7 +186,10 @@ class Recorder {
       g.x = x;
       gauges_.push_back(std::move(g));
     }
-    const std::size_t nx = static_cast<std::size_t>(std::min(s.rod.cells, 400));
+    // output.xt_columns (0: at most 400), at most one per particle (then X_j = X_p exactly).
+    const std::size_t nx = s.output.xt_columns > 0
+                               ? std::min(static_cast<std::size_t>(s.output.xt_columns), P.size())
+                               : static_cast<std::size_t>(std::min(s.rod.cells, 400));
     xt_.x.resize(nx);
     for (std::size_t j = 0; j < nx; ++j)
       xt_.x[j] = (static_cast<double>(j) + 0.5) * s.rod.length / static_cast<double>(nx);
@@ -265,7 +269,7 @@ std::vector<double> event_times(const Scene& s, const std::vector<double>& xt) {
 template <class Shape, class Law>
 RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_stiff,
               const std::function<double()>& stored, const std::function<double()>& E_current,
-              RodResult res) {
+              RodResult res, FieldSink* field_sink) {
   const double L = s.rod.length, rho = s.rod.density, A = s.rod.area;
   const mpm::Update order = s.solver.mpm_update == "usl"   ? mpm::Update::usl
                             : s.solver.mpm_update == "usf" ? mpm::Update::usf
@@ -326,6 +330,23 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
       s.limits.budget_factor * static_cast<double>(steps_est + static_cast<long>(events.size()));
 
   Recorder rec(s, P);
+  // Full fields (output.fields): at the end of the first step that reaches each snapshot time,
+  // or of every step (output.field_interval_ms = 0); the steps are those of a run without them.
+  FieldSchedule field_due(s.output.field_interval, T);
+  rod::FieldBuffers fields(field_sink, "mpm", "particle", P.size(), true,
+                           field_due.every_step() ? static_cast<std::size_t>(steps_est) + events.size()
+                                                  : field_due.times().size() + 1);
+  auto snapshot = [&](double ts) {
+    const std::vector<double>& rate = kernel.rates();
+    for (std::size_t p = 0; p < P.size(); ++p) {
+      const double eps_dot = p < rate.size() ? rate[p] : 0.0;
+      if constexpr (requires { law.state; })
+        fields.set(p, P.sigma[p], P.v[p], P.eps[p], law.state[p], &law.model, eps_dot);
+      else
+        fields.set(p, P.sigma[p], P.v[p], P.eps[p], State1D{}, nullptr, eps_dot);
+    }
+    fields.emit(ts, P.x);
+  };
   double W = 0.0;
   auto energy = [&](double t) {
     EnergyRecord e;
@@ -352,6 +373,7 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
   std::size_t next_prof = 0, next_ev = 0;
   rec.gauge(0.0);
   rec.xt(0.0);
+  if (fields.active()) snapshot(0.0);
   while (next_prof < prof_t.size() && prof_t[next_prof] <= 0.0) {
     rec.profile(0.0);
     energy(0.0);
@@ -401,6 +423,7 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
       throw SolverError("mpm", "step", 0, "NON_FINITE", t, "a particle's velocity or stress is not finite");
     if (P.x.front() < 0.0)
       throw SolverError("mpm", "step", 0, "PARTICLE_LEFT_ROD", t, "a particle crossed the fixed end");
+    if (fields.active() && field_due.due(t)) snapshot(t);
     if (hit) {
       ++next_ev;
       rec.gauge(t);
@@ -422,6 +445,7 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
     if (!std::isfinite(P.sigma[p]) || !std::isfinite(P.v[p]))
       throw SolverError("mpm", "step", 0, "NON_FINITE", t, "a particle's state is not finite");
   if (rec.energy_.empty() || rec.energy_.back().t < T) energy(T);
+  fields.end();
   const double cpu = thread_cpu_seconds() - cpu0;
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -449,7 +473,7 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
 }
 
 template <class Shape>
-RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res) {
+RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res, FieldSink* fields) {
   const bool ref_vol = s.solver.mpm_strain == "reference";
   auto volume = [&P, ref_vol](std::size_t p) { return ref_vol ? P.V0[p] : P.V[p]; };
   if (s.physics.elastic()) {
@@ -461,7 +485,7 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
       for (std::size_t p = 0; p < P.size(); ++p) U += volume(p) * 0.5 * P.sigma[p] * P.sigma[p] / E;
       return U;
     };
-    return run<Shape>(s, P, G, law, E, stored, [E] { return E; }, std::move(res));
+    return run<Shape>(s, P, G, law, E, stored, [E] { return E; }, std::move(res), fields);
   }
   const Model1D model(s.material, s.physics);
   auto integ = make_point_integrator(s.solver.point_integrator, model, s.solver.point);
@@ -482,7 +506,7 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
   };
   // The stiffest modulus: E_A initially (and E_M if a material is stiffer in martensite).
   const double E_stiff = std::max(s.material.E_A, s.material.E_M);
-  res = run<Shape>(s, P, G, law, E_stiff, stored, [&law] { return law.E_max; }, std::move(res));
+  res = run<Shape>(s, P, G, law, E_stiff, stored, [&law] { return law.E_max; }, std::move(res), fields);
   const PointStats& ps = integ->stats();
   res.stats["point_calls"] = static_cast<double>(ps.calls);
   res.stats["point_elastic_skips"] = static_cast<double>(ps.elastic_skips);
@@ -504,7 +528,7 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
 
 }  // namespace
 
-RodResult run_mpm(const Scene& s) {
+RodResult run_mpm(const Scene& s, FieldSink* fields) {
   validate(s);
   const double L = s.rod.length, rho = s.rod.density, A = s.rod.area;
   const int cells = s.rod.cells, ppc = s.rod.particles_per_cell;
@@ -538,9 +562,9 @@ RodResult run_mpm(const Scene& s) {
                            ? " over " + std::to_string(s.solver.mpm_traction_layers) + " cell layers"
                            : std::string()) +
                       "; strain measure '" + s.solver.mpm_strain + "'");
-  if (s.solver.mpm_shape == "linear") return dispatch_law<mpm::Linear>(s, P, G, std::move(res));
-  if (s.solver.mpm_shape == "gimp") return dispatch_law<mpm::Gimp>(s, P, G, std::move(res));
-  return dispatch_law<mpm::BSpline2>(s, P, G, std::move(res));
+  if (s.solver.mpm_shape == "linear") return dispatch_law<mpm::Linear>(s, P, G, std::move(res), fields);
+  if (s.solver.mpm_shape == "gimp") return dispatch_law<mpm::Gimp>(s, P, G, std::move(res), fields);
+  return dispatch_law<mpm::BSpline2>(s, P, G, std::move(res), fields);
 }
 
 const std::vector<std::string>& mpm_update_names() {
