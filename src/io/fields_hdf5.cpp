@@ -153,7 +153,7 @@ void Hdf5FieldWriter::begin(const FieldLayout& layout) {
   Id dcpl2 = ok(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "H5Pcreate");
   ok(H5Pset_chunk(dcpl2.get(), 2, chunk2), "H5Pset_chunk");
   ok(H5Pset_shuffle(dcpl2.get()), "H5Pset_shuffle");
-  ok(H5Pset_deflate(dcpl2.get(), 4), "H5Pset_deflate");
+  ok(H5Pset_deflate(dcpl2.get(), 1), "H5Pset_deflate");
   const hsize_t dims2[2] = {0, n}, max2[2] = {H5S_UNLIMITED, n};
   Id space2 = ok(H5Screate_simple(2, dims2, max2), H5Sclose, "H5Screate_simple");
   auto units_attribute = [&](hid_t ds, const std::string& u) { string_attribute(ok, ds, "units", u); };
