@@ -417,6 +417,9 @@ Levels levels(const LoadedCase& lc, const StudyOptions& opt, std::vector<std::st
     throw InputError("", "--level", opt.level, "expected point, rod or all");
   if (opt.level != "point" && !has_rod(lc.scene))
     notes.push_back("study: " + lc.scene.source + " has no [loading] history: the rod level is skipped");
+  if (lc.scene.output.fields != "none")  // a study runs hundreds of variants: no fields for each
+    notes.push_back("study: output.fields = \"" + lc.scene.output.fields +
+                    "\" is for `smawave run`; a study writes no full fields");
   return {opt.level != "rod", opt.level != "point" && has_rod(lc.scene)};
 }
 
