@@ -136,9 +136,9 @@ Hdf5FieldWriter::~Hdf5FieldWriter() = default;
 void Hdf5FieldWriter::begin(const FieldLayout& layout) {
   if (h_) throw InternalError("Hdf5FieldWriter::begin called twice");
   if (layout.points < 2) throw InternalError("Hdf5FieldWriter: a 1D grid needs at least 2 points");
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by us, not printed by HDF5
-  layout_ = layout;
   const Checker ok{h5_};
+  ok(H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr), "H5Eset_auto2");  // we report errors; HDF5 prints none
+  layout_ = layout;
   auto h = std::make_unique<Handles>();
   h->file = ok(H5Fcreate(h5_.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "H5Fcreate");
   const hid_t f = h->file.get();
@@ -298,9 +298,10 @@ void Hdf5FieldWriter::write_xdmf() const {
     out << fmt::format("   <Grid Name=\"t{}\" GridType=\"Uniform\">\n    <Time Value=\"{:.17g}\" />\n", k, times_ms_[k]);
     out << fmt::format("    <Topology TopologyType=\"Polyline\" NumberOfElements=\"{}\" NodesPerElement=\"2\">{}</Topology>\n",
                        n - 1, hdf("connectivity", fmt::format("{} 2", n - 1), "NumberType=\"Int\" Precision=\"4\""));
-    out << fmt::format("    <Geometry GeometryType=\"X_Y\">{}{}</Geometry>\n",
-                       layout_.moving ? row("x", k, f64) : hdf("x", std::to_string(n), f64),
-                       hdf("zeros", std::to_string(n), f64));
+    // X_Y_Z with y = z = 0: ParaView 5.11's XDMF Reader reads it; its Xdmf3 Reader crashed on X_Y.
+    const std::string zeros = hdf("zeros", std::to_string(n), f64);
+    out << fmt::format("    <Geometry GeometryType=\"X_Y_Z\">{}{}{}</Geometry>\n",
+                       layout_.moving ? row("x", k, f64) : hdf("x", std::to_string(n), f64), zeros, zeros);
     for (const auto& fi : layout_.fields)
       out << fmt::format("    <Attribute Name=\"{}\" AttributeType=\"Scalar\" Center=\"Node\">{}</Attribute>\n", fi.name,
                          row(fi.name, k, fi.unit == "stage" ? i8 : f64));

@@ -11,3 +11,11 @@ find_program(SMAWAVE_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIR
 add_test(NAME test_fields_hdf5
   COMMAND ${SMAWAVE_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_fields_hdf5.py $<TARGET_FILE:smawave> ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_fields_hdf5 PROPERTIES LABELS "regression" TIMEOUT 300)
+# Optional: fields.xmf opened by ParaView's XDMF Reader, where pvbatch is installed (Debian's
+# paraview and python3-paraview; not in scripts/install-deps).
+find_program(SMAWAVE_PVBATCH pvbatch)
+if(SMAWAVE_PVBATCH)
+  add_test(NAME test_fields_paraview
+    COMMAND ${SMAWAVE_PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_fields.py $<TARGET_FILE:smawave> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(test_fields_paraview PROPERTIES LABELS "regression" TIMEOUT 300)
+endif()

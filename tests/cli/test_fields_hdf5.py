@@ -112,7 +112,7 @@ def check_xdmf(out, f, solver, nt, n):
             dims = tuple(int(v) for v in item.get("Dimensions").split())
             check(dims == f[path].shape, f"{solver}: {path} dimensions {dims} against {f[path].shape}")
         refs += 1
-    check(refs == nt * (2 + 1 + len(FIELDS)), f"{solver}: {refs} HDF references")
+    check(refs == nt * (1 + 3 + len(FIELDS)), f"{solver}: {refs} HDF references")
     names = {a.get("Name") for a in grids[0].findall("Attribute")}
     check(names == set(FIELDS), f"{solver}: attributes {sorted(names)}")
 

@@ -9,7 +9,7 @@
 //   /stress, /velocity, /strain, /eps_tr, /eps_p, /n, /R   [nt, n], float64; stress, R in MPa
 //   /stage     [nt, n]   int8 (0 austenite_elastic, 1 transformation, 2 martensite_elastic,
 //                        3 plastic, 4 mixed; attribute stage_names)
-//   /connectivity [n-1, 2] int32 (the 1D grid's segments, for XDMF), /zeros [n] (its y)
+//   /connectivity [n-1, 2] int32 (the 1D grid's segments, for XDMF), /zeros [n] (its y and z)
 // 2-D datasets are chunked (about 256 KiB a chunk) and deflate-compressed (level 1: on Fig. 10 at 2000 cells, level 4 saved under 1 % more) with shuffle; each has
 // a "units" attribute; the root has "scene_toml" (the resolved scene, as manifest.json),
 // "solver", "location" (cell | particle), "program" and "version".
