@@ -2,12 +2,15 @@
 
 #include <cmath>
 #include <fstream>
+#include <memory>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "smawave/core/error.hpp"
 #include "smawave/core/units.hpp"
+#include "smawave/io/budget.hpp"
+#include "smawave/io/fields_hdf5.hpp"
 #include "smawave/io/workflows.hpp"
 
 
@@ -27,7 +30,14 @@ void write_run(const LoadedCase& lc, const RodResult& r, const OutputStage& stag
 
 RodResult run_scene(const LoadedCase& lc, const OutputStage& stage, std::vector<std::string>& notes) {
   const Scene& s = lc.scene;
-  RodResult r = run(s);
+  // output.fields = "hdf5": the solver streams every snapshot into fields.h5 as it runs.
+  std::unique_ptr<Hdf5FieldWriter> fields;
+  if (s.output.fields == "hdf5") {
+    check_budget(s, RunKind::rod);  // before the file is created
+    fields = std::make_unique<Hdf5FieldWriter>(stage.file("fields.h5"), stage.file("fields.xmf"), lc.resolved_toml);
+  }
+  RodResult r = run(s, fields.get());
+  if (fields) r.stats["field_snapshots"] = static_cast<double>(fields->snapshots());
   write_run(lc, r, stage);
   for (const auto& n : r.notes) notes.push_back(n);
   if (s.output.plots) {

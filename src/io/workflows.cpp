@@ -11,12 +11,12 @@
 
 namespace smawave::io {
 
-RodResult run(const Scene& s) {
+RodResult run(const Scene& s, FieldSink* fields) {
   if (s.loading.history.empty())
     throw InputError(s.source, "loading.times_ms", "", "missing required key (a rod scene needs a [loading] history)");
   check_budget(s, RunKind::rod);
   const auto t0 = std::chrono::steady_clock::now();
-  RodResult r = run_rod(s);
+  RodResult r = run_rod(s, fields);
   const double cpu = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!r.stats.count("wall_s")) r.stats["wall_s"] = cpu;
   if (r.solver != "reference" && r.waves.empty() && !r.xt.t.empty()) r.waves = measure_waves(r.xt, s);

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "smawave/core/fields.hpp"
 #include "smawave/core/result.hpp"
 #include "smawave/io/validate.hpp"
 #include "smawave/point/driver.hpp"
@@ -22,7 +23,9 @@ namespace smawave::io {
 // Solve the scene with its [solver] rod and measure the wave table and the reflection (MPM,
 // MOL; the reference's are exact). Checks the cost budget first ([limits]). stats["wall_s"] is
 // the solve's wall time when the solver does not set it.
-RodResult run(const Scene& s);
+// With `fields`, the solver streams its full fields into it as it runs (output.fields; the CLI
+// passes its HDF5 writer).
+RodResult run(const Scene& s, FieldSink* fields = nullptr);
 
 // One material point through the scene's [point] path.
 struct PointOutput {
