@@ -176,6 +176,10 @@ PYBIND11_MODULE(_core, m) {
         }, py::arg("path"), py::arg("overrides"));
   m.def("run", [](const std::string& path, const std::vector<std::string>& overrides) {
           const auto lc = load(path, overrides);
+          if (lc.scene.output.fields != "none")
+            throw InputError(lc.scene.source, "output.fields", lc.scene.output.fields,
+                             "smawave.run returns the fields as arrays and writes no file; fields.h5 is "
+                             "written by the command `smawave run`");
           RodResult r;
           {
             py::gil_scoped_release nogil;

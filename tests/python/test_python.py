@@ -188,6 +188,12 @@ class SameErrorsAsTheCli(unittest.TestCase):
             smawave.run(FIG10, solver="fem")
         self.assertEqual(cm.exception.key, "solver.rod")
 
+    def test_fields_are_not_silently_dropped(self):
+        # output.fields = "hdf5" is a file the CLI writes; smawave.run returns arrays, and says so.
+        with self.assertRaises(smawave.InputError) as cm:
+            smawave.run(FIG10, overrides={"output.fields": "hdf5", "rod.cells": 50})
+        self.assertEqual((cm.exception.key, cm.exception.value), ("output.fields", "hdf5"))
+
 
 class SolverFailure(unittest.TestCase):
     def test_same_diagnosis_as_the_cli(self):
