@@ -9,7 +9,6 @@
 #include <arkode/arkode_arkstep.h>
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
-#include <sundials/sundials_nonlinearsolver.h>
 
 #include <algorithm>
 #include <bit>
@@ -17,6 +16,8 @@
 #include <vector>
 
 #include "common.hpp"
+#include "smawave/core/small_lu.hpp"
+#include "smawave/point/task_local_nls.hpp"
 #include "sundials_util.hpp"
 
 namespace smawave::detail {
@@ -24,12 +25,6 @@ namespace smawave::detail {
 namespace {
 
 constexpr int B = State1D::size;  // block size
-
-inline void free_nls(SUNNonlinearSolver s) {
-  s->content = nullptr;
-  SUNNonlinSolFreeEmpty(s);
-}
-using Nls = Owner<SUNNonlinearSolver, free_nls>;
 
 class Engine;
 thread_local std::vector<double>* tl_block_norms = nullptr;  // the solving engine's record
@@ -59,56 +54,7 @@ realtype block_max_wrms_masked(N_Vector x, N_Vector w, N_Vector id) {
 }
 realtype block_max_wrms(N_Vector x, N_Vector w) { return block_max_wrms_masked(x, w, nullptr); }
 
-// LU with partial pivoting of a 6x6 (row-major), in place (the diagonal of U stored inverted);
-// perm receives the row permutation: (P b)_i = b[perm[i]]. False if singular or not finite.
-bool lu6(double* A, int* perm) noexcept {
-  int piv[B];
-  for (int k = 0; k < B; ++k) {
-    int p = k;
-    double best = std::abs(A[k * B + k]);
-    for (int i = k + 1; i < B; ++i)
-      if (std::abs(A[i * B + k]) > best) { best = std::abs(A[i * B + k]); p = i; }
-    if (!(best > 0.0) || !std::isfinite(best)) return false;
-    piv[k] = p;
-    if (p != k)
-      for (int j = 0; j < B; ++j) std::swap(A[k * B + j], A[p * B + j]);
-    const double inv = 1.0 / A[k * B + k];
-    A[k * B + k] = inv;  // stored inverted for the solve
-    for (int i = k + 1; i < B; ++i) {
-      const double l = A[i * B + k] * inv;
-      A[i * B + k] = l;
-      if (l != 0.0)
-        for (int j = k + 1; j < B; ++j) A[i * B + j] -= l * A[k * B + j];
-    }
-  }
-  // The factorisation swapped whole rows (multipliers included), in the order k = 0..5.
-  for (int i = 0; i < B; ++i) perm[i] = i;
-  for (int k = 0; k < B; ++k) std::swap(perm[k], perm[piv[k]]);
-  return true;
-}
-void lu6_solve(const double* A, const int* piv, double* xv) noexcept {
-  // Fully unrolled so that x stays in registers (a loop over a stack array stalled on store
-  // forwarding: perf showed the solve as the hot spot of the batched Newton).
-  // piv is the row permutation of P A = L U (lu6): (P b)_i = b[piv[i]].
-  double x[B];
-#pragma GCC unroll 6
-  for (int i = 0; i < B; ++i) x[i] = xv[piv[i]];
-#pragma GCC unroll 6
-  for (int k = 0; k < B; ++k)
-#pragma GCC unroll 6
-    for (int i = k + 1; i < B; ++i) x[i] -= A[i * B + k] * x[k];
-#pragma GCC unroll 6
-  for (int k = B - 1; k >= 0; --k) {
-    double s = x[k];
-#pragma GCC unroll 6
-    for (int j = k + 1; j < B; ++j) s -= A[k * B + j] * x[j];
-    x[k] = s * A[k * B + k];  // the diagonal holds 1 / U_kk
-  }
-#pragma GCC unroll 6
-  for (int i = 0; i < B; ++i) xv[i] = x[i];
-}
-
-class Engine final : public BatchEngine {
+class Engine final : public BatchEngine, private TaskLocalSolver {
  public:
   Engine(BatchKind kind, std::string name, const Model1D& m, const PointIntegratorOptions& o)
       : kind_(kind), name_(std::move(name)), model_(m), opts_(o), ctx_(make_context()) {}
@@ -138,6 +84,7 @@ class Engine final : public BatchEngine {
     }
     tl_block_norms = nullptr;
     guard_.rethrow_if_any();
+    rethrow_if_any();  // from the nonlinear solve
     Counters c = counters();
     const long lm = static_cast<long>(m);
     stats.steps += c.nst * lm;
@@ -196,7 +143,7 @@ class Engine final : public BatchEngine {
     ark_ = ArkMem();
     erk_ = ErkMem();
     cv_ = CvMem();
-    nls_ = Nls();
+    nls_.reset();
     cap_ = cap;
     const sunindextype n = static_cast<sunindextype>(B * cap);
     y_ = NVector(N_VNew_Serial(n, ctx_.get()));
@@ -220,13 +167,13 @@ class Engine final : public BatchEngine {
       void* m = ark_.get();
       check(ARKStepSetUserData(m, this), "ARKStepSetUserData");
       check(ARKStepSVtolerances(m, opts_.rtol, atol_.get()), "ARKStepSVtolerances");
-      check(ARKStepSetNonlinearSolver(m, nls_.get()), "ARKStepSetNonlinearSolver");
+      check(ARKStepSetNonlinearSolver(m, nls_->get()), "ARKStepSetNonlinearSolver");
       check(ARKStepSetDeduceImplicitRhs(m, SUNTRUE), "ARKStepSetDeduceImplicitRhs");
       // The same table as the per-point path (ARKODE's default SDIRK_5_3_4 unless named);
       // ARKODE_ESDIRK324L2SA_4_2_3 is the cheap L-stable choice (docs/perf/point.md).
       configure_arkstep(m, opts_, [this](int f, const char* fn) { check(f, fn); });
-      max_iters_ = opts_.fixed_step > 0.0 ? std::max(opts_.max_iters, 3) : 3;
-      check(ARKStepSetMaxNonlinIters(m, max_iters_), "ARKStepSetMaxNonlinIters");
+      max_iters = opts_.fixed_step > 0.0 ? std::max(opts_.max_iters, 3) : 3;
+      check(ARKStepSetMaxNonlinIters(m, max_iters), "ARKStepSetMaxNonlinIters");
     } else if (kind_ == BatchKind::erk) {
       erk_ = ErkMem(ERKStepCreate(rhs, 0.0, y_.get(), ctx_.get()));
       if (!erk_) throw SolverError(name_, "ERKStepCreate", -1, "ARK_MEM_NULL", 0.0);
@@ -241,38 +188,16 @@ class Engine final : public BatchEngine {
       check(CVodeInit(m, rhs, 0.0, y_.get()), "CVodeInit");
       check(CVodeSetUserData(m, this), "CVodeSetUserData");
       check(CVodeSVtolerances(m, opts_.rtol, atol_.get()), "CVodeSVtolerances");
-      check(CVodeSetNonlinearSolver(m, nls_.get()), "CVodeSetNonlinearSolver");
+      check(CVodeSetNonlinearSolver(m, nls_->get()), "CVodeSetNonlinearSolver");
       if (opts_.order > 0) check(CVodeSetMaxOrd(m, std::min(opts_.order, 5)), "CVodeSetMaxOrd");
       check(CVodeSetMaxNumSteps(m, opts_.max_steps), "CVodeSetMaxNumSteps");
-      max_iters_ = 3;
+      max_iters = 3;
       check(CVodeSetErrFile(m, nullptr), "CVodeSetErrFile");
     }
     base_ = {};
   }
 
-  void make_nls() {
-    SUNNonlinearSolver s = SUNNonlinSolNewEmpty(ctx_.get());
-    if (!s) throw SolverError(name_, "SUNNonlinSolNewEmpty", -1, "SUN_ERR_MEM", 0.0);
-    s->content = this;
-    s->ops->gettype = [](SUNNonlinearSolver) { return SUNNONLINEARSOLVER_ROOTFIND; };
-    s->ops->solve = nls_solve;
-    s->ops->setsysfn = [](SUNNonlinearSolver, SUNNonlinSolSysFn) { return SUN_NLS_SUCCESS; };
-    s->ops->setctestfn = [](SUNNonlinearSolver, SUNNonlinSolConvTestFn, void*) { return SUN_NLS_SUCCESS; };
-    s->ops->setmaxiters = [](SUNNonlinearSolver n, int k) {
-      static_cast<Engine*>(n->content)->max_iters_ = k;
-      return SUN_NLS_SUCCESS;
-    };
-    s->ops->getnumiters = [](SUNNonlinearSolver n, long* k) {
-      *k = static_cast<Engine*>(n->content)->last_iters_;
-      return SUN_NLS_SUCCESS;
-    };
-    s->ops->getnumconvfails = [](SUNNonlinearSolver n, long* k) {
-      *k = static_cast<Engine*>(n->content)->last_fails_;
-      return SUN_NLS_SUCCESS;
-    };
-    s->ops->free = nullptr;  // owned here (free_nls)
-    nls_ = Nls(s);
-  }
+  void make_nls() { nls_ = std::make_unique<TaskLocalNls>(ctx_.get(), static_cast<TaskLocalSolver&>(*this)); }
 
   void reinit(double h0, double tstop) {
     if (kind_ == BatchKind::dirk) {
@@ -359,43 +284,26 @@ class Engine final : public BatchEngine {
     }
   }
 
-  // Task-local Newton: every block solves r_b(c) = c - gamma f_b(pred_b + c) - s_b = 0 with its
-  // own (possibly reused) LU of I - gamma J_b and its own convergence test (SUNDIALS' test:
-  // del min(1, crate) <= tol, divergence when del > 2 del_prev); converged blocks stop.
-  // ARKStep: s = sdata; CVODE: s = -rl1 zn1.
-  static int nls_solve(SUNNonlinearSolver S, N_Vector, N_Vector ycor, N_Vector w, realtype tol,
-                       booleantype, void* mem) {
-    auto* self = static_cast<Engine*>(S->content);
-    try {
-      return self->newton(ycor, w, tol, mem);
-    } catch (...) {
-      self->guard_.error = std::current_exception();
-      return SUN_NLS_EXT_FAIL;
-    }
+  // Task-local Newton (task_local_nls.hpp): every block solves r_b(c) = c - gamma f_b(pred_b + c)
+  // - ssign s_b = 0 with its own (possibly reused) LU of I - gamma J_b and its own convergence
+  // test (NewtonTest); converged blocks stop.
+  int solve(N_Vector, N_Vector ycor, N_Vector w, double tol, void* mem) override {
+    return newton(ycor, w, tol, mem);
   }
 
   int newton(N_Vector ycor, N_Vector w, double tol, void* mem) {
-    double tcur = 0.0, gamma = 0.0, rl1 = 0.0;
-    N_Vector pred = nullptr, z = nullptr, Fi = nullptr, sv = nullptr;
-    void* ud = nullptr;
-    if (kind_ == BatchKind::dirk) {
-      if (ARKStepGetNonlinearSystemData(mem, &tcur, &pred, &z, &Fi, &gamma, &sv, &ud) != ARK_SUCCESS)
-        return SUN_NLS_MEM_NULL;
-    } else {
-      if (CVodeGetNonlinearSystemData(mem, &tcur, &pred, &z, &Fi, &gamma, &rl1, &sv, &ud) != CV_SUCCESS)
-        return SUN_NLS_MEM_NULL;
-    }
-    const double* pd = NV_DATA_S(pred);
-    const double* sd = NV_DATA_S(sv);
+    StageSystem sys;
+    if (!stage_system(kind_ == BatchKind::dirk ? StageOwner::arkstep : StageOwner::cvode, mem, sys))
+      return SUN_NLS_MEM_NULL;
     const double* wd = NV_DATA_S(w);
     double* cd = NV_DATA_S(ycor);
-    const double ssign = kind_ == BatchKind::dirk ? 1.0 : -rl1;
-    last_iters_ = 0;
-    last_fails_ = 0;
+    last_iters = 0;
+    last_fails = 0;
     for (std::size_t k = 0; k < m_; ++k) {
-      const int r = block_newton(k, pd + B * k, sd + B * k, ssign, wd + B * k, cd + B * k, gamma, tol);
+      const int r = block_newton(k, sys.pred + B * k, sys.s + B * k, sys.ssign, wd + B * k, cd + B * k,
+                                 sys.gamma, tol);
       if (r != SUN_NLS_SUCCESS) {
-        last_fails_ = 1;
+        last_fails = 1;
         return r;
       }
     }
@@ -408,7 +316,7 @@ class Engine final : public BatchEngine {
     for (int i = 0; i < B; ++i)
       for (int j = 0; j < B; ++j)
         blk.A[i * B + j] = (i == j ? 1.0 : 0.0) - gamma * J[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
-    blk.valid = lu6(blk.A, blk.piv);
+    blk.valid = linalg::lu_factor<B>(blk.A, blk.piv);
     blk.gamma = gamma;
     ++nls_jac_;
   }
@@ -427,30 +335,27 @@ class Engine final : public BatchEngine {
         if (!blk.valid) return SUN_NLS_CONV_RECVR;
         fresh = true;
       }
-      double crate = 1.0, delp = 0.0;
+      NewtonTest test;
       bool ok = false;
-      for (int it = 0; it < max_iters_; ++it) {
+      for (int it = 0; it < max_iters; ++it) {
         double x[B], d[B];
         for (int i = 0; i < B; ++i) x[i] = pred[i] + c[i];
         State1D f;
         model_.rates(State1D::unpack(x), eps_[k], f);
         ++nls_rhs_;
         ++nls_iters_;
-        ++last_iters_;
+        ++last_iters;
         const auto fv = f.pack();
         for (int i = 0; i < B; ++i) d[i] = -(c[i] - gamma * fv[static_cast<std::size_t>(i)] - ssign * s[i]);
-        lu6_solve(blk.A, blk.piv, d);
+        linalg::lu_solve<B>(blk.A, blk.piv, d);
         double del = 0.0;
         for (int i = 0; i < B; ++i) {
           c[i] += d[i];
           del += (d[i] * w[i]) * (d[i] * w[i]);
         }
-        del = std::sqrt(del / B);
-        if (!std::isfinite(del)) break;
-        if (it > 0) crate = std::max(0.3 * crate, del / delp);
-        if (del * std::min(1.0, crate) <= tol) { ok = true; break; }
-        if (it > 0 && del > 2.0 * delp) break;
-        delp = del;
+        const NewtonTest::Result r = test(std::sqrt(del / B), tol);
+        if (r == NewtonTest::converged) { ok = true; break; }
+        if (r == NewtonTest::diverged) break;
       }
       if (ok) return SUN_NLS_SUCCESS;
       std::copy(c0, c0 + B, c);
@@ -469,14 +374,12 @@ class Engine final : public BatchEngine {
   ArkMem ark_;
   ErkMem erk_;
   CvMem cv_;
-  Nls nls_;
+  std::unique_ptr<TaskLocalNls> nls_;
   CallbackGuard guard_;
   std::size_t cap_ = 0, m_ = 0;
   std::vector<double> eps_, norms_;
   std::vector<Block> blocks_;
   Counters base_;
-  int max_iters_ = 3;
-  long last_iters_ = 0, last_fails_ = 0;
   long nls_rhs_ = 0, nls_jac_ = 0, nls_iters_ = 0;
 };
 

@@ -5,57 +5,11 @@
 
 #include <cmath>
 
+#include "smawave/core/small_lu.hpp"
+
 namespace smawave::mol {
 
 namespace {
-
-// In-place LU with partial pivoting of the n x n row-major block M.
-bool lu_factor(double* M, int* piv, int n) noexcept {
-  for (int k = 0; k < n; ++k) {
-    int p = k;
-    double best = std::abs(M[k * n + k]);
-    for (int r = k + 1; r < n; ++r)
-      if (std::abs(M[r * n + k]) > best) { best = std::abs(M[r * n + k]); p = r; }
-    if (!(best > 0.0) || !std::isfinite(best)) return false;
-    piv[k] = p;
-    if (p != k)
-      for (int c = 0; c < n; ++c) std::swap(M[k * n + c], M[p * n + c]);
-    const double inv = 1.0 / M[k * n + k];
-    for (int r = k + 1; r < n; ++r) {
-      const double l = M[r * n + k] * inv;
-      M[r * n + k] = l;
-      for (int c = k + 1; c < n; ++c) M[r * n + c] -= l * M[k * n + c];
-    }
-  }
-  return true;
-}
-
-void lu_solve(const double* M, const int* piv, int n, double* x) noexcept {
-  // lu_factor swaps whole rows (multipliers included), so all swaps come first.
-  for (int k = 0; k < n; ++k)
-    if (piv[k] != k) std::swap(x[k], x[piv[k]]);
-  for (int k = 0; k < n; ++k)
-    for (int r = k + 1; r < n; ++r) x[r] -= M[r * n + k] * x[k];
-  for (int k = n - 1; k >= 0; --k) {
-    double s = x[k];
-    for (int c = k + 1; c < n; ++c) s -= M[k * n + c] * x[c];
-    x[k] = s / M[k * n + k];
-  }
-}
-
-// The solve with the block size known at compile time (the loops unroll: this runs once per
-// active cell and Newton iteration). n = 0 is the run-time size.
-template <int NB>
-void lu_solve(const double* M, const int* piv, int nrt, double* x) noexcept {
-  if constexpr (NB == 0) {
-    lu_solve(M, piv, nrt, x);
-  } else {
-    double xl[NB];  // a known block size works on registers, not through x
-    for (int k = 0; k < NB; ++k) xl[k] = x[k];
-    lu_solve(M, piv, NB, xl);
-    for (int k = 0; k < NB; ++k) x[k] = xl[k];
-  }
-}
 
 template <int NB>
 void solve_blocks(const double* LU, const int* piv, const unsigned char* active, int N, int nb,
@@ -63,8 +17,8 @@ void solve_blocks(const double* LU, const int* piv, const unsigned char* active,
   const std::size_t b2 = static_cast<std::size_t>(nb) * nb;
   for (int i = 0; i < N; ++i) {
     if (!active[i]) continue;
-    lu_solve<NB>(LU + static_cast<std::size_t>(i) * b2, piv + static_cast<std::size_t>(i) * nb, nb,
-                 x + static_cast<std::size_t>(i) * m);
+    linalg::lu_solve<NB>(LU + static_cast<std::size_t>(i) * b2, piv + static_cast<std::size_t>(i) * nb,
+                         x + static_cast<std::size_t>(i) * m, nb);
   }
 }
 
@@ -91,7 +45,7 @@ bool BlockSolver::refactor(double gamma) {
     for (int r = 0; r < nb; ++r)
       for (int c = 0; c < nb; ++c)
         LU_[o + r * nb + c] = (r == c ? 1.0 : 0.0) - gamma * J_[o + r * nb + c];
-    ok = lu_factor(LU_.data() + o, piv_.data() + static_cast<std::size_t>(i) * nb, nb) && ok;
+    ok = linalg::lu_factor(LU_.data() + o, piv_.data() + static_cast<std::size_t>(i) * nb, nb) && ok;
   }
   return ok;
 }

@@ -4,9 +4,11 @@
 // Jacobian; identity on the velocities, strains and energy scalars). BlockSolver factors the
 // blocks of active cells (LU with partial pivoting, nblock <= 6) and solves them in place.
 // It is used through the preconditioner hooks (t, y, gamma from the integrator) in two ways:
-//  - imex, and the fast implicit stepper of mri: make_block_linear_solver(), a matrix-free SUNLinearSolver
-//    whose solve applies the block solve exactly (one "iteration");
-//  - bdf: the block-Jacobi preconditioner of CVODE's SPGMR.
+//  - the fast implicit stepper of mri, and imex under material.rate_source = "local":
+//    make_block_linear_solver(), a matrix-free SUNLinearSolver whose solve applies the block
+//    solve exactly (one "iteration");
+//  - bdf under the local rate source: the block-Jacobi preconditioner of CVODE's SPGMR.
+// (imex and bdf under the nominal rate source solve their stages cell by cell: cell_newton.hpp.)
 #include <vector>
 
 #include <sundials/sundials_linearsolver.h>

@@ -19,6 +19,7 @@
 #include <exception>
 
 #include "block_solver.hpp"
+#include "cell_newton.hpp"
 #include "smawave/point/integrator.hpp"
 #include "ssp.hpp"
 
@@ -117,13 +118,17 @@ int block_psolve(realtype, N_Vector, N_Vector, N_Vector r, N_Vector z, realtype,
 
 // Statistics of an implicit ARKStep memory (imex, and the fast stepper of mri).
 void implicit_stats(void* m, const BlockSolver& bs, std::map<std::string, double>& s) {
-  long v = 0;
-  ARKStepGetNumErrTestFails(m, &v); s["err_test_fails"] = double(v);
-  ARKStepGetNumNonlinSolvIters(m, &v); s["nonlin_iters"] = double(v);
-  ARKStepGetNumNonlinSolvConvFails(m, &v); s["nonlin_conv_fails"] = double(v);
-  ARKStepGetNumLinIters(m, &v); s["lin_iters"] = double(v);
-  ARKStepGetNumLinConvFails(m, &v); s["lin_conv_fails"] = double(v);
-  ARKStepGetNumLinSolvSetups(m, &v); s["lin_setups"] = double(v);
+  // A getter that fails (no linear solver under the cell Newton) reports 0, not the last value.
+  auto get = [m](int (*f)(void*, long*)) {
+    long v = 0;
+    return f(m, &v) == ARK_SUCCESS ? double(v) : 0.0;
+  };
+  s["err_test_fails"] = get(ARKStepGetNumErrTestFails);
+  s["nonlin_iters"] = get(ARKStepGetNumNonlinSolvIters);
+  s["nonlin_conv_fails"] = get(ARKStepGetNumNonlinSolvConvFails);
+  s["lin_iters"] = get(ARKStepGetNumLinIters);
+  s["lin_conv_fails"] = get(ARKStepGetNumLinConvFails);
+  s["lin_setups"] = get(ARKStepGetNumLinSolvSetups);
   s["block_setups"] = double(bs.setups);
   s["block_solves"] = double(bs.solves);
 }
@@ -166,7 +171,16 @@ class Base : public Stepper {
     cb_.get_steps = get_steps;
     cb_.get_last = get_last;
   }
+  // imex and bdf: the cell-local nonlinear solver of their stages (cell_newton.hpp), owned here
+  // so that it outlives the derived class's integrator memory.
+  SUNNonlinearSolver cell_newton(SUNContext ctx, StageOwner owner) {
+    cn_ = std::make_unique<CellNewton>(sys_, owner);
+    nls_ = std::make_unique<TaskLocalNls>(ctx, *cn_);
+    return nls_->get();
+  }
+  std::string solver_diagnosis() const { return cn_ ? cn_->last_failure() : std::string{}; }
   void rethrow() {
+    if (cn_) cn_->rethrow_if_any();
     if (cb_.err) {
       auto e = cb_.err;
       cb_.err = nullptr;
@@ -204,6 +218,8 @@ class Base : public Stepper {
                std::string(name_ == "erk" ? ": the constitutive relaxation is stiff for an explicit "
                                             "method; use mol_integrator = \"imex\" or \"bdf\""
                                           : "");
+    if (flag < 0 && !solver_diagnosis().empty())
+      detail += (detail.empty() ? "" : "; ") + std::string("last nonlinear-solver failure: ") + solver_diagnosis();
     ck(flag, a.fam, a.evolve_name, tret, detail);
   }
   std::string budget_detail(long used) const {
@@ -232,6 +248,8 @@ class Base : public Stepper {
   int (*print_)(void*, FILE*, SUNOutputFormat) = nullptr;
   bool inelastic_ = false;
   int order_ = 0;
+  std::unique_ptr<CellNewton> cn_;
+  std::unique_ptr<TaskLocalNls> nls_;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -287,10 +305,30 @@ class Imex final : public Base {
     ck(ARKStepSetErrFile(m, nullptr), F, "ARKStepSetErrFile", 0.0);
     ck(ARKStepSetUserData(m, &cb_), F, "ARKStepSetUserData", 0.0);
     ck(ARKStepSVtolerances(m, rtol_, atol_), F, "ARKStepSVtolerances", 0.0);
-    ck(ARKStepSetLinearSolver(m, ls_, nullptr), F, "ARKStepSetLinearSolver", 0.0);
-    ck(ARKStepSetPreconditioner(m, block_psetup, block_psolve), F, "ARKStepSetPreconditioner", 0.0);
+    if (CellNewton::applies(sys)) {
+      // Block-diagonal relaxation: the cell-local Newton started from each cell's return map
+      // (cell_newton.hpp) instead of SUNDIALS' Newton with the block linear solve.
+      ck(ARKStepSetNonlinearSolver(m, cell_newton(ctx, StageOwner::arkstep)), F, "ARKStepSetNonlinearSolver", 0.0);
+      ck(ARKStepSetDeduceImplicitRhs(m, SUNTRUE), F, "ARKStepSetDeduceImplicitRhs", 0.0);
+    } else {
+      ck(ARKStepSetLinearSolver(m, ls_, nullptr), F, "ARKStepSetLinearSolver", 0.0);
+      ck(ARKStepSetPreconditioner(m, block_psetup, block_psolve), F, "ARKStepSetPreconditioner", 0.0);
+    }
     ck(ARKStepSetStabilityFn(m, stability_cb, &cb_), F, "ARKStepSetStabilityFn", 0.0);
-    ck(ARKStepSetOrder(m, order_ > 0 ? order_ : 4), F, "ARKStepSetOrder", 0.0);
+    // Order 4 by default with ARK4(3)7L[2]SA (Kennedy & Carpenter 2019) rather than ARKODE's
+    // ARK4(3)6L[2]SA: on stiff_mol 947 against 2258 steps at Z / 100 and 424 against 588 at
+    // Table 2 (docs/perf/mol.md); solver.mol_order picks ARKODE's default table of that order.
+    if (order_ > 0)
+      ck(ARKStepSetOrder(m, order_), F, "ARKStepSetOrder", 0.0);
+    else
+      ck(ARKStepSetTableNum(m, ARKODE_ARK437L2SA_DIRK_7_3_4, ARKODE_ARK437L2SA_ERK_7_3_4), F,
+         "ARKStepSetTableNum", 0.0);
+    // The I controller (ARKODE adaptivity method 2, h_new from the current error alone) instead of
+    // the PID: every cell's flow onset is a kink that the error test resolves, and the PID's
+    // memory of those errors keeps the step small for several steps after each; on
+    // stiff_transformation (1000 cells) 9 824 against 17 174 steps at Z1 / 1000 and 4 215
+    // against 4 936 at Table 2 (docs/perf/mol.md).
+    ck(ARKStepSetAdaptivityMethod(m, 2, SUNTRUE, SUNFALSE, nullptr), F, "ARKStepSetAdaptivityMethod", 0.0);
     if (!inelastic_) ck(ARKStepSetLinear(m, 0), F, "ARKStepSetLinear", 0.0);  // relax part is 0
     // The power-law overstress <F/Z>^n is strongly nonlinear when Z is small: allow Newton more
     // iterations and the step more convergence failures than ARKODE's defaults (3 and 10).
@@ -319,10 +357,11 @@ class Imex final : public Base {
     ARKStepGetNumAccSteps(m, &w); s["steps_accuracy_limited"] = double(w);
     ARKStepGetNumRhsEvals(m, &v, &w); s["rhs_explicit"] = double(v); s["rhs_implicit"] = double(w);
     implicit_stats(m, bs_, s);
+    if (cn_) cn_->stats(s);
   }
 
  private:
-  LinearSolver ls_;  // outlives mem_
+  LinearSolver ls_;  // outlives mem_ (and Base's cell Newton outlives both)
   ArkMemory mem_;
 };
 
@@ -401,8 +440,12 @@ class Bdf final : public Base {
     ck(CVodeInit(m, rhs_cb<&RodSystem::rhs_full>, 0.0, y0), C, "CVodeInit", 0.0);
     ck(CVodeSetUserData(m, &cb_), C, "CVodeSetUserData", 0.0);
     ck(CVodeSVtolerances(m, rtol_, atol_), C, "CVodeSVtolerances", 0.0);
-    ck(CVodeSetLinearSolver(m, ls_, nullptr), C, "CVodeSetLinearSolver", 0.0);
-    if (inelastic_) ck(CVodeSetPreconditioner(m, block_psetup, block_psolve), C, "CVodeSetPreconditioner", 0.0);
+    if (CellNewton::applies(sys)) {
+      ck(CVodeSetNonlinearSolver(m, cell_newton(ctx, StageOwner::cvode)), C, "CVodeSetNonlinearSolver", 0.0);
+    } else {
+      ck(CVodeSetLinearSolver(m, ls_, nullptr), C, "CVodeSetLinearSolver", 0.0);
+      if (inelastic_) ck(CVodeSetPreconditioner(m, block_psetup, block_psolve), C, "CVodeSetPreconditioner", 0.0);
+    }
     if (order_ > 0) ck(CVodeSetMaxOrd(m, order_), C, "CVodeSetMaxOrd", 0.0);
     ck(CVodeSetMaxNonlinIters(m, 8), C, "CVodeSetMaxNonlinIters", 0.0);
     ck(CVodeSetMaxConvFails(m, 50), C, "CVodeSetMaxConvFails", 0.0);
@@ -433,10 +476,11 @@ class Bdf final : public Base {
     CVodeGetNumPrecSolves(m, &v); s["prec_solves"] = double(v);
     s["step_attempts"] = s["steps"] + s["err_test_fails"] + s["nonlin_conv_fails"];
     s["block_setups"] = double(bs_.setups);
+    if (cn_) cn_->stats(s);
   }
 
  private:
-  LinearSolver ls_;  // outlives mem_
+  LinearSolver ls_;  // outlives mem_ (and Base's cell Newton outlives both)
   CvodeMemory mem_;
 };
 

@@ -1,10 +1,15 @@
 #pragma once
 // The four time integrators of the MOL rod behind one small interface:
 //   erk   ARKODE ERKStep, explicit adaptive; the CFL limit enters through ERKStepSetStabilityFn
-//   imex  ARKODE ARKStep: wave explicit, cell-local relaxation implicit (block linear solver)
+//   imex  ARKODE ARKStep (ARK4(3)7L[2]SA): wave explicit, cell-local relaxation implicit, its
+//         stage solved cell by cell (CellNewton: each cell's return map, then Newton with a line
+//         search and a per-cell test); under material.rate_source = "local" the relaxation
+//         couples neighbours and SUNDIALS' Newton with the block linear solver is used instead
 //   mri   ARKODE MRIStep: wave slow (explicit, fixed step at the CFL limit), relaxation fast
 //         (inner ARKStep, implicit adaptive, block linear solver)
-//   bdf   CVODE BDF, Newton with SPGMR and the block-Jacobi preconditioner from the cell blocks
+//   bdf   CVODE BDF; its stage solved by the nonlinear block-Jacobi iteration of CellNewton
+//         (wave part at the last iterate, each cell's relaxation solved as in imex); under the
+//         local rate source Newton with SPGMR and the block-Jacobi preconditioner
 //   ssp   ARKODE ERKStep with an SSP Butcher table, fixed CFL step from the current moduli
 //   split Strang splitting: point integrator per inelastic cell, SSP step of the wave part
 // Contract: reset(t, y) (re)starts at a loading breakpoint; evolve(tout, tstop, y) advances to

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "smawave/core/result.hpp"
+#include "smawave/material/params.hpp"
 #include "smawave/scene/scene.hpp"
 
 namespace smawave::moltest {
@@ -31,6 +32,31 @@ inline Scene elastic_scene(int cells, const std::string& integrator, double S = 
   s.solver.mol_integrator = integrator;
   s.solver.rtol = 1e-6;
   s.output.end_time = 1.5 / kC();
+  s.output.plots = false;
+  return s;
+}
+
+// The stiff transformation scene of cases/stiff_transformation.toml at `cells` cells (Z1 in Pa;
+// 10 MPa is Table 2's). Exact waves (rate-independent limit): precursor sqrt(E / rho) =
+// 3162.3 m/s carrying 300 MPa, composite shock 300 -> 700 MPa at 1195.2 m/s.
+inline Scene stiff_transformation(int cells, double Z1) {
+  Scene s;
+  s.name = "stiff_transformation";
+  s.material = preset("niti-tension");
+  s.material.E_A = s.material.E_M = 60e9;
+  s.material.sigma_s0_tr = 300e6;
+  s.material.sigma_f0_tr = 500e6;
+  s.material.eps_m = 0.04;
+  s.material.k1 = 0.0;
+  s.material.Z1 = Z1;
+  s.physics.plasticity = false;
+  s.physics.rate_dependence = false;
+  s.rod.density = 6000.0;
+  s.rod.cells = cells;
+  s.loading.history = History({0.0}, {700e6}, false);
+  s.solver.rod = "mol";
+  s.output.end_time = 0.2e-3;
+  s.output.profile_times = {0.2e-3};
   s.output.plots = false;
   return s;
 }

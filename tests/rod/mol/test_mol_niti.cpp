@@ -157,7 +157,9 @@ BOOST_AUTO_TEST_CASE(fig10_transformation_front_is_overtaken) {
   BOOST_TEST_MESSAGE("energy balance error " << e.balance_error);
   BOOST_TEST(e.dissipated > 0.0);
   BOOST_TEST(std::abs(e.balance_error) < 0.05);
-  BOOST_TEST(r.stats.at("block_setups") > 0.0);
+  // The implicit stages were solved cell by cell (cell_newton.hpp), not by the block linear solve.
+  BOOST_TEST(r.stats.at("cell_newton_cells") > 0.0);
+  BOOST_TEST(r.stats.at("block_setups") == 0.0);
   BOOST_TEST(r.stats.at("rhs_implicit") > 0.0);
 }
 

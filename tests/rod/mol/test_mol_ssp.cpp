@@ -103,30 +103,6 @@ BOOST_AUTO_TEST_CASE(elastic_step_is_sharp_at_the_cfl_step_count) {
   BOOST_TEST(step_error(v.profiles[0], 100e6) > 1.5 * e1);
 }
 
-namespace {
-// The stiff transformation scene of cases/stiff_transformation.toml at `cells` cells.
-Scene stiff_transformation(int cells, double Z1) {
-  Scene s;
-  s.name = "stiff_transformation";
-  s.material = preset("niti-tension");
-  s.material.E_A = s.material.E_M = 60e9;
-  s.material.sigma_s0_tr = 300e6;
-  s.material.sigma_f0_tr = 500e6;
-  s.material.eps_m = 0.04;
-  s.material.k1 = 0.0;
-  s.material.Z1 = Z1;
-  s.physics.plasticity = false;
-  s.physics.rate_dependence = false;
-  s.rod.density = 6000.0;
-  s.rod.cells = cells;
-  s.loading.history = History({0.0}, {700e6}, false);
-  s.solver.rod = "mol";
-  s.output.end_time = 0.2e-3;
-  s.output.profile_times = {0.2e-3};
-  s.output.plots = false;
-  return s;
-}
-}  // namespace
 
 BOOST_AUTO_TEST_CASE(stiff_transformation_costs_what_table2_stiffness_costs) {
   // Exact waves (rate-independent limit): precursor sqrt(E / rho) = 3162.3 m/s carrying 300 MPa,
