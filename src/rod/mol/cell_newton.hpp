@@ -26,6 +26,7 @@
 
 #include "rod_system.hpp"
 #include "smawave/point/integrator.hpp"
+#include "smawave/point/stage_newton.hpp"
 #include "smawave/point/task_local_nls.hpp"
 
 namespace smawave::mol {
@@ -41,19 +42,15 @@ class CellNewton final : public TaskLocalSolver {
   const std::string& last_failure() const noexcept { return failure_; }
 
  private:
-  // Newton on cell i's block x (nblock values, in place), a its start; false on failure.
-  bool polish(int i, double t, double* x, const double* a, const double* w, double gamma, double tol);
-  double residual(const double* x, const double* a, double gamma, double* r) const;  // returns |r|_w
 
   RodSystem& sys_;
   StageOwner owner_;
-  std::unique_ptr<PointIntegrator> rm_;
+  StageNewton stage_;  // the per-cell solve
   bool relax_cells(double t, const double* b, double* z, const double* w, double gamma, double tol);
   void finish(double t, const double* b, double gamma);
   std::vector<double> a_, b_, z_, zk_, f_, fr_;
-  const double* w_ = nullptr;  // the current weights (for residual())
-  long solves_ = 0, cells_ = 0, rm_fails_ = 0, iters_ = 0, damped_ = 0, fails_ = 0, outer_ = 0, outer_fails_ = 0;
-  std::string failure_, rm_what_;
+  long solves_ = 0, cells_ = 0, outer_ = 0, outer_fails_ = 0;
+  std::string failure_;
 };
 
 }  // namespace smawave::mol
