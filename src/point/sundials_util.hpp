@@ -16,34 +16,14 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "smawave/core/error.hpp"
+#include "smawave/core/handle.hpp"
 #include "smawave/point/integrator.hpp"
 
 namespace smawave::detail {
 
-// Owner of one SUNDIALS handle with a destroy function.
+// Owner of one SUNDIALS handle with a destroy function (core/handle.hpp).
 template <class T, void (*Destroy)(T)>
-class Owner {
- public:
-  Owner() = default;
-  explicit Owner(T h) : h_(h) {}
-  Owner(const Owner&) = delete;
-  Owner& operator=(const Owner&) = delete;
-  Owner(Owner&& o) noexcept : h_(std::exchange(o.h_, nullptr)) {}
-  Owner& operator=(Owner&& o) noexcept {
-    if (this != &o) { reset(); h_ = std::exchange(o.h_, nullptr); }
-    return *this;
-  }
-  ~Owner() { reset(); }
-  T get() const noexcept { return h_; }
-  explicit operator bool() const noexcept { return h_ != nullptr; }
-
- private:
-  void reset() noexcept {
-    if (h_) Destroy(h_);
-    h_ = nullptr;
-  }
-  T h_ = nullptr;
-};
+using Owner = Handle<T, Destroy>;
 
 inline void free_context(SUNContext c) { SUNContext_Free(&c); }
 inline void free_nvector(N_Vector v) { N_VDestroy(v); }

@@ -1,3 +1,3 @@
 target_sources(smawave_rod PRIVATE mol.cpp rod_system.cpp block_solver.cpp steppers.cpp ssp.cpp fast_nvector.cpp)
-target_link_libraries(smawave_rod PUBLIC SUNDIALS::arkode_shared SUNDIALS::cvode_shared
+target_link_libraries(smawave_rod PUBLIC SUNDIALS::arkode_shared SUNDIALS::cvodes_shared
   SUNDIALS::nvecserial_shared SUNDIALS::sunlinsolspgmr_shared)
