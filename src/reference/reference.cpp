@@ -91,11 +91,13 @@ ReferenceValidity reference_validity(const Scene& s) {
                              s.solver.backbone, units::Pa_to_MPa(z))};
 }
 
-RodResult run_reference(const Scene& sc) {
+namespace {
+// The loading direction (the sign of the largest load), after the checks every reference run
+// makes of its history.
+double loading_sign(const Scene& sc) {
   const auto& h = sc.loading.history;
   if (h.empty() || h.max_abs() == 0.0)
     throw InputError(sc.source, traction_key(sc), "0", "the reference needs a nonzero load");
-  // Loading direction: the sign of the largest load.
   double sgn = 1.0;
   {
     double best = 0.0;
@@ -106,13 +108,28 @@ RodResult run_reference(const Scene& sc) {
     if (v * sgn < 0.0)
       throw InputError(sc.source, traction_key(sc), fmt::format("{:g}", load_value(sc, v)),
                        "the reference covers monotone loading in one direction only");
+  return sgn;
+}
+}  // namespace
+
+ref::Curve reference_backbone(const Scene& sc) {
+  loading_sign(sc);
   const bool traction = sc.loading.kind == LoadKind::traction;
-  const double rho = sc.rod.density, L = sc.rod.length;
-  const double load_max = h.max_abs();
+  const double load_max = sc.loading.history.max_abs();
   // Range of the backbone: a reflection at the fixed end can double the stress.
   const double sigma_cap = traction ? 2.5 * load_max : 1e13;
   const double eps_cap = 0.5;
-  ref::Curve dense = ref::scene_backbone(sc, sigma_cap, eps_cap, traction ? 1.05 * load_max : 0.0);
+  return ref::scene_backbone(sc, sigma_cap, eps_cap, traction ? 1.05 * load_max : 0.0);
+}
+
+RodResult run_reference(const Scene& sc) { return run_reference(sc, reference_backbone(sc)); }
+
+RodResult run_reference(const Scene& sc, const ref::Curve& dense) {
+  const auto& h = sc.loading.history;
+  const double sgn = loading_sign(sc);
+  const bool traction = sc.loading.kind == LoadKind::traction;
+  const double rho = sc.rod.density, L = sc.rod.length;
+  const double load_max = h.max_abs();
   if (traction && !(dense.sigma.back() > load_max))
     throw InputError(sc.source, traction_key(sc), fmt::format("{:g}", units::Pa_to_MPa(sgn * load_max)),
                      fmt::format("the load exceeds the largest stress of the {} backbone ({:g} MPa): no "

@@ -9,6 +9,7 @@
 // (reference/front_tracking.hpp), entropy (Liu) Riemann solutions at every event
 // (reference/riemann.hpp).
 #include "smawave/core/result.hpp"
+#include "smawave/reference/backbone.hpp"
 #include "smawave/scene/scene.hpp"
 
 namespace smawave {
@@ -38,5 +39,10 @@ struct ReferenceValidity {
 ReferenceValidity reference_validity(const Scene& s);
 
 RodResult run_reference(const Scene& scene);
+// The dense backbone run_reference(scene) solves on (in the loading direction, up to 2.5 times
+// the largest traction), and the reference on a given dense backbone instead: the calibrate
+// layer carries a backbone's sensitivity through the reference by perturbing the curve.
+reference::Curve reference_backbone(const Scene& scene);
+RodResult run_reference(const Scene& scene, const reference::Curve& dense);
 
 }  // namespace smawave
