@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <filesystem>
@@ -238,6 +239,25 @@ struct LoadingScratch {
   std::string values_key;
 };
 thread_local LoadingScratch* g_loading = nullptr;
+
+const Key* find_key(const std::string& path);
+// Items of a separated list, blanks trimmed, empty items dropped.
+std::vector<std::string> split_list(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  auto flush = [&] {
+    while (!cur.empty() && cur.front() == ' ') cur.erase(cur.begin());
+    while (!cur.empty() && cur.back() == ' ') cur.pop_back();
+    if (!cur.empty()) out.push_back(cur);
+    cur.clear();
+  };
+  for (char c : s) {
+    if (c == sep) flush();
+    else cur += c;
+  }
+  flush();
+  return out;
+}
 
 const std::vector<Key>& schema() {
   using S = Scene;
@@ -561,6 +581,48 @@ const std::vector<Key>& schema() {
     k.push_back(number("limits", "budget_factor", "-, a stepping loop fails when it needs this many times its estimate",
                        [](S& s) -> double& { return s.limits.budget_factor; }, 1.0,
                        [](double v) { return v >= 1.0 ? std::string{} : std::string{"must be at least 1"}; }));
+    // [calibration] -- what `smawave calibrate` fits when the command line does not say.
+    {
+      Key c = choice("calibration", "params", "case keys to fit, KEY or KEY:LO:HI (bounds, in the key's unit), comma separated",
+                     [](S& s) -> std::string& { return s.calibration.params; }, {});
+      auto set = c.set;
+      c.set = [set](Scene& s, const toml::node& n) {
+        set(s, n);
+        for (const auto& item : split_list(s.calibration.params, ',')) {
+          const std::string key = item.substr(0, item.find(':'));
+          const Key* found = find_key(key);
+          if (!found || found->type != Type::number)
+            throw KeyError{"calibration.params", node_text(n), "'" + key + "' is not a number key of the case (smawave keys)"};
+          if (item.find(':') != std::string::npos && std::count(item.begin(), item.end(), ':') != 2)
+            throw KeyError{"calibration.params", node_text(n), "'" + item + "': expected KEY or KEY:LO:HI"};
+        }
+      };
+      k.push_back(std::move(c));
+    }
+    {
+      Key c = choice("calibration", "targets",
+                     "targets QUANTITY=VALUE[+-SIGMA] in the quantity's unit (m/s, MPa, ms), separated by ';' "
+                     "(quantities: docs/calibration.md)",
+                     [](S& s) -> std::string& { return s.calibration.targets; }, {});
+      auto set = c.set;
+      c.set = [set](Scene& s, const toml::node& n) {
+        set(s, n);
+        for (const auto& item : split_list(s.calibration.targets, ';')) {
+          const auto eq = item.find('=');
+          const auto pm = item.find("+-");
+          auto number_at = [&](std::size_t b, std::size_t e) {
+            const std::string t = item.substr(b, e == std::string::npos ? std::string::npos : e - b);
+            char* end = nullptr;
+            const double v = std::strtod(t.c_str(), &end);
+            return !t.empty() && end && *end == '\0' && std::isfinite(v);
+          };
+          if (eq == std::string::npos || eq == 0 || !number_at(eq + 1, pm) ||
+              (pm != std::string::npos && !number_at(pm + 2, std::string::npos)))
+            throw KeyError{"calibration.targets", node_text(n), "'" + item + "': expected QUANTITY=VALUE[+-SIGMA]"};
+        }
+      };
+      k.push_back(std::move(c));
+    }
     return k;
   }();
   return keys;

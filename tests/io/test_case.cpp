@@ -203,7 +203,9 @@ BOOST_AUTO_TEST_CASE(every_key_explains_itself) {
         if (k.path.size() > std::string(u).size() &&
             k.path.compare(k.path.size() - std::string(u).size(), std::string::npos, u) == 0)
           BOOST_TEST(!k.unit.empty());
-      if (k.type == "string" && k.path != "solver.butcher_table") BOOST_TEST(!k.choices.empty());
+      // Free-form strings: an ARKODE table name, the [calibration] lists (checked at load).
+      if (k.type == "string" && k.path != "solver.butcher_table" && k.path.rfind("calibration.", 0) != 0)
+        BOOST_TEST(!k.choices.empty());
     }
   }
 }

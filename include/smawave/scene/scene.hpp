@@ -100,6 +100,13 @@ struct Limits {
   double budget_factor = 20.0;   // a stepping loop fails past this many times its estimate
 };
 
+// What `smawave calibrate` fits when the command line does not say ([calibration]; the
+// calibrate layer parses them, the case loader checks their form).
+struct CalibrationSpec {
+  std::string params;   // "KEY[:LO:HI],KEY..."
+  std::string targets;  // "QUANTITY=VALUE[+-SIGMA]; ..."
+};
+
 struct Scene {
   std::string name;    // case-file stem
   std::string source;  // case-file path ("" when built in code)
@@ -112,6 +119,7 @@ struct Scene {
   PointControl point;
   OutputOptions output;
   Limits limits;
+  CalibrationSpec calibration;
 };
 
 }  // namespace smawave
