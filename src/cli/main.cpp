@@ -4,12 +4,14 @@
 //   smawave run      CASE [--out DIR] [--set ...] [--solver mpm|mol|reference]
 //   smawave validate [SUITE] [--out DIR] [--jobs N] [--full] [--strict] [--set ...]
 //   smawave study    work-precision|stability CASE [--out DIR] [--jobs N] [--full]
+//   smawave sensitivity CASE --params KEY[,KEY...]   d quantity / d key by CVODES and by differences
+//   smawave calibrate   CASE --params KEY[:LO:HI],... --target QUANTITY=VALUE[+-SIGMA]...
 //   smawave keys     every case-file key with its unit
 //
 // Exit status: 0 success; 2 bad input (one line: file: key = value: reason); 3 a solver failed
 // (with the solver's own diagnosis); 4 a subcommand that is not implemented yet; 5 validate
 // --strict and an acceptance band failed; 6 a figure failed under --strict-plots (or validate
-// --strict); 1 anything else.
+// --strict); 7 calibrate: the targets cannot be met (outputs written); 1 anything else.
 // Nothing is written to --out unless the command succeeds.
 #include <cctype>
 #include <chrono>
@@ -23,6 +25,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "smawave/calibrate/calibrate.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/core/progress.hpp"
 #include "smawave/io/case.hpp"
@@ -126,7 +129,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("-V,--version", "smawave " + io::version_string());
   app.footer(registries_text() +
              "Exit status: 0 ok, 2 bad input, 3 solver failure, 4 not implemented yet, 5 validate --strict: a band failed,\n"
-             "6 a figure failed under --strict-plots.");
+             "6 a figure failed under --strict-plots, 7 calibrate: the targets cannot be met.");
 
   Common point_c, run_c, val_c, study_c;
   auto* point = app.add_subcommand("point", "drive one material point through a strain or stress path; writes point.csv");
@@ -159,6 +162,36 @@ int main(int argc, char** argv) {
   std::string study_level = "all";
   study->add_option("--level", study_level, "point, rod or all (default all)")
       ->check(CLI::IsMember({"point", "rod", "all"}));
+
+  Common sens_c, cal_c;
+  std::vector<std::string> param_specs, target_specs;
+  std::vector<double> strains;
+  auto* sens = app.add_subcommand("sensitivity", "d quantity / d parameter for every quantity the scene measures, by CVODES "
+                                                 "and by central differences of rod runs; writes sensitivity.csv, tornado charts");
+  add_common(sens, sens_c, "CASE", true);
+  sens->add_option("-p,--params", param_specs, "case keys to differentiate, e.g. material.E_A_MPa,rod.density_kg_m3")
+      ->delimiter(',')->required();
+  sens->add_option("--strains", strains, "strains of the point path's stress quantities (default 1/4, 1/2, 1 of point.strain_max)")
+      ->delimiter(',');
+  std::string sens_rod;
+  sens->add_option("--rod", sens_rod, "rod solver of the differences (default solver.rod; none: skip the rod runs)")
+      ->check(CLI::IsMember({"mpm", "mol", "reference", "none"}));
+  double sens_step = 0.0;
+  sens->add_option("--step", sens_step, "relative difference step (default cbrt(solver.rtol) in [1e-4, 0.05])")
+      ->check(CLI::Range(1e-8, 0.5));
+
+  auto* cal = app.add_subcommand("calibrate", "fit case keys to target quantities (GSL least squares on the exact "
+                                              "reference); writes calibration.json, residuals.csv, fitted.toml, fit.png");
+  add_common(cal, cal_c, "CASE", true);
+  cal->add_option("-p,--params", param_specs, "case keys to fit, KEY or KEY:LO:HI (bounds), comma separated")->delimiter(',');
+  cal->add_option("-t,--target", target_specs, "QUANTITY=VALUE[+-SIGMA], repeatable, e.g. speed:austenite_elastic=3200+-50");
+  std::string cal_method = "lmaccel", cal_check;
+  cal->add_option("--method", cal_method, "trust-region method: lmaccel (geodesic acceleration, default) or lm")
+      ->check(CLI::IsMember({"lm", "lmaccel"}));
+  cal->add_option("--check", cal_check, "run this rod solver at the fitted values and report its measured quantities")
+      ->check(CLI::IsMember({"mpm", "mol"}));
+  int cal_iterations = 100;
+  cal->add_option("--max-iterations", cal_iterations, "trust-region iterations (default 100)")->check(CLI::PositiveNumber);
 
   auto* keys = app.add_subcommand("keys", "every case-file key with its type, unit, default, choices and meaning");
   std::string key_pattern;
@@ -265,6 +298,56 @@ int main(int argc, char** argv) {
       std::printf("wrote %s (errors.csv, report.md, report.tex, figures; %.1f s)\n", stage.final_dir().c_str(),
                   info.wall_s);
       return strict && rep.bands_failed > 0 ? 5 : 0;
+    }
+    auto source_of = [](const Common& c) {
+      calibrate::CaseSource src;
+      src.path = c.input;
+      src.sets = c.sets;
+      return src;
+    };
+    if (sens->parsed()) {
+      info.command = "sensitivity";
+      const auto src = source_of(sens_c);
+      const auto lc = src.load();
+      io::OutputStage stage(out_dir(sens, sens_c, default_out("sensitivity", sens_c.input)), sens_c.force);
+      calibrate::SensitivityOptions so;
+      so.point_strains = strains;
+      so.rod = sens_rod;
+      so.rel_step = sens_step;
+      const auto t = calibrate::sensitivity(src, param_specs, so);
+      calibrate::write_sensitivity(stage.dir().string(), t, lc.scene.output.plots);
+      std::printf("%s: elasticities (p/q) dq/dp, step %.3g of each key\n", lc.scene.name.c_str(), t.rel_step);
+      std::printf("%-34s %-28s %12s  %s\n", "quantity", "parameter", "elasticity", "method");
+      for (const auto& r : t.rows)
+        std::printf("%-34s %-28s %12.4g  %s\n", r.quantity.c_str(), r.parameter.c_str(), r.elasticity, r.method.c_str());
+      return finish(lc, stage, t.notes, sens_c.strict_plots);
+    }
+    if (cal->parsed()) {
+      info.command = "calibrate";
+      const auto src = source_of(cal_c);
+      const auto lc = src.load();
+      const auto q = calibrate::calibration_question(lc, param_specs, target_specs);
+      io::OutputStage stage(out_dir(cal, cal_c, default_out("calibrate", cal_c.input)), cal_c.force);
+      calibrate::CalibrationOptions co;
+      co.method = cal_method;
+      co.check = cal_check;
+      co.max_iterations = cal_iterations;
+      const auto fit = calibrate::calibrate(src, q.params, q.targets, co);
+      calibrate::write_calibration(stage.dir().string(), fit, src, lc.scene.output.plots);
+      std::printf("%s: %d iterations, %d evaluations (%s)\n", lc.scene.name.c_str(), fit.iterations, fit.evaluations,
+                  fit.stop_reason.c_str());
+      for (const auto& p : fit.params)
+        std::printf("  %-28s %12.6g -> %12.6g %s  +- %s\n", p.p.key.c_str(), p.initial, p.fitted, p.p.unit.c_str(),
+                    p.stderr_ ? fmt::format("{:.3g}", *p.stderr_).c_str() : "undetermined");
+      for (const auto& r : fit.residuals)
+        std::printf("  %-28s target %10.6g +- %-8.3g fitted %10.6g %s (%+.3g sigma)%s\n", r.target.quantity.c_str(),
+                    r.target.value, r.target.sigma, r.fitted, r.unit.c_str(), r.normalised, r.met ? "" : "  LEFT");
+      for (const auto& c : fit.check)
+        std::printf("  check %-22s %s: %s\n", c.quantity.c_str(), fit.check_solver.c_str(),
+                    c.rod ? fmt::format("{:.6g} {} (model {:.6g})", *c.rod, c.unit, c.model).c_str() : "not measured");
+      std::printf("%s\n", fit.verdict.c_str());
+      const int rc = finish(lc, stage, {}, cal_c.strict_plots);
+      return rc != 0 ? rc : fit.met ? 0 : 7;
     }
     if (study->parsed()) {
       info.command = "study " + study_kind;
