@@ -1,6 +1,6 @@
 // smawave calibrate: weighted nonlinear least squares over case keys with GSL's
-// gsl_multifit_nlinear (trust region: Levenberg-Marquardt, with geodesic acceleration by
-// default), the exact reference as the model (docs/calibration.md).
+// gsl_multifit_nlinear (trust region: Levenberg-Marquardt by default; geodesic acceleration
+// on request), the exact reference as the model (docs/calibration.md).
 //
 //   minimise  sum_i ((q_i(p) - t_i) / sigma_i)^2   over the chosen keys p
 // Bounds by transforms: p = lo + (hi - lo) / (1 + exp(-u)) between given bounds; p = p0 exp(u)

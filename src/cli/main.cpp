@@ -185,8 +185,8 @@ int main(int argc, char** argv) {
   add_common(cal, cal_c, "CASE", true);
   cal->add_option("-p,--params", param_specs, "case keys to fit, KEY or KEY:LO:HI (bounds), comma separated")->delimiter(',');
   cal->add_option("-t,--target", target_specs, "QUANTITY=VALUE[+-SIGMA], repeatable, e.g. speed:austenite_elastic=3200+-50");
-  std::string cal_method = "lmaccel", cal_check;
-  cal->add_option("--method", cal_method, "trust-region method: lmaccel (geodesic acceleration, default) or lm")
+  std::string cal_method = "lm", cal_check;
+  cal->add_option("--method", cal_method, "trust-region method: lm (Levenberg-Marquardt, default) or lmaccel (with geodesic acceleration)")
       ->check(CLI::IsMember({"lm", "lmaccel"}));
   cal->add_option("--check", cal_check, "run this rod solver at the fitted values and report its measured quantities")
       ->check(CLI::IsMember({"mpm", "mol"}));

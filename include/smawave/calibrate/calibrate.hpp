@@ -134,7 +134,7 @@ struct Target {
 Target parse_target(const std::string& spec, const std::string& where = "--target");
 
 struct CalibrationOptions {
-  std::string method = "lmaccel";  // "lm" | "lmaccel" (geodesic acceleration)
+  std::string method = "lm";  // "lm" | "lmaccel" (geodesic acceleration; docs/calibration.md: why lm)
   int max_iterations = 100;
   double met_sigmas = 3.0;          // a target is met when |residual| <= this many sigmas
   std::vector<double> point_strains;  // extra point strains (the targets' are added)
