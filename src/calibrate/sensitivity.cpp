@@ -135,7 +135,8 @@ SensitivityTable sensitivity(const CaseSource& src, const std::vector<std::strin
   if (rod != "mpm" && rod != "mol" && rod != "reference" && rod != "none")
     throw InputError("--rod", "--rod", rod, "expected mpm, mol, reference or none");
 
-  // Steps: p (1 +- h), or +-h for a zero value; a side the schema refuses is left out.
+  // Steps: p (1 +- h), or +-h for a zero value; a side the schema refuses or a solver cannot do is
+  // left out (a note; the derivative is then one-sided).
   auto side = [&](const Parameter& p, double sign, auto&& eval) {
     Side sd;
     sd.h = sign * t.rel_step * (p.value != 0.0 ? std::abs(p.value) : 1.0);
@@ -145,6 +146,8 @@ SensitivityTable sensitivity(const CaseSource& src, const std::vector<std::strin
       sd.ok = true;
     } catch (const InputError& e) {
       t.notes.push_back(fmt::format("{} = {}: {} (one-sided difference)", p.key, p.value + sd.h, e.reason()));
+    } catch (const SolverError& e) {
+      t.notes.push_back(fmt::format("{} = {}: {} (one-sided difference)", p.key, p.value + sd.h, e.what()));
     }
     return sd;
   };
