@@ -7,15 +7,11 @@
 #include <fmt/format.h>
 
 #include "detail.hpp"
-#include "smawave/analysis/fronts.hpp"
-#include "smawave/analysis/resolution.hpp"
 #include "smawave/calibrate/calibrate.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/core/units.hpp"
-#include "smawave/io/budget.hpp"
 #include "smawave/point/driver.hpp"
 #include "smawave/reference/reference.hpp"
-#include "smawave/rod/run.hpp"
 
 namespace smawave::calibrate {
 
@@ -152,15 +148,6 @@ Quantities reference_quantities(const Scene& s0, const QuantityOptions& o, const
   }
   add_point_stresses(s0, o.point_strains, q);
   return q;
-}
-
-RodResult run_measured(const Scene& s) {
-  io::check_budget(s, io::RunKind::rod);
-  RodResult r = run_rod(s);
-  if (r.solver != "reference" && r.waves.empty() && !r.xt.t.empty()) r.waves = measure_waves(r.xt, s);
-  if (r.solver != "reference") flag_unresolved(r.waves, s);
-  if (!r.reflection.present && !r.xt.t.empty()) r.reflection = measure_reflection(r.xt, r.waves, s);
-  return r;
 }
 
 Quantities rod_quantities(const Scene& s, const RodResult& r) {

@@ -72,10 +72,8 @@ std::vector<double> default_point_strains(const Scene& s);
 // integrator.
 Quantities reference_quantities(const Scene& s, const QuantityOptions& o,
                                 const reference::Curve* dense = nullptr);
-// The wave quantities of a rod run (measured wave table, reflection, gauges).
+// The wave quantities of a rod run (io::run: the measured wave table, reflection, gauges).
 Quantities rod_quantities(const Scene& s, const RodResult& r);
-// A rod run of the scene's solver.rod with its waves measured (as `smawave run`).
-RodResult run_measured(const Scene& s);
 
 // Forward sensitivities of the point ODE by CVODES along a strain-controlled path from 0 to
 // eps_max (> 0 tension, < 0 compression) at |rate|: sigma(eps) and d sigma / d p for each key
