@@ -11,7 +11,8 @@ set(SMAWAVE_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/smawave)
 install(TARGETS smawave EXPORT smawaveTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/smawave DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY cases validation DESTINATION ${SMAWAVE_INSTALL_DATADIR})
-install(FILES scripts/plot_point.py scripts/plot_run.py scripts/plot_study.py
+install(FILES scripts/plot_point.py scripts/plot_run.py scripts/plot_study.py scripts/plot_sensitivity.py
+        scripts/plot_calibration.py
         DESTINATION ${SMAWAVE_INSTALL_DATADIR}/scripts)
 install(EXPORT smawaveTargets NAMESPACE smawave:: DESTINATION ${SMAWAVE_INSTALL_CMAKEDIR})
 
