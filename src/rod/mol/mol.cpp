@@ -257,6 +257,14 @@ RodResult run_mol(const Scene& scene, FieldSink* field_sink) {
   }
   if (unloads && scene.physics.transformation)
     res.notes.push_back("the load decreases: the model has no reverse transformation on unloading");
+  // split's known error (docs/mol.md, "split on flowing material"): between two relaxations the
+  // wave step loads a flowing cell with its elastic modulus, which smears and speeds up the
+  // transformation and plastic fronts at the CFL step, at Table 2's stiffness and below.
+  if (integ == "split" && lay.inelastic())
+    res.notes.push_back("split: the fronts of a flowing material run fast at the CFL step (the wave step "
+                        "loads flowing cells elastically between relaxations: +8.6 % on "
+                        "cases/stiff_mol.toml, docs/mol.md); mol_integrator = \"local\" relaxes "
+                        "within the stages and does not");
   return res;
 }
 

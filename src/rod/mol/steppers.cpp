@@ -366,20 +366,37 @@ class Imex final : public Base {
 };
 
 // ---------------------------------------------------------------------------------------------
+// The zero explicit part of mri's inner stepper (see Mri).
+int rhs_zero(realtype, N_Vector, N_Vector ydot, void*) {
+  N_VConst(0.0, ydot);
+  return 0;
+}
+
 class Mri final : public Base {
  public:
   Mri(RodSystem& sys, SUNContext ctx, N_Vector y0)
       : Base(sys, ctx, "mri"),
         ls_(check_ptr(make_block_linear_solver(ctx), "mol-mri", "SUNLinSolNewEmpty")) {
     const auto F = Family::arkstep;
-    inner_ = ArkMemory(check_ptr(ARKStepCreate(nullptr, rhs_cb<&RodSystem::rhs_relax>, 0.0, y0, ctx),
+    // MRIStep forces the inner ARKStep with the slow tendencies; ARKStep adds that forcing to its
+    // explicit part if it has one and to its implicit part otherwise, where the cell Newton (which
+    // solves the relaxation alone) would not see it. With the cell Newton the inner stepper is
+    // therefore an ImEx ARK whose explicit part is zero: the forcing (a polynomial in t) is taken
+    // explicitly and the implicit stages are the relaxation alone, as in imex (docs/mol.md).
+    const bool cell = CellNewton::applies(sys);
+    inner_ = ArkMemory(check_ptr(ARKStepCreate(cell ? rhs_zero : nullptr, rhs_cb<&RodSystem::rhs_relax>, 0.0, y0, ctx),
                                  "mol-mri", "ARKStepCreate"));
     void* in = inner_.get();
     ck(ARKStepSetErrFile(in, nullptr), F, "ARKStepSetErrFile", 0.0);
     ck(ARKStepSetUserData(in, &cb_), F, "ARKStepSetUserData", 0.0);
     ck(ARKStepSVtolerances(in, rtol_, atol_), F, "ARKStepSVtolerances", 0.0);
-    ck(ARKStepSetLinearSolver(in, ls_, nullptr), F, "ARKStepSetLinearSolver", 0.0);
-    ck(ARKStepSetPreconditioner(in, block_psetup, block_psolve), F, "ARKStepSetPreconditioner", 0.0);
+    if (cell) {
+      ck(ARKStepSetNonlinearSolver(in, cell_newton(ctx, StageOwner::arkstep)), F, "ARKStepSetNonlinearSolver", 0.0);
+      ck(ARKStepSetDeduceImplicitRhs(in, SUNTRUE), F, "ARKStepSetDeduceImplicitRhs", 0.0);
+    } else {
+      ck(ARKStepSetLinearSolver(in, ls_, nullptr), F, "ARKStepSetLinearSolver", 0.0);
+      ck(ARKStepSetPreconditioner(in, block_psetup, block_psolve), F, "ARKStepSetPreconditioner", 0.0);
+    }
     ck(ARKStepSetOrder(in, order_ > 0 ? order_ : 3), F, "ARKStepSetOrder", 0.0);
     ck(ARKStepSetMaxNumSteps(in, budget_), F, "ARKStepSetMaxNumSteps", 0.0);
     if (!inelastic_) ck(ARKStepSetLinear(in, 0), F, "ARKStepSetLinear", 0.0);
@@ -417,6 +434,7 @@ class Mri final : public Base {
     ARKStepGetNumStepAttempts(in, &v); s["step_attempts"] = double(v);
     ARKStepGetNumRhsEvals(in, &v, &w); s["rhs_implicit"] = double(w);
     implicit_stats(in, bs_, s);
+    if (cn_) cn_->stats(s);
     s["slow_step_s"] = sys_.stable_step();
   }
 

@@ -1,4 +1,4 @@
-// The cell-local Newton of imex and bdf (src/rod/mol/cell_newton.hpp) on the stiff
+// The cell-local Newton of imex, mri and bdf (src/rod/mol/cell_newton.hpp) on the stiff
 // transformation scene: the waves against the exact ones, the step count against Table 2's
 // stiffness, and elastic cells that cost no Newton iteration.
 #define BOOST_TEST_MODULE mol_cell_newton
@@ -14,17 +14,20 @@ using namespace smawave;
 using namespace smawave::moltest;
 namespace bdata = boost::unit_test::data;
 
-BOOST_DATA_TEST_CASE(stiff_transformation_is_solved_cell_by_cell, bdata::make({"imex", "bdf"}), integ) {
+BOOST_DATA_TEST_CASE(stiff_transformation_is_solved_cell_by_cell, bdata::make({"imex", "mri", "bdf"}), integ) {
   Scene st = stiff_transformation(200, 0.01e6), t2 = stiff_transformation(200, 10e6);
   st.solver.mol_integrator = t2.solver.mol_integrator = integ;
   const RodResult rs = run_mol(st), r2 = run_mol(t2);
   BOOST_TEST(rs.method.rfind(std::string(integ) + "/", 0) == 0u, rs.method);
   BOOST_TEST(rs.stats.at("cell_newton_cells") > 0.0);
   // Z1 / 1000 costs steps, not failures: before the cell Newton imex exhausted its step budget
-  // here and bdf took 46 s at 1000 cells with a composite 3 % slow (docs/perf/mol.md).
-  BOOST_TEST_MESSAGE(integ << ": steps " << rs.stats.at("steps") << " at Z1 = 0.01 MPa, " << r2.stats.at("steps")
-                           << " at 10 MPa");
-  BOOST_TEST(rs.stats.at("steps") < 3.0 * r2.stats.at("steps"));
+  // here and bdf took 46 s at 1000 cells with a composite 3 % slow; mri's inner ARKStep, with
+  // MRI's forcing in its implicit part and SUNDIALS' Newton, did not finish in 15 min at 1000
+  // cells (docs/perf/mol.md). mri's slow step is the fixed CFL step: its inner steps are compared.
+  const std::string steps = std::string(integ) == "mri" ? "fast_steps" : "steps";
+  BOOST_TEST_MESSAGE(integ << ": " << steps << " " << rs.stats.at(steps) << " at Z1 = 0.01 MPa, "
+                           << r2.stats.at(steps) << " at 10 MPa");
+  BOOST_TEST(rs.stats.at(steps) < 3.0 * r2.stats.at(steps));
   const Profile& p = rs.profiles.at(0);
   const double t = 0.2e-3;
   const double c_pre = (1.0 - crossing(p, 150e6)) / t, c_comp = (1.0 - crossing(p, 500e6)) / t;

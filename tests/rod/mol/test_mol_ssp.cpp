@@ -161,3 +161,21 @@ BOOST_AUTO_TEST_CASE(split_needs_the_nominal_rate_source) {
   s.material.rate_source = RateSource::local;
   BOOST_CHECK_THROW(run_mol(s), InputError);
 }
+
+BOOST_AUTO_TEST_CASE(split_says_its_fronts_run_fast_on_flowing_material) {
+  // docs/mol.md, "split on flowing material": one line naming the reason and local.
+  auto split_note = [](const RodResult& r) {
+    for (const auto& n : r.notes)
+      if (n.rfind("split:", 0) == 0) return n;
+    return std::string{};
+  };
+  Scene s = stiff_transformation(100, 10e6);
+  s.solver.mol_integrator = "split";
+  const std::string n = split_note(run_mol(s));
+  BOOST_TEST(n.find("run fast") != std::string::npos, n);
+  BOOST_TEST(n.find("\"local\"") != std::string::npos, n);
+  BOOST_TEST(n.find('\n') == std::string::npos, n);
+  s.solver.mol_integrator = "local";
+  BOOST_TEST(split_note(run_mol(s)).empty());
+  BOOST_TEST(split_note(run_mol(elastic_scene(100, "split"))).empty());  // nothing flows
+}
