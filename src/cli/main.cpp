@@ -226,6 +226,7 @@ int main(int argc, char** argv) {
     info.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     io::write_manifest(stage.file("manifest.json"), lc, info);
     stage.commit();
+    std::fflush(stdout);  // the tables printed so far come before the notes when both go to one file
     for (const auto& n : notes) std::fprintf(stderr, "smawave: note: %s\n", n.c_str());
     std::printf("wrote %s (%.2f s)\n", stage.final_dir().c_str(), info.wall_s);
     return 0;
