@@ -9,7 +9,6 @@
 
 #include "smawave/core/error.hpp"
 #include "smawave/core/units.hpp"
-#include "smawave/io/budget.hpp"
 #include "smawave/io/fields_hdf5.hpp"
 #include "smawave/io/workflows.hpp"
 
@@ -32,10 +31,9 @@ RodResult run_scene(const LoadedCase& lc, const OutputStage& stage, std::vector<
   const Scene& s = lc.scene;
   // output.fields = "hdf5": the solver streams every snapshot into fields.h5 as it runs.
   std::unique_ptr<Hdf5FieldWriter> fields;
-  if (s.output.fields == "hdf5") {
-    check_budget(s, RunKind::rod);  // before the file is created
+  // The writer creates fields.h5 at the solver's first snapshot, after io::run's budget check.
+  if (s.output.fields == "hdf5")
     fields = std::make_unique<Hdf5FieldWriter>(stage.file("fields.h5"), stage.file("fields.xmf"), lc.resolved_toml);
-  }
   RodResult r = run(s, fields.get());
   if (fields) r.stats["field_snapshots"] = static_cast<double>(fields->snapshots());
   write_run(lc, r, stage);

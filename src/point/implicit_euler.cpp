@@ -236,18 +236,9 @@ class BackwardEuler final : public PointIntegrator {
     double g[2] = {g1, g2};
     double u[2] = {u0_1, u0_2};  // valid when > 0 and consistent with g
     auto power = [](double x, double n) { return n == 3.0 ? x * x * x : std::pow(x, n); };
-    // Safeguard (one active flow): the root of the scalar residual g - h lambda(F(g)) is
-    // bracketed. Its sign tells on which side of the root g lies (it is increasing in g where
-    // F decreases with g: lo < root < hi, lo = 0 at the start since F(0) > 0), and an update
-    // that leaves (lo, hi) is replaced by the bisection of the bracket. Without it, after a
-    // large elastic trial with a tiny Z (700 MPa, Z1 = 0.01 MPa, zero strain rate: the `split`
-    // relaxation of cases/stiff_transformation.toml) the inverted-form update overshot far past
-    // the threshold, the direct form halved g back below it, and the two cycled until the step
-    // was halved 30 times.
-    const int single = act[0] != act[1] ? (act[0] ? 0 : 1) : -1;
-    if (single == 0) return newton_single<0>(s, g1, g2, o, u0_1);
-    if (single == 1) return newton_single<1>(s, g2, g1, o, u0_2);
-    double lo = 0.0, hi = HUGE_VAL;
+    // One active flow: the scalar iteration of newton_single (the 2x2 one below then handles
+    // both flows active, or none).
+    if (act1 != act2) return act1 ? newton_single<0>(s, g1, g2, o, u0_1) : newton_single<1>(s, g2, g1, o, u0_2);
     for (int it = 0; it < opts_.max_iters; ++it) {
       s.eval(g[0], g[1], o);
       ++stats_.rhs_evals;
@@ -262,10 +253,6 @@ class BackwardEuler final : public PointIntegrator {
         if (!act[i]) continue;
         double lam;
         Model1D::overstress(F[i], Z[i], ne[i], p.rate_ref, lam, dl[i]);
-        if (i == single) {
-          if (g[i] > s.h * lam) hi = std::min(hi, g[i]);
-          else lo = std::max(lo, g[i]);
-        }
         stiff[i] = g[i] > 0.0 && s.h * dl[i] * std::abs(Fg[i][i]) > 1.0;
         if (stiff[i]) {
           if (!(u[i] > 0.0)) u[i] = ne[i] == 3.0 ? std::cbrt(g[i] / rh) : std::pow(g[i] / rh, 1.0 / ne[i]);
@@ -315,10 +302,6 @@ class BackwardEuler final : public PointIntegrator {
         } else {
           g[i] = g[i] + dx[i] > 0.0 ? g[i] + dx[i] : 0.5 * g[i];
         }
-        if (i == single && !(g[i] > lo && g[i] < hi) && hi < HUGE_VAL) {
-          g[i] = 0.5 * (lo + hi);
-          u[i] = -1.0;  // recomputed from g if the next iterate is stiff
-        }
         if (!std::isfinite(g[i])) return false;
       }
     }
@@ -339,6 +322,14 @@ class BackwardEuler final : public PointIntegrator {
     if constexpr (I == 0) s.part_p(g_other, o);
     else s.part_tr(g_other, o);
     double g = gi, u = u0;
+    // Safeguard (one active flow): the root of the scalar residual g - h lambda(F(g)) is
+    // bracketed. Its sign tells on which side of the root g lies (it is increasing in g where
+    // F decreases with g: lo < root < hi, lo = 0 at the start since F(0) > 0), and an update
+    // that leaves (lo, hi) is replaced by the bisection of the bracket. Without it, after a
+    // large elastic trial with a tiny Z (700 MPa, Z1 = 0.01 MPa, zero strain rate: the `split`
+    // relaxation of cases/stiff_transformation.toml) the inverted-form update overshot far past
+    // the threshold, the direct form halved g back below it, and the two cycled until the step
+    // was halved 30 times.
     double lo = 0.0, hi = HUGE_VAL;
     for (int it = 0; it < opts_.max_iters; ++it) {
       if constexpr (I == 0) {
