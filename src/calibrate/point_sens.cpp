@@ -24,7 +24,7 @@
 
 #include "smawave/calibrate/calibrate.hpp"
 #include "smawave/core/error.hpp"
-#include "smawave/core/handle.hpp"
+#include "smawave/point/sundials_owners.hpp"
 
 namespace smawave::calibrate {
 
@@ -78,19 +78,14 @@ bool unseen(const std::string& key) {
   return false;
 }
 
-// Owners of the SUNDIALS objects (core/handle.hpp).
-template <class T, void (*Destroy)(T)>
-using Owner = Handle<T, Destroy>;
-void free_context(SUNContext c) { SUNContext_Free(&c); }
-void free_nvector(N_Vector v) { N_VDestroy(v); }
-void free_matrix(SUNMatrix m) { SUNMatDestroy(m); }
-void free_linsol(SUNLinearSolver s) { SUNLinSolFree(s); }
+// Owners of the SUNDIALS objects: the point layer's (point/sundials_owners.hpp), plus the
+// CVODES memory (cvodes.h, which the point layer's private header does not include).
+using detail::Context;
+using detail::LinSol;
+using detail::Matrix;
+using detail::NVector;
 void free_cvodes(void* m) { CVodeFree(&m); }
-using Context = Owner<SUNContext, free_context>;
-using NVector = Owner<N_Vector, free_nvector>;
-using Matrix = Owner<SUNMatrix, free_matrix>;
-using LinSol = Owner<SUNLinearSolver, free_linsol>;
-using CvMem = Owner<void*, free_cvodes>;
+using CvMem = detail::Owner<void*, free_cvodes>;
 
 // The sensitivity vectors (an N_Vector array).
 class VectorArray {
@@ -195,12 +190,7 @@ int roots(double /*t*/, N_Vector y, double* g, void* ud) {
   }
 }
 
-std::string flag_name(int flag) {
-  char* s = CVodeGetReturnFlagName(flag);
-  std::string r = s ? s : "UNKNOWN";
-  std::free(s);
-  return r;
-}
+std::string flag_name(int flag) { return detail::take_name(CVodeGetReturnFlagName(flag)); }
 
 }  // namespace
 
@@ -241,9 +231,7 @@ PointSensitivity point_sensitivity(const Scene& s, const std::vector<std::string
   // the eps_m quotient straddled the kink over the last 4e-5 of strain and was 12% off there).
   for (std::size_t j = 0; j < u.p.size(); ++j) pbar[j] = 1e-3 * (u.p[j] != 0.0 ? std::abs(u.p[j]) : u.map[j]->to_si);
 
-  SUNContext raw = nullptr;
-  if (SUNContext_Create(nullptr, &raw) != 0 || !raw) throw SolverError("cvodes", "SUNContext_Create", -1, "SUN_ERR", 0.0);
-  Context ctx(raw);
+  Context ctx = detail::make_context();
   NVector y(N_VNew_Serial(6, ctx.get())), atol(N_VNew_Serial(6, ctx.get()));
   if (!y.get() || !atol.get()) throw SolverError("cvodes", "N_VNew_Serial", -1, "SUN_ERR_MEM", 0.0);
   N_VConst(0.0, y.get());

@@ -1,5 +1,6 @@
 #pragma once
-// SUNDIALS at the boundary: move-only RAII owners and flag checks (private to the point layer).
+// SUNDIALS at the boundary: the ARKODE/CVODE memories and flag checks (private to the point
+// layer), on the shared owners of smawave/point/sundials_owners.hpp.
 #include <cstdlib>
 #include <exception>
 #include <string>
@@ -17,23 +18,10 @@
 
 #include "smawave/core/error.hpp"
 #include "smawave/core/handle.hpp"
+#include "smawave/point/sundials_owners.hpp"
 #include "smawave/point/integrator.hpp"
 
 namespace smawave::detail {
-
-// Owner of one SUNDIALS handle with a destroy function (core/handle.hpp).
-template <class T, void (*Destroy)(T)>
-using Owner = Handle<T, Destroy>;
-
-inline void free_context(SUNContext c) { SUNContext_Free(&c); }
-inline void free_nvector(N_Vector v) { N_VDestroy(v); }
-inline void free_matrix(SUNMatrix m) { SUNMatDestroy(m); }
-inline void free_linsol(SUNLinearSolver s) { SUNLinSolFree(s); }
-
-using Context = Owner<SUNContext, free_context>;
-using NVector = Owner<N_Vector, free_nvector>;
-using Matrix = Owner<SUNMatrix, free_matrix>;
-using LinSol = Owner<SUNLinearSolver, free_linsol>;
 
 inline void free_arkode(void* mem) { ARKStepFree(&mem); }
 inline void free_erk(void* mem) { ERKStepFree(&mem); }
@@ -41,20 +29,6 @@ inline void free_cvode(void* mem) { CVodeFree(&mem); }
 using ArkMem = Owner<void*, free_arkode>;
 using ErkMem = Owner<void*, free_erk>;
 using CvMem = Owner<void*, free_cvode>;
-
-inline Context make_context() {
-  SUNContext c = nullptr;
-  if (SUNContext_Create(nullptr, &c) != 0 || !c)
-    throw SolverError("sundials", "SUNContext_Create", -1, "SUN_ERR", 0.0);
-  return Context(c);
-}
-
-// Names returned by *GetReturnFlagName are malloc'ed: copy and free.
-inline std::string take_name(char* s) {
-  std::string r = s ? s : "UNKNOWN";
-  std::free(s);
-  return r;
-}
 
 // Exception raised inside a C callback: stored and rethrown after the SUNDIALS call returns.
 struct CallbackGuard {
