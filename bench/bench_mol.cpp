@@ -36,7 +36,7 @@ Scene elastic(int cells, const std::string& integ) {
   s.rod.density = 8000.0;
   s.rod.cells = cells;
   s.loading.history = History({0.0}, {100e6}, false);
-  s.solver.mol_integrator = integ;
+  s.solver.mol_integrator = smawave::parse_name<smawave::MolIntegrator>(integ);
   s.solver.rtol = 1e-6;
   s.output.end_time = 0.3e-3;
   s.output.plots = false;
@@ -49,7 +49,7 @@ Scene fig10(int cells, const std::string& integ) {
   s.physics.rate_dependence = false;  // as cases/fig10_three_wave.toml
   s.rod.cells = cells;
   s.loading.history = History({0.0, 0.075e-3}, {500e6, 1000e6}, false);
-  s.solver.mol_integrator = integ;
+  s.solver.mol_integrator = smawave::parse_name<smawave::MolIntegrator>(integ);
   s.solver.rtol = 1e-4;
   s.output.end_time = 0.3e-3;
   s.output.plots = false;
@@ -72,7 +72,7 @@ void run(benchmark::State& state, const Scene& s) {
   state.counters["steps"] = steps;
   state.counters["cell_updates_per_s"] =
       benchmark::Counter(updates, benchmark::Counter::kIsIterationInvariantRate);
-  state.SetLabel(s.solver.mol_integrator);
+  state.SetLabel(smawave::name_of(s.solver.mol_integrator));
 }
 
 // The case files as `smawave run` reads them (plots off).
@@ -98,7 +98,7 @@ void MpmFig10(benchmark::State& state) {
     const smawave::RodResult r = smawave::run_rod(s);
     benchmark::DoNotOptimize(r.xt.stress.data());
   }
-  state.SetLabel("mpm/" + s.solver.point_integrator);
+  state.SetLabel("mpm/" + smawave::name_of(s.solver.point_integrator));
 }
 
 void Elastic(benchmark::State& state) {

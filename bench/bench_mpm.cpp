@@ -52,7 +52,7 @@ template <int Shape>
 void BM_mpm_elastic(benchmark::State& st) {
   static const char* shapes[] = {"gimp", "linear", "bspline2"};
   Scene s = elastic(static_cast<int>(st.range(0)));
-  s.solver.mpm_shape = shapes[Shape];
+  s.solver.mpm_shape = smawave::parse_name<smawave::MpmShape>(shapes[Shape]);
   st.SetLabel(shapes[Shape]);
   double updates = 0, cpu = 0;
   for (auto _ : st) {

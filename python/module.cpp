@@ -16,6 +16,7 @@
 #include "smawave/io/case.hpp"
 #include "smawave/io/output.hpp"
 #include "smawave/io/workflows.hpp"
+#include "smawave/rod/run.hpp"
 
 namespace py = pybind11;
 using namespace smawave;
@@ -36,7 +37,7 @@ py::dict case_dict(const io::LoadedCase& lc) {
   d["name"] = lc.scene.name;
   d["title"] = lc.scene.title;
   d["source"] = lc.scene.source;
-  d["solver"] = lc.scene.solver.rod;
+  d["solver"] = name_of(lc.scene.solver.rod);
   d["resolved_toml"] = lc.resolved_toml;
   d["resolved_json"] = lc.resolved_json;
   return d;
@@ -176,8 +177,8 @@ PYBIND11_MODULE(_core, m) {
         }, py::arg("path"), py::arg("overrides"));
   m.def("run", [](const std::string& path, const std::vector<std::string>& overrides) {
           const auto lc = load(path, overrides);
-          if (lc.scene.output.fields != "none")
-            throw InputError(lc.scene.source, "output.fields", lc.scene.output.fields,
+          if (lc.scene.output.fields != FieldFormat::none)
+            throw InputError(lc.scene.source, "output.fields", config::name_of(lc.scene.output.fields),
                              "smawave.run returns the fields as arrays and writes no file; fields.h5 is "
                              "written by the command `smawave run`");
           RodResult r;

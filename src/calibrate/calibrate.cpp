@@ -31,6 +31,7 @@
 #include "smawave/core/text.hpp"
 #include "smawave/io/output.hpp"
 #include "smawave/io/workflows.hpp"
+#include "smawave/rod/run.hpp"
 
 namespace smawave::calibrate {
 
@@ -311,7 +312,7 @@ Fit calibrate(const CaseSource& src, const std::vector<std::string>& specs, cons
   if (!o.check.empty()) {
     // The final check: a full rod run at the fitted values, its measured quantities beside the model's.
     Scene s = fit.fitted.scene;
-    s.solver.rod = o.check;
+    s.solver.rod = id_of(rod_solvers(), o.check, "--check");
     const Quantities qr = rod_quantities(s, io::run(s));
     fit.check_solver = o.check;
     for (const auto& row : fit.residuals) {

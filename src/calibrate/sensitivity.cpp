@@ -21,6 +21,7 @@
 #include "smawave/io/output.hpp"
 #include "smawave/io/workflows.hpp"
 #include "smawave/reference/reference.hpp"
+#include "smawave/rod/run.hpp"
 
 namespace smawave::calibrate {
 
@@ -132,8 +133,8 @@ SensitivityTable sensitivity(const CaseSource& src, const std::vector<std::strin
   const std::vector<double> strains = o.point_strains.empty() ? default_point_strains(s0) : o.point_strains;
   for (double e : strains)
     if (e == 0.0) throw InputError("--strains", "point_stress", "0", "a point strain must not be zero");
-  std::string rod = o.rod.empty() ? s0.solver.rod : o.rod;
-  if (rod != "mpm" && rod != "mol" && rod != "reference" && rod != "none")
+  std::string rod = o.rod.empty() ? name_of(s0.solver.rod) : o.rod;
+  if (rod != "none" && !find_entry(rod_solvers(), rod))
     throw InputError("--rod", "--rod", rod, "expected mpm, mol, reference or none");
 
   // Steps: p (1 +- h), or +-h for a zero value; a side the schema refuses or a solver cannot do is
@@ -207,7 +208,7 @@ SensitivityTable sensitivity(const CaseSource& src, const std::vector<std::strin
     none.waves = false;
     auto with_rod = [&](const Scene& s) {
       Scene r = s;
-      r.solver.rod = rod;
+      r.solver.rod = id_of(rod_solvers(), rod, "--rod");
       return r;
     };
     Quantities base_rod, base_bb, base_pt;

@@ -1,6 +1,6 @@
 smawave_layer(io
-  SOURCES case.cpp budget.cpp output.cpp process.cpp workflows.cpp commands.cpp study.cpp validate.cpp fields_hdf5.cpp
-  DEPENDS analysis
+  SOURCES budget.cpp output.cpp process.cpp workflows.cpp commands.cpp study.cpp validate.cpp fields_hdf5.cpp
+  DEPENDS analysis config
   LIBS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Boost::headers CLI11::CLI11 Threads::Threads HDF5::HDF5)
 execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short HEAD
   OUTPUT_VARIABLE SMAWAVE_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)

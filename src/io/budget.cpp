@@ -43,13 +43,13 @@ CostEstimate rod_cost(const Scene& s) {
   const double h = L / cells;
   const double dxt = s.output.xt_interval > 0.0 ? s.output.xt_interval : T / 300.0;
   const double snapshots = std::floor(T / dxt) + 1.0;
-  const std::string& solver = s.solver.rod;
+  const RodSolver solver = s.solver.rod;
   std::vector<Component> parts;
   const double gauges = static_cast<double>(s.output.gauges.size());
   const double ptimes = static_cast<double>(std::max<std::size_t>(1, s.output.profile_times.size()));
   const std::string xt_key = s.output.xt_interval > 0.0 ? "output.xt_interval_ms" : "rod.cells";
   const std::string pp_key = s.output.profile_points > 0 ? "output.profile_points" : "rod.cells";
-  if (solver == "reference") {
+  if (solver == RodSolver::reference) {
     const double nxt = s.output.xt_interval > 0.0 ? std::max(2.0, snapshots) : 201.0;
     const double npts = s.output.profile_points > 0 ? s.output.profile_points : std::max(cells, 200.0);
     const double columns = s.output.xt_columns > 0 ? s.output.xt_columns : 200.0;
@@ -58,8 +58,8 @@ CostEstimate rod_cost(const Scene& s) {
     c.steps = 0.0;
   } else {
     double dt = 0.0;
-    const double particles = solver == "mpm" ? cells * s.rod.particles_per_cell : cells;
-    if (solver == "mpm") {
+    const double particles = solver == RodSolver::mpm ? cells * s.rod.particles_per_cell : cells;
+    if (solver == RodSolver::mpm) {
       const double a = s.solver.mpm_viscosity_linear + s.solver.mpm_viscosity_extrema;
       const double stable = h / (C * (std::sqrt(1.0 + a * a) + a));
       dt = s.solver.dt > 0.0 ? s.solver.dt : s.rod.cfl * stable;
@@ -81,15 +81,15 @@ CostEstimate rod_cost(const Scene& s) {
     const double npts = s.output.profile_points > 0 ? s.output.profile_points : particles;
     parts.push_back({ptimes * npts * 4.0 * kDouble, pp_key, "the profiles"});
     c.cell_steps = particles * c.steps;
-    if (s.output.fields == "hdf5") {
+    if (s.output.fields == FieldFormat::hdf5) {
       // fields.h5 before compression: per snapshot and point seven float64 fields, the int8
       // stage and (MPM) the position; snapshots every field_interval_ms or every step.
       const double fi = s.output.field_interval;
       const double snaps = (fi > 0.0 ? std::floor(T / fi) : c.steps) + 1.0;
-      c.disk_bytes = snaps * particles * (7.0 * kDouble + 1.0 + (solver == "mpm" ? kDouble : 0.0));
+      c.disk_bytes = snaps * particles * (7.0 * kDouble + 1.0 + (solver == RodSolver::mpm ? kDouble : 0.0));
       c.disk_key = fi > 0.0 ? "output.field_interval_ms" : "output.fields";
     }
-    if (s.solver.dt > 0.0 && solver == "mpm") c.steps_key = "solver.dt_us";
+    if (s.solver.dt > 0.0 && solver == RodSolver::mpm) c.steps_key = "solver.dt_us";
     else if (snapshots > T / dt) c.steps_key = "output.xt_interval_ms";
     else if (s.rod.cfl < 0.05) c.steps_key = "rod.cfl";
     else if (cells > 20000) c.steps_key = "rod.cells";

@@ -32,7 +32,7 @@ RodResult run_scene(const LoadedCase& lc, const OutputStage& stage, std::vector<
   // output.fields = "hdf5": the solver streams every snapshot into fields.h5 as it runs.
   std::unique_ptr<Hdf5FieldWriter> fields;
   // The writer creates fields.h5 at the solver's first snapshot, after io::run's budget check.
-  if (s.output.fields == "hdf5")
+  if (s.output.fields == FieldFormat::hdf5)
     fields = std::make_unique<Hdf5FieldWriter>(stage.file("fields.h5"), stage.file("fields.xmf"), lc.resolved_toml);
   RodResult r = run(s, fields.get());
   if (fields) r.stats["field_snapshots"] = static_cast<double>(fields->snapshots());

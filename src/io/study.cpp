@@ -96,8 +96,12 @@ std::string num(double v) {
 
 std::string csv_text(const std::string& s) { return csv_field(s); }
 
-bool is_fixed_step(const std::string& method) { return method == "semi-implicit" || method == "return-map"; }
-bool is_arkode(const std::string& method) { return method.rfind("arkode-", 0) == 0; }
+// Traits from the point integrator registry (point/integrator.hpp).
+const PointTraits& traits(const std::string& method) {
+  return point_integrator_entry(id_of(point_integrators(), method, "solver.point_integrator")).traits;
+}
+bool is_fixed_step(const std::string& method) { return traits(method).fixed_step; }
+bool is_arkode(const std::string& method) { return traits(method).package == SundialsPackage::arkode; }
 
 // ---------------------------------------------------------------------------------------------
 // Point level: a strain path driven by advance() calls of a macro step.
@@ -253,12 +257,12 @@ RodOut run_rod_safely(const Scene& s) {
     for (const auto& g : o.r.gauges)
       for (std::size_t i = 0; i < g.stress.size(); ++i)
         if (!std::isfinite(g.stress[i]))
-          throw SolverError(s.solver.rod, "output", 0, "NON_FINITE", g.t[i],
+          throw SolverError(name_of(s.solver.rod), "output", 0, "NON_FINITE", g.t[i],
                             fmt::format("first non-finite gauge stress at x = {:g} m", g.x));
     for (const auto& pr : o.r.profiles)
       for (std::size_t i = 0; i < pr.stress.size(); ++i)
         if (!std::isfinite(pr.stress[i]))
-          throw SolverError(s.solver.rod, "output", 0, "NON_FINITE", pr.t,
+          throw SolverError(name_of(s.solver.rod), "output", 0, "NON_FINITE", pr.t,
                             fmt::format("first non-finite profile stress at x = {:g} m", pr.x[i]));
   } catch (...) {
     o.failed = true;
@@ -387,8 +391,8 @@ Scene study_scene(const Scene& base) {
 
 Scene with_mol(Scene s, const std::string& integ, int cells, double rtol) {
   const double ratio = s.solver.rtol > 0.0 ? s.solver.atol / s.solver.rtol : 1e-3;
-  s.solver.rod = "mol";
-  s.solver.mol_integrator = integ;
+  s.solver.rod = RodSolver::mol;
+  s.solver.mol_integrator = id_of(mol_integrators(), integ, "solver.mol_integrator");
   s.rod.cells = cells;
   s.solver.rtol = rtol;
   s.solver.atol = rtol * ratio;
@@ -396,11 +400,11 @@ Scene with_mol(Scene s, const std::string& integ, int cells, double rtol) {
 }
 
 Scene with_mpm(Scene s, const std::string& point_integ, int cells) {
-  s.solver.rod = "mpm";
+  s.solver.rod = RodSolver::mpm;
   // The MPM rod caps its step at the x-t snapshot interval (auto: end_time / 300); the study wants
   // the step the CFL factor gives, so the snapshots (unused here) are made sparse.
   s.output.xt_interval = std::max(s.output.xt_interval, s.output.end_time / 15.0);
-  s.solver.point_integrator = point_integ;
+  s.solver.point_integrator = id_of(point_integrators(), point_integ, "solver.point_integrator");
   s.rod.cells = cells;
   return s;
 }
@@ -417,8 +421,8 @@ Levels levels(const LoadedCase& lc, const StudyOptions& opt, std::vector<std::st
     throw InputError("", "--level", opt.level, "expected point, rod or all");
   if (opt.level != "point" && !has_rod(lc.scene))
     notes.push_back("study: " + lc.scene.source + " has no [loading] history: the rod level is skipped");
-  if (lc.scene.output.fields != "none")  // a study runs hundreds of variants: no fields for each
-    notes.push_back("study: output.fields = \"" + lc.scene.output.fields +
+  if (lc.scene.output.fields != FieldFormat::none)  // a study runs hundreds of variants: no fields for each
+    notes.push_back("study: output.fields = \"" + config::name_of(lc.scene.output.fields) +
                     "\" is for `smawave run`; a study writes no full fields");
   return {opt.level != "rod", opt.level != "point" && has_rod(lc.scene)};
 }
@@ -515,8 +519,8 @@ std::vector<WorkPrecisionRow> study_work_precision(const LoadedCase& lc, const S
     tasks.push_back({"rod " + base.name + " reference", [&] {
                        if (base.physics.elastic()) {
                          Scene s = base;
-                         s.solver.rod = "reference";
-                         s.solver.backbone = "rate_independent";  // elastic: the backbone is a line
+                         s.solver.rod = RodSolver::reference;
+                         s.solver.backbone = Backbone::rate_independent;  // elastic: the backbone is a line
                          rod_ref = run_rod_safely(s);
                          rod_ref_what = "exact reference (run_reference)";
                        } else {
@@ -795,16 +799,16 @@ std::vector<StabilityRow> study_stability(const LoadedCase& lc, const StudyOptio
                          return "failed: " + mol_ref_what[v];
                        }});
     tasks.push_back({"rod mpm reference cfl=0.1", [&] {
-                       Scene s = with_mpm(base, base.solver.point_integrator, cells);
+                       Scene s = with_mpm(base, name_of(base.solver.point_integrator), cells);
                        s.rod.cfl = 0.1;
                        mpm_ref = run_rod_safely(s);
                        return short_status(mpm_ref.failed, mpm_ref.message);
                      }});
     for (double c : cfls) {
-      Scene s = with_mpm(base, base.solver.point_integrator, cells);
+      Scene s = with_mpm(base, name_of(base.solver.point_integrator), cells);
       s.rod.cfl = c;
       s.solver.force_dt = true;
-      rjobs.push_back({"mpm", base.solver.point_integrator, "cfl", c, 0, s, {}});
+      rjobs.push_back({"mpm", name_of(base.solver.point_integrator), "cfl", c, 0, s, {}});
     }
     for (const auto& m : mmethods) {
       for (const auto& sw : physics_sweeps) {

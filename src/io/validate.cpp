@@ -20,6 +20,7 @@
 #include <toml++/toml.h>
 
 #include "smawave/analysis/fronts.hpp"
+#include "smawave/config/toml.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/core/task_pool.hpp"
 #include "smawave/core/text.hpp"
@@ -27,6 +28,7 @@
 #include "smawave/core/units.hpp"
 #include "smawave/io/commands.hpp"
 #include "smawave/io/workflows.hpp"
+#include "smawave/rod/run.hpp"
 
 namespace smawave::io {
 namespace fs = std::filesystem;
@@ -34,7 +36,13 @@ using nlohmann::json;
 
 namespace {
 
-const std::vector<std::string> kSolvers = {"reference", "mpm", "mol"};
+// The suite's solvers, from the rod solver registry: the exact reference first, then the others.
+const std::vector<std::string> kSolvers = [] {
+  std::vector<std::string> v{name_of(RodSolver::reference)};
+  for (const auto& e : rod_solvers())
+    if (e.id != RodSolver::reference) v.emplace_back(e.name);
+  return v;
+}();
 
 // Suite reading ------------------------------------------------------------------------------
 
@@ -150,13 +158,7 @@ Suite load_suite(const std::string& path) {
   Suite s;
   s.path = path;
   s.text = ss.str();
-  toml::table root;
-  try {
-    root = toml::parse(s.text, path);
-  } catch (const toml::parse_error& e) {
-    throw InputError(path, fmt::format("line {}, column {}", e.source().begin.line, e.source().begin.column), "",
-                     fmt::format("TOML syntax error: {}", e.description()));
-  }
+  toml::table root = config::parse_toml(s.text, path);
   rd.known(root, "", {"title", "solvers", "set", "resolution", "solver", "tolerance", "scene", "ratio", "figure"});
   s.title = rd.str(root, "title", "title", false, "smawave validation suite");
   s.solvers = rd.strings(root, "solvers", "solvers");

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "smawave/core/error.hpp"
+#include "smawave/core/registry.hpp"
 #include "smawave/core/units.hpp"
 #include "smawave/material/params.hpp"
 
@@ -78,11 +79,19 @@ MaterialParams compression() {
 }
 }  // namespace
 
-std::vector<std::string> preset_names() { return {"niti-tension", "niti-compression"}; }
+namespace {
+constexpr PresetEntry kPresets[] = {
+    {"niti-tension", "Cui et al. 2018, Table 2 (tension)", tension},
+    {"niti-compression", "Cui et al. 2018, Table 3 (compression)", compression},
+};
+}  // namespace
+
+std::span<const PresetEntry> presets() { return kPresets; }
+
+std::vector<std::string> preset_names() { return names_of(presets()); }
 
 MaterialParams preset(const std::string& name) {
-  if (name == "niti-tension") return tension();
-  if (name == "niti-compression") return compression();
+  if (const auto* e = find_entry(presets(), name)) return e->make();
   std::string known;
   for (const auto& n : preset_names()) known += (known.empty() ? "" : ", ") + n;
   throw InputError("", "material.preset", name, "unknown preset (known: " + known + ")");

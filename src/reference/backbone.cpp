@@ -258,9 +258,9 @@ Curve driven_backbone(const Model1D& model, const PointIntegratorOptions& opts, 
 Curve scene_backbone(const Scene& scene, double sigma_cap, double eps_cap, double sigma_need) {
   const Model1D model(scene.material, scene.physics);
   const Thresholds th = model.thresholds(std::abs(scene.material.nominal_strain_rate));
-  if (scene.solver.backbone == "rate_independent")
+  if (scene.solver.backbone == Backbone::rate_independent)
     return rate_independent_backbone(scene.material, scene.physics, th, sigma_cap, eps_cap);
-  if (scene.solver.backbone == "driven") {
+  if (scene.solver.backbone == Backbone::driven) {
     // Drive to eps = 0.15 first; if that stays below the stress the scene needs, go further.
     double eps_max = std::min(eps_cap, 0.15);
     for (;;) {
@@ -270,8 +270,7 @@ Curve scene_backbone(const Scene& scene, double sigma_cap, double eps_cap, doubl
       eps_max = std::min(2.0 * eps_max, eps_cap);
     }
   }
-  throw InputError(scene.source, "solver.backbone", scene.solver.backbone,
-                   "expected \"driven\" or \"rate_independent\"");
+  throw InternalError("scene_backbone: a backbone without a branch");
 }
 
 }  // namespace smawave::reference

@@ -81,14 +81,14 @@ ReferenceValidity reference_validity(const Scene& s) {
   const double sigma_s = s.material.sigma_s0_tr;
   double z = ph.transformation ? s.material.Z1 : 0.0;
   if (ph.plasticity) z = std::max(z, s.material.Z2);
-  if (s.solver.backbone == "rate_independent" && z <= kExactOverstress * sigma_s)
+  if (s.solver.backbone == Backbone::rate_independent && z <= kExactOverstress * sigma_s)
     return {true, fmt::format("exact in the rate-independent limit: overstress scale {:g} MPa is at most {:g} of "
                               "sigma_s0 = {:g} MPa",
                               units::Pa_to_MPa(z), kExactOverstress, units::Pa_to_MPa(sigma_s))};
   return {false, fmt::format("not exact for this scene: the solution on the {} backbone (the rate-independent "
                              "p-system of that curve); the viscous law (overstress scale {:g} MPa) spreads fronts into "
                              "relaxation waves whose speeds the backbone does not give",
-                             s.solver.backbone, units::Pa_to_MPa(z))};
+                             name_of(s.solver.backbone), units::Pa_to_MPa(z))};
 }
 
 namespace {
@@ -134,7 +134,7 @@ RodResult run_reference(const Scene& sc, const ref::Curve& dense) {
     throw InputError(sc.source, traction_key(sc), fmt::format("{:g}", units::Pa_to_MPa(sgn * load_max)),
                      fmt::format("the load exceeds the largest stress of the {} backbone ({:g} MPa): no "
                                  "monotone-loading state carries it",
-                                 sc.solver.backbone, units::Pa_to_MPa(sgn * dense.sigma.back())));
+                                 name_of(sc.solver.backbone), units::Pa_to_MPa(sgn * dense.sigma.back())));
   const ref::Curve poly = ref::make_polygon(dense, sc.solver.reference_segments);
 
   ref::TrackingProblem tp;
@@ -168,7 +168,7 @@ RodResult run_reference(const Scene& sc, const ref::Curve& dense) {
 
   RodResult out;
   out.solver = "reference";
-  out.method = "front-tracking/" + sc.solver.backbone + "/" +
+  out.method = "front-tracking/" + name_of(sc.solver.backbone) + "/" +
                std::to_string(poly.size() - 1) + "-segments";
   const int npts = sc.output.profile_points > 0 ? sc.output.profile_points : std::max(sc.rod.cells, 200);
   std::vector<double> grid(static_cast<std::size_t>(npts));
@@ -264,7 +264,7 @@ RodResult run_reference(const Scene& sc, const ref::Curve& dense) {
   out.stats["backbone_max_stress_MPa"] = units::Pa_to_MPa(dense.sigma.back());
   out.stats["unloading_violations"] = static_cast<double>(tr.violations.size());
 
-  out.notes.push_back("reference: entropy solution of the p-system on the " + sc.solver.backbone +
+  out.notes.push_back("reference: entropy solution of the p-system on the " + name_of(sc.solver.backbone) +
                       " backbone of monotone loading (front tracking on " +
                       std::to_string(poly.size() - 1) + " segments)");
   if (!tr.violations.empty()) {

@@ -1,5 +1,5 @@
 smawave_layer(rod
-  SOURCES run.cpp
+  SOURCES run.cpp registry.cpp
   DEPENDS reference)
 # MPM and MOL each own their subdirectory and add their sources to this target.
 add_subdirectory(mpm)

@@ -7,17 +7,40 @@
 
 namespace smawave {
 
+namespace {
+
+RodResult run_reference_rod(const Scene& scene, FieldSink* fields) {
+  if (fields)  // the case loader refuses this; a scene built in code may still ask
+    throw InputError(scene.source, "output.fields", "\"hdf5\"",
+                     "the exact reference has no cells or particles to write (full fields: mpm or mol)");
+  return run_reference(scene);
+}
+
+constexpr std::string_view kMpmVariants[] = {"solver.point_integrator", "solver.mpm_update", "solver.mpm_shape",
+                                             "solver.mpm_traction", "solver.mpm_strain", "solver.point_batch"};
+constexpr std::string_view kMolVariants[] = {"solver.mol_integrator", "solver.mol_scheme", "solver.mol_limiter",
+                                             "solver.mol_ssp", "solver.point_integrator"};
+constexpr std::string_view kReferenceVariants[] = {"solver.backbone", "solver.reference_segments"};
+
+constexpr RodSolverEntry kRodSolvers[] = {
+    {RodSolver::mpm, "mpm", kMpmVariants, true, run_mpm},
+    {RodSolver::mol, "mol", kMolVariants, true, run_mol},
+    {RodSolver::reference, "reference", kReferenceVariants, false, run_reference_rod},
+};
+
+}  // namespace
+
+std::span<const RodSolverEntry> rod_solvers() { return kRodSolvers; }
+
+const std::vector<std::string>& rod_solver_names() {
+  static const std::vector<std::string> names = names_of(rod_solvers());
+  return names;
+}
+
+std::string name_of(RodSolver id) { return name_of(rod_solvers(), id); }
+
 RodResult run_rod(const Scene& scene, FieldSink* fields) {
-  if (scene.solver.rod == "mpm") return run_mpm(scene, fields);
-  if (scene.solver.rod == "mol") return run_mol(scene, fields);
-  if (scene.solver.rod == "reference") {
-    if (fields)
-      throw InputError(scene.source, "output.fields", "\"hdf5\"",
-                       "the exact reference has no cells or particles to write (full fields: mpm or mol)");
-    return run_reference(scene);
-  }
-  throw InputError(scene.source, "solver.rod", scene.solver.rod,
-                   "unknown rod solver (known: mpm, mol, reference)");
+  return entry_of(rod_solvers(), scene.solver.rod).run(scene, fields);
 }
 
 }  // namespace smawave

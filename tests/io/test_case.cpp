@@ -6,6 +6,7 @@
 #include "smawave/core/error.hpp"
 #include "smawave/io/case.hpp"
 #include "smawave/io/output.hpp"
+#include "smawave/rod/run.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -80,8 +81,8 @@ BOOST_AUTO_TEST_CASE(overrides_by_dotted_path) {
                                       "rod.cells=64"});
   BOOST_TEST(lc.scene.material.E_A == 60000e6);
   BOOST_TEST(!lc.scene.physics.plasticity);
-  BOOST_TEST(lc.scene.solver.rod == "mol");
-  BOOST_TEST(lc.scene.solver.point_integrator == "cvode-bdf");
+  BOOST_TEST(name_of(lc.scene.solver.rod) == "mol");
+  BOOST_TEST(name_of(lc.scene.solver.point_integrator) == "cvode-bdf");
   BOOST_TEST(lc.scene.output.gauges.size() == 2u);
   BOOST_TEST(lc.scene.rod.cells == 64);
   BOOST_TEST(lc.resolved_toml.find("E_A_MPa = 60000") != std::string::npos);
@@ -215,7 +216,7 @@ BOOST_AUTO_TEST_CASE(the_template_is_a_case_with_every_default) {
   const Scene defaults;
   BOOST_TEST(lc.scene.material.E_A == defaults.material.E_A);
   BOOST_TEST(lc.scene.rod.cells == defaults.rod.cells);
-  BOOST_TEST(lc.scene.solver.mol_integrator == defaults.solver.mol_integrator);
+  BOOST_TEST(name_of(lc.scene.solver.mol_integrator) == name_of(defaults.solver.mol_integrator));
   BOOST_TEST(lc.scene.limits.memory_GiB == defaults.limits.memory_GiB);
   for (const auto& k : io::known_keys())
     if (k != "loading.values_m_per_s") BOOST_TEST(io::case_template().find("\n" + k.substr(k.find('.') + 1) + " = ") != std::string::npos, k);

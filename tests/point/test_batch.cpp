@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "smawave/core/registry.hpp"
 #include "smawave/point/integrator.hpp"
 
 using namespace smawave;
@@ -25,7 +26,7 @@ struct Path {
 // n points on the same path at strain rates spread by +-20 % around `rate`, advanced by calls
 // of dt = 0.1 us until the slowest reaches the end strain; returns the stress history of every
 // point at every call (point-major).
-std::vector<double> run(const Model1D& m, const char* name, const PointIntegratorOptions& o,
+std::vector<double> run(const Model1D& m, std::string_view name, const PointIntegratorOptions& o,
                         bool batched, const Path& p, int n, int calls) {
   auto it = make_point_integrator(name, m, o);
   std::vector<State1D> y(static_cast<std::size_t>(n));
@@ -98,6 +99,11 @@ void compare(const Path& p, bool rate_dependence) {
 
 }  // namespace
 
+// The integrators that batch (the registry's trait; point/integrator.hpp).
+std::vector<std::string> batchable_names() {
+  return names_where(point_integrators(), [](const PointIntegratorEntry& e) { return e.traits.batchable; });
+}
+
 BOOST_AUTO_TEST_CASE(batched_error_no_larger_than_per_point_fig8) { compare(kFig8, false); }
 BOOST_AUTO_TEST_CASE(batched_error_no_larger_than_per_point_fig16) { compare(kFig16, true); }
 
@@ -105,7 +111,7 @@ BOOST_AUTO_TEST_CASE(batched_tightens_with_the_tolerance) {
   const Model1D m(preset("niti-tension"), Physics{true, true, false});
   const int calls = 400;
   const auto ref = run(m, "arkode-dirk", opts(1e-11, false), false, kFig8, 4, calls);
-  for (const char* name : {"arkode-dirk", "arkode-erk", "cvode-bdf"}) {
+  for (const auto& name : batchable_names()) {
     const double e6 = max_rel(run(m, name, opts(1e-5, true), true, kFig8, 4, calls), ref);
     const double e9 = max_rel(run(m, name, opts(1e-9, true), true, kFig8, 4, calls), ref);
     BOOST_TEST_INFO(name << " " << e6 << " " << e9);
@@ -125,7 +131,7 @@ BOOST_AUTO_TEST_CASE(mixed_batch_elastic_onset_plastic) {
   for (int k = 0; k < 1100; ++k) per->advance(d, 1000.0, 1e-7, &hd);
   std::vector<State1D> y0{a, b, c, d};
   const std::vector<double> rate{1000.0, 2000.0, 1100.0, 900.0};
-  for (const char* name : {"arkode-dirk", "arkode-erk", "cvode-bdf"}) {
+  for (const auto& name : batchable_names()) {
     auto it = make_point_integrator(name, m, opts(1e-9, true));
     std::vector<State1D> y = y0, z = y0;
     std::vector<State1D*> yp{&y[0], &y[1], &y[2], &y[3]};

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "smawave/core/error.hpp"
+#include "smawave/core/registry.hpp"
 #include "smawave/point/driver.hpp"
 #include "print.hpp"
 
@@ -15,10 +16,16 @@ using namespace smawave;
 namespace bdata = boost::unit_test::data;
 
 namespace {
-const std::vector<std::string> kNames = {"arkode-dirk", "arkode-erk", "cvode-bdf",
-                                         "semi-implicit", "return-map"};
+// The documented names (README, docs/model.md), pinned once; every other test iterates the registry.
+const std::vector<std::string> kDocumentedNames = {"arkode-dirk", "arkode-erk", "cvode-bdf",
+                                                   "semi-implicit", "return-map"};
+const std::vector<std::string>& kNames = point_integrator_names();
 
-bool fixed_method(const std::string& n) { return n == "semi-implicit" || n == "return-map"; }
+bool fixed_method(const std::string& n) { return point_integrator_entry(parse_name<PointMethod>(n)).traits.fixed_step; }
+// The integrators on SUNDIALS (ARKODE, CVODE).
+std::vector<std::string> sundials_names() {
+  return names_where(point_integrators(), [](const auto& e) { return e.traits.package != SundialsPackage::none; });
+}
 
 // "Tight": SUNDIALS rtol 1e-12 (atol scaled alike); backward Euler with 1e-7 strain per call.
 PointIntegratorOptions tight() {
@@ -51,8 +58,14 @@ double max_rel_diff(const std::vector<PointRow>& a, const std::vector<PointRow>&
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(registry_names_and_errors) {
-  BOOST_TEST(point_integrator_names() == kNames, boost::test_tools::per_element());
+  BOOST_TEST(point_integrator_names() == kDocumentedNames, boost::test_tools::per_element());
   const Model1D m(preset("niti-tension"), Physics{});
+  // Each entry makes the integrator it names; by id and by name alike.
+  for (const auto& e : point_integrators()) {
+    BOOST_TEST(make_point_integrator(e.id, m, PointIntegratorOptions{})->name() == e.name);
+    BOOST_TEST(make_point_integrator(e.name, m, PointIntegratorOptions{})->name() == e.name);
+    BOOST_TEST(name_of(e.id) == std::string(e.name));
+  }
   try {
     make_point_integrator("cvode-bfd", m, PointIntegratorOptions{});
     BOOST_FAIL("no throw");
@@ -267,8 +280,7 @@ BOOST_AUTO_TEST_CASE(return_map_tangent_is_consistent) {
   }
 }
 
-BOOST_DATA_TEST_CASE(failure_is_a_solver_error_and_keeps_the_state,
-                     bdata::make({"arkode-dirk", "arkode-erk", "cvode-bdf"}), name) {
+BOOST_DATA_TEST_CASE(failure_is_a_solver_error_and_keeps_the_state, bdata::make(sundials_names()), name) {
   const Model1D m(preset("niti-tension"), Physics{true, true, false});
   PointIntegratorOptions o;
   o.max_steps = 2;

@@ -24,7 +24,7 @@ Scene paper_scene(int fig, const std::string& backbone = "rate_independent", dou
   // Eq. (22b) as printed (linear in the rate) raises sigma_f to ~42 GPa at 1000 1/s in
   // tension; the reference scenes use the thresholds at their reference values.
   sc.physics.rate_dependence = false;
-  sc.solver.backbone = backbone;
+  sc.solver.backbone = parse_name<Backbone>(backbone);
   sc.solver.reference_segments = 400;
   const double C1 = std::sqrt(sc.material.E_A / sc.rod.density);
   if (fig == 10) {

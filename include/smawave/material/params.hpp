@@ -1,7 +1,9 @@
 #pragma once
 // Material parameters of the NiTi model (Cui et al., Materials 2018, Tables 2 and 3), in SI.
 // Case-file keys spell the unit (E_A_MPa, ...); the io layer converts. See docs/model.md.
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace smawave {
@@ -48,7 +50,14 @@ struct MaterialParams {
   double T0 = 293.15;           // K, reference temperature of the Table values
 };
 
-// Built-in presets. Throws InputError (key "material.preset") for an unknown name.
+// The registry of built-in presets (material.preset): {name, source, make}.
+struct PresetEntry {
+  std::string_view name;
+  std::string_view source;  // where its values come from
+  MaterialParams (*make)();
+};
+std::span<const PresetEntry> presets();
+// Throws InputError (key "material.preset") for an unknown name.
 MaterialParams preset(const std::string& name);
 std::vector<std::string> preset_names();
 

@@ -11,7 +11,9 @@
 //    controller wanted (not the last step, which was cut to hit the stop time), to start from.
 //  - A failure throws SolverError with the solver's own diagnosis.
 // An integrator object is not thread-safe: use one per thread.
+#include <array>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -83,12 +85,51 @@ class PointIntegrator {
   PointStats stats_;
 };
 
-// Registry. Names: arkode-dirk, arkode-erk, cvode-bdf, semi-implicit, return-map.
-// Throws InputError (key "solver.point_integrator", with the nearest name) for unknown names.
+// The registry of point integrators: one entry per integrator, with its name (what
+// solver.point_integrator spells), its traits and its factory. The schema's choices, --help,
+// `smawave keys`, the studies and the tests read this table; adding an integrator is one entry
+// here, its enum value and its file (docs/architecture.md).
+enum class PointMethod { arkode_dirk, arkode_erk, cvode_bdf, semi_implicit, return_map };
+enum class SundialsPackage { none, arkode, cvode };
+enum class ButcherFamily { none, dirk, erk };  // which ARKODE tables solver.butcher_table takes
+
+struct PointTraits {
+  bool adaptive = false;    // error-controlled step size (rtol, atol)
+  bool implicit = false;    // solves a nonlinear system per step (Newton)
+  // Fixed sub-steps iterated to solver.iter_tol (step halvings on failure): the studies sweep
+  // its step and iter_tol instead of rtol.
+  bool fixed_step = false;
+  SundialsPackage package = SundialsPackage::none;
+  bool batchable = false;   // advance_batch() integrates many points in one solve (point_batch)
+  ButcherFamily tables = ButcherFamily::none;
+};
+
+struct PointIntegratorEntry {
+  PointMethod id;
+  std::string_view name;
+  PointTraits traits;
+  std::unique_ptr<PointIntegrator> (*make)(const Model1D&, const PointIntegratorOptions&);
+};
+std::span<const PointIntegratorEntry> point_integrators();
+const PointIntegratorEntry& point_integrator_entry(PointMethod id);
+std::string name_of(PointMethod id);
+inline std::span<const PointIntegratorEntry> registry_of(PointMethod) { return point_integrators(); }
+
+std::unique_ptr<PointIntegrator> make_point_integrator(PointMethod id, const Model1D& model,
+                                                       const PointIntegratorOptions& opts);
+// By name; throws InputError (key "solver.point_integrator", with the nearest name) for unknown names.
 std::unique_ptr<PointIntegrator> make_point_integrator(std::string_view name, const Model1D& model,
                                                        const PointIntegratorOptions& opts);
+// The registry's names, in table order.
 const std::vector<std::string>& point_integrator_names();
-// ARKODE's Butcher table names: implicit (DIRK, for arkode-dirk) or explicit (ERK, arkode-erk).
+
+// ARKODE's Butcher table names (SUNDIALS 6.4): implicit (DIRK, for arkode-dirk) or explicit
+// (ERK, arkode-erk), checked at load against the integrator's ButcherFamily.
+struct ButcherTableEntry {
+  std::string_view name;
+  ButcherFamily family;
+};
+std::span<const ButcherTableEntry> arkode_tables();
 const std::vector<std::string>& arkode_table_names(bool implicit);
 
 }  // namespace smawave

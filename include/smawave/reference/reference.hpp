@@ -8,11 +8,19 @@
 // Scene.solver.reference_segments segments and solved exactly on it by front tracking
 // (reference/front_tracking.hpp), entropy (Liu) Riemann solutions at every event
 // (reference/riemann.hpp).
+#include <span>
+
+#include "smawave/core/registry.hpp"
 #include "smawave/core/result.hpp"
 #include "smawave/reference/backbone.hpp"
 #include "smawave/scene/scene.hpp"
 
 namespace smawave {
+
+// The registry of backbones (solver.backbone): driven, rate_independent.
+std::span<const NamedChoice<Backbone>> backbones();
+std::string name_of(Backbone b);
+inline std::span<const NamedChoice<Backbone>> registry_of(Backbone) { return backbones(); }
 
 // Solve the scene exactly (front tracking on a piecewise-linear backbone) and sample it at the
 // scene's output times and gauges. Fills, with solver = "reference":

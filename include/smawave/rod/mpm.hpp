@@ -2,6 +2,7 @@
 // The material point method rod of the paper, section 2.6 (issue [mpm]).
 #include "smawave/core/fields.hpp"
 #include "smawave/core/result.hpp"
+#include "smawave/rod/registry.hpp"
 #include "smawave/scene/scene.hpp"
 
 namespace smawave {
@@ -10,7 +11,5 @@ namespace smawave {
 // ...) and SolverError when the run fails (non-finite values, a point integrator failure).
 // fields: the sink of output.fields (nullptr: none), fed as the run goes.
 RodResult run_mpm(const Scene& scene, FieldSink* fields = nullptr);
-// Names of the variants (SolverOptions::mpm_update, mpm_shape).
-const std::vector<std::string>& mpm_update_names();
-const std::vector<std::string>& mpm_shape_names();
+// The names of the variants (solver.mpm_update, mpm_shape, ...): rod/registry.hpp.
 }  // namespace smawave

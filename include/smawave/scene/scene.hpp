@@ -1,6 +1,11 @@
 #pragma once
-// A scene: everything a case file says, as typed SI values. The io layer reads TOML into it
-// (and keeps the fully resolved TOML for the manifest); solvers read only this struct.
+// A scene: everything a case file says, as typed SI values. The config layer reads TOML into it
+// (and keeps the fully resolved TOML for the manifest); solvers read only this struct, whose
+// values are checked at load (src/config) and are not checked again.
+//
+// The choices are enums, not strings. Each enum's registry (its names, traits and what runs it)
+// lives in the family's own layer: PointMethod in point/integrator.hpp, the rod families below in
+// rod/registry.hpp, Backbone in reference/reference.hpp; name_of(value) prints a value back.
 #include <string>
 #include <vector>
 
@@ -21,28 +26,43 @@ struct RodGeometry {
 
 enum class LoadKind { traction, velocity };
 
+// The rod solvers and their variants (registries: rod/registry.hpp, reference/reference.hpp).
+enum class RodSolver { mpm, mol, reference };
+enum class MolIntegrator { erk, imex, mri, bdf, ssp, split, local };
+enum class MolScheme { godunov, muscl };
+// automatic ("auto"): superbee on an elastic scene, vanleer otherwise (docs/mol.md)
+enum class MolLimiter { minmod, mc, vanleer, superbee, hybrid, automatic };
+enum class MolSsp { ssprk104, ssprk33 };
+enum class MpmUpdate { usl, usf, musl };
+enum class MpmShape { linear, gimp, bspline2 };
+enum class MpmTraction { surface, layers, boundary_node };
+enum class MpmStrain { reference, current };
+enum class Backbone { driven, rate_independent };
+enum class FieldFormat { none, hdf5 };
+
 struct Loading {
   LoadKind kind = LoadKind::traction;
   History history;  // Pa (traction) or m/s (velocity), applied at x = L
 };
 
 struct SolverOptions {
-  std::string rod = "mpm";                    // "mpm" | "mol" | "reference"
-  std::string point_integrator = "return-map";
-  std::string mol_integrator = "local";        // docs/mol.md: why local
+  RodSolver rod = RodSolver::mpm;
+  PointMethod point_integrator = PointMethod::return_map;
+  MolIntegrator mol_integrator = MolIntegrator::local;  // docs/mol.md: why local
   PointIntegratorOptions point;               // rtol/atol also used by the point integrator
   double rtol = 1e-6;                         // rod-level (MOL) tolerances
   double atol = 1e-9;                         // rod-level scalar absolute tolerance (scaled)
   // MPM variants
-  std::string mpm_update = "musl";            // "usl" | "usf" | "musl"
+  MpmUpdate mpm_update = MpmUpdate::musl;
   // MPM defaults chosen in docs/mpm.md: GIMP (no cell-crossing noise) and the traction spread
   // over the last cell layer as eq. (48); linear hats and the end node fail on Fig. 10.
-  std::string mpm_shape = "gimp";             // "linear" | "gimp" | "bspline2"
-  std::string mpm_traction = "surface";       // "surface" (force at the rod's end) | "layers" (eq. 48) | "boundary_node"
+  MpmShape mpm_shape = MpmShape::gimp;
+  // surface (force at the rod's end) | layers (eq. 48) | boundary_node
+  MpmTraction mpm_traction = MpmTraction::surface;
   int mpm_traction_layers = 1;                // h of eq. (48)
   // Strain rate handed to the points: "reference" dv/dX (small strain, as section 3.1 and
   // [reference]); "current" dv/dx (eq. 61 literally, a logarithmic strain). docs/mpm.md.
-  std::string mpm_strain = "reference";
+  MpmStrain mpm_strain = MpmStrain::reference;
   double mpm_pic = 0.0;                       // PIC fraction of the particle velocity update
                                               // (0 = FLIP as eq. 57; 1 = PIC)
   // Artificial viscosity q = rho h (c_L C + c_Q h |eps_dot|) eps_dot added to the stress in
@@ -53,12 +73,10 @@ struct SolverOptions {
   bool force_dt = false;                      // allow a step above the stable limit (studies)
   double dt = 0.0;                            // s; 0 = from CFL
   // MOL variants
-  std::string mol_scheme = "muscl";           // "godunov" (1st order) | "muscl" (2nd order)
-  // "minmod" | "mc" | "vanleer" | "superbee" | "hybrid" | "auto" (superbee on an elastic scene,
-  // vanleer otherwise; docs/mol.md)
-  std::string mol_limiter = "auto";
+  MolScheme mol_scheme = MolScheme::muscl;     // godunov (1st order) | muscl (2nd order)
+  MolLimiter mol_limiter = MolLimiter::automatic;
   // Reference
-  std::string backbone = "driven";            // "driven" | "rate_independent"
+  Backbone backbone = Backbone::driven;
   int reference_segments = 400;               // polygon segments of the front-tracking curve
   // MOL absolute tolerances per kind of unknown; 0 = atol times the scene's scale (stress: the
   // load in Pa; velocity: load / Z_A; strains: load / E_A).
@@ -69,7 +87,7 @@ struct SolverOptions {
   // Step budget of one MOL run (all segments); 0 = 20 (ssp, split, local) or 100 (erk, imex,
   // mri, bdf) times the CFL step count T / (rod.cfl dx / c_max), at least 5000 (docs/mol.md).
   long mol_max_steps = 0;
-  std::string mol_ssp = "ssprk104";           // SSP table of mol_integrator = ssp | split
+  MolSsp mol_ssp = MolSsp::ssprk104;          // SSP table of mol_integrator = ssp | split | local
 };
 
 struct PointControl {
@@ -90,7 +108,7 @@ struct OutputOptions {
   // Columns of the x-t field (xt.csv, front analysis); 0 = automatic (MPM, MOL: min(cells, 400);
   // reference: 200). N: N columns, at most one per cell (MOL) or particle (MPM).
   int xt_columns = 0;
-  std::string fields = "none";             // "none" | "hdf5": full fields (docs/outputs.md)
+  FieldFormat fields = FieldFormat::none;  // full fields (docs/outputs.md)
   double field_interval = 0.0;             // s between field snapshots; 0 = every step
   bool plots = true;                       // write PNG figures (needs python3-matplotlib)
 };

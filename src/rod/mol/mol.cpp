@@ -23,11 +23,6 @@
 
 namespace smawave {
 
-const std::vector<std::string>& mol_integrator_names() {
-  static const std::vector<std::string> names{"erk", "imex", "mri", "bdf", "ssp", "split", "local"};
-  return names;
-}
-
 namespace {
 
 struct Event {
@@ -90,11 +85,7 @@ double at_x(const std::vector<double>& xc, const std::vector<double>& f, double 
 }  // namespace
 
 RodResult run_mol(const Scene& scene, FieldSink* field_sink) {
-  const auto& names = mol_integrator_names();
-  const std::string& integ = scene.solver.mol_integrator;
-  if (std::find(names.begin(), names.end(), integ) == names.end())
-    throw InputError(scene.source, "solver.mol_integrator", integ,
-                     "unknown MOL integrator (known: erk, imex, mri, bdf, ssp, split, local)");
+  const std::string integ = name_of(scene.solver.mol_integrator);
   if (!(scene.output.end_time > 0.0))
     throw InputError(scene.source, "output.end_time_ms", fmt::format("{:g}", units::s_to_ms(scene.output.end_time)),
                      "must be positive");
@@ -106,7 +97,7 @@ RodResult run_mol(const Scene& scene, FieldSink* field_sink) {
   mol::Context ctx;
   mol::Vector y(lay.size(), ctx);
   std::fill(y.data(), y.data() + lay.size(), 0.0);
-  auto stepper = mol::make_stepper(integ, sys, ctx, y);
+  auto stepper = mol::make_stepper(scene.solver.mol_integrator, sys, ctx, y);
 
   RodResult res;
   res.solver = "mol";
@@ -260,7 +251,7 @@ RodResult run_mol(const Scene& scene, FieldSink* field_sink) {
   // split's known error (docs/mol.md, "split on flowing material"): between two relaxations the
   // wave step loads a flowing cell with its elastic modulus, which smears and speeds up the
   // transformation and plastic fronts at the CFL step, at Table 2's stiffness and below.
-  if (integ == "split" && lay.inelastic())
+  if (scene.solver.mol_integrator == MolIntegrator::split && lay.inelastic())
     res.notes.push_back("split: the fronts of a flowing material run fast at the CFL step (the wave step "
                         "loads flowing cells elastically between relaxations: +8.6 % on "
                         "cases/stiff_mol.toml, docs/mol.md); mol_integrator = \"local\" relaxes "

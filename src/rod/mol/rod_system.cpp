@@ -7,6 +7,7 @@
 
 #include "smawave/core/error.hpp"
 #include "smawave/core/units.hpp"
+#include "smawave/rod/registry.hpp"
 
 namespace smawave::mol {
 
@@ -15,16 +16,13 @@ namespace {
 enum { S = 0, TR = 1, A = 2, P = 3, B = 4, R = 5 };
 
 Scheme parse_scheme(const Scene& s) {
-  if (s.solver.mol_scheme == "godunov") return Scheme::godunov;
-  if (s.solver.mol_scheme == "muscl") return Scheme::muscl;
-  throw InputError(s.source, "solver.mol_scheme", s.solver.mol_scheme,
-                   "unknown MOL scheme (known: godunov, muscl)");
+  return s.solver.mol_scheme == MolScheme::godunov ? Scheme::godunov : Scheme::muscl;
 }
 
 // "auto" (the default): superbee on an elastic scene, van Leer as soon as a flow is switched on
 // (docs/mol.md, "Limiter").
 std::string resolved_limiter(const Scene& s) {
-  if (s.solver.mol_limiter != "auto") return s.solver.mol_limiter;
+  if (s.solver.mol_limiter != MolLimiter::automatic) return name_of(s.solver.mol_limiter);
   return s.physics.elastic() ? "superbee" : "vanleer";
 }
 
@@ -35,8 +33,7 @@ Limiter parse_limiter(const Scene& s) {
   if (name == "vanleer") return Limiter::vanleer;
   if (name == "superbee") return Limiter::superbee;
   if (name == "hybrid") return Limiter::hybrid;
-  throw InputError(s.source, "solver.mol_limiter", s.solver.mol_limiter,
-                   "unknown limiter (known: minmod, mc, vanleer, superbee, hybrid, auto)");
+  throw InternalError("mol: a limiter without a branch: " + name);
 }
 
 }  // namespace

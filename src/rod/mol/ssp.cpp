@@ -2,6 +2,7 @@
 #include "ssp.hpp"
 
 #include "smawave/core/error.hpp"
+#include "smawave/rod/registry.hpp"
 
 namespace smawave::mol {
 
@@ -55,7 +56,7 @@ SspTable ssprk33() {
 }  // namespace
 
 const std::vector<std::string>& ssp_table_names() {
-  static const std::vector<std::string> n{"ssprk104", "ssprk33"};
+  static const std::vector<std::string> n = names_of(mol_ssp_tables());
   return n;
 }
 

@@ -21,6 +21,7 @@
 #include "block_solver.hpp"
 #include "cell_newton.hpp"
 #include "smawave/point/integrator.hpp"
+#include "smawave/rod/registry.hpp"
 #include "ssp.hpp"
 
 namespace smawave::mol {
@@ -535,7 +536,7 @@ class FixedStep final : public Base {
   FixedStep(RodSystem& sys, SUNContext ctx, N_Vector y0, Mode mode)
       : Base(sys, ctx, mode == Mode::ssp ? "ssp" : mode == Mode::split ? "split" : "local"),
         split_(mode == Mode::split), local_(mode == Mode::local && sys.layout().inelastic()),
-        table_(ssp_table(sys.scene().solver.mol_ssp)), ycur_(sys.layout().size(), ctx),
+        table_(ssp_table(name_of(sys.scene().solver.mol_ssp))), ycur_(sys.layout().size(), ctx),
         yprev_(sys.layout().size(), ctx) {
     const Scene& sc = sys.scene();
     if (split_ && sc.material.rate_source == RateSource::local)
@@ -804,22 +805,22 @@ long step_budget(const RodSystem& sys) {
   const double n = std::ceil(sys.scene().output.end_time / sys.stable_step());
   // The fixed-step integrators take n / C_ssp steps unless the moduli grow; the error-controlled
   // ones legitimately take 10-30 n at tight tolerances on a step load (docs/perf/mol.md).
-  const auto& integ = sys.scene().solver.mol_integrator;
-  const double factor = integ == "ssp" || integ == "split" || integ == "local" ? 20.0 : 100.0;
+  const double factor = mol_integrator_entry(sys.scene().solver.mol_integrator).traits.fixed_step ? 20.0 : 100.0;
   return std::max(5000L, static_cast<long>(factor * n));
 }
 
-std::unique_ptr<Stepper> make_stepper(const std::string& name, RodSystem& sys, SUNContext ctx,
+std::unique_ptr<Stepper> make_stepper(MolIntegrator id, RodSystem& sys, SUNContext ctx,
                                       N_Vector y0) {
-  if (name == "erk") return std::make_unique<Erk>(sys, ctx, y0);
-  if (name == "imex") return std::make_unique<Imex>(sys, ctx, y0);
-  if (name == "mri") return std::make_unique<Mri>(sys, ctx, y0);
-  if (name == "bdf") return std::make_unique<Bdf>(sys, ctx, y0);
-  if (name == "ssp") return std::make_unique<FixedStep>(sys, ctx, y0, Mode::ssp);
-  if (name == "split") return std::make_unique<FixedStep>(sys, ctx, y0, Mode::split);
-  if (name == "local") return std::make_unique<FixedStep>(sys, ctx, y0, Mode::local);
-  throw InputError(sys.scene().source, "solver.mol_integrator", name,
-                   "unknown MOL integrator (known: erk, imex, mri, bdf, ssp, split, local)");
+  switch (id) {  // one case per entry of the registry (rod/registry.cpp); -Wswitch names a missing one
+    case MolIntegrator::erk: return std::make_unique<Erk>(sys, ctx, y0);
+    case MolIntegrator::imex: return std::make_unique<Imex>(sys, ctx, y0);
+    case MolIntegrator::mri: return std::make_unique<Mri>(sys, ctx, y0);
+    case MolIntegrator::bdf: return std::make_unique<Bdf>(sys, ctx, y0);
+    case MolIntegrator::ssp: return std::make_unique<FixedStep>(sys, ctx, y0, Mode::ssp);
+    case MolIntegrator::split: return std::make_unique<FixedStep>(sys, ctx, y0, Mode::split);
+    case MolIntegrator::local: return std::make_unique<FixedStep>(sys, ctx, y0, Mode::local);
+  }
+  throw InternalError("mol: an integrator without a stepper");
 }
 
 }  // namespace smawave::mol

@@ -42,7 +42,7 @@ class Stepper {
 // step count T / stable_step(), at least 5000.
 long step_budget(const RodSystem& sys);
 
-std::unique_ptr<Stepper> make_stepper(const std::string& name, RodSystem& sys, SUNContext ctx,
+std::unique_ptr<Stepper> make_stepper(MolIntegrator id, RodSystem& sys, SUNContext ctx,
                                       N_Vector y0);
 
 }  // namespace smawave::mol

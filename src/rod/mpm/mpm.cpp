@@ -27,6 +27,7 @@
 #include "smawave/core/units.hpp"
 #include "smawave/material/model.hpp"
 #include "smawave/point/integrator.hpp"
+#include "smawave/rod/registry.hpp"
 
 namespace smawave {
 namespace {
@@ -55,19 +56,9 @@ void validate(const Scene& s) {
     throw bad(s, "rod.cfl", std::to_string(r.cfl),
               "a CFL factor above 1 exceeds the stable step (set solver.force_dt to study it)");
   const auto& o = s.solver;
-  if (o.mpm_update != "usl" && o.mpm_update != "usf" && o.mpm_update != "musl")
-    throw bad(s, "solver.mpm_update", o.mpm_update, "unknown update order (known: usl, usf, musl)");
-  if (o.mpm_shape != "linear" && o.mpm_shape != "gimp" && o.mpm_shape != "bspline2")
-    throw bad(s, "solver.mpm_shape", o.mpm_shape,
-              "unknown shape function (known: linear, gimp, bspline2)");
-  if (o.mpm_traction != "boundary_node" && o.mpm_traction != "layers" && o.mpm_traction != "surface")
-    throw bad(s, "solver.mpm_traction", o.mpm_traction,
-              "unknown traction application (known: surface, layers, boundary_node)");
   if (o.mpm_traction_layers < 1 || o.mpm_traction_layers > r.cells)
     throw bad(s, "solver.mpm_traction_layers", std::to_string(o.mpm_traction_layers),
               "must be in 1..rod.cells");
-  if (o.mpm_strain != "reference" && o.mpm_strain != "current")
-    throw bad(s, "solver.mpm_strain", o.mpm_strain, "unknown strain measure (known: reference, current)");
   if (!(o.mpm_viscosity_linear >= 0.0))
     throw bad(s, "solver.mpm_viscosity_linear", std::to_string(o.mpm_viscosity_linear), "must not be negative");
   if (!(o.mpm_viscosity_quadratic >= 0.0))
@@ -77,7 +68,7 @@ void validate(const Scene& s) {
   if (o.dt < 0.0) throw bad(s, "solver.dt_us", fmt::format("{:g}", o.dt * 1e6), "must not be negative");
   if (!(s.output.end_time > 0.0))
     throw bad(s, "output.end_time_ms", std::to_string(s.output.end_time), "must be positive");
-  if (o.mpm_shape == "gimp" && r.particles_per_cell < 2)
+  if (o.mpm_shape == MpmShape::gimp && r.particles_per_cell < 2)
     throw bad(s, "rod.particles_per_cell", std::to_string(r.particles_per_cell),
               "GIMP needs at least 2 particles per cell (particle size <= cell size / 2)");
   if (s.loading.history.empty())
@@ -270,14 +261,14 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
               const std::function<double()>& stored, const std::function<double()>& E_current,
               RodResult res, FieldSink* field_sink) {
   const double L = s.rod.length, rho = s.rod.density, A = s.rod.area;
-  const mpm::Update order = s.solver.mpm_update == "usl"   ? mpm::Update::usl
-                            : s.solver.mpm_update == "usf" ? mpm::Update::usf
-                                                           : mpm::Update::musl;
-  const mpm::TractionMode tmode = s.solver.mpm_traction == "layers"    ? mpm::TractionMode::layers
-                                  : s.solver.mpm_traction == "surface" ? mpm::TractionMode::surface
-                                                                       : mpm::TractionMode::boundary_node;
+  const mpm::Update order = s.solver.mpm_update == MpmUpdate::usl   ? mpm::Update::usl
+                            : s.solver.mpm_update == MpmUpdate::usf ? mpm::Update::usf
+                                                                    : mpm::Update::musl;
+  const mpm::TractionMode tmode = s.solver.mpm_traction == MpmTraction::layers    ? mpm::TractionMode::layers
+                                  : s.solver.mpm_traction == MpmTraction::surface ? mpm::TractionMode::surface
+                                                                                  : mpm::TractionMode::boundary_node;
   const double layer_X0 = L - s.solver.mpm_traction_layers * G.h;
-  mpm::Kernel<Shape> kernel(P, G, order, tmode, layer_X0, s.solver.mpm_strain == "reference");
+  mpm::Kernel<Shape> kernel(P, G, order, tmode, layer_X0, s.solver.mpm_strain == MpmStrain::reference);
   kernel.set_pic_fraction(s.solver.mpm_pic);
   const double cL = s.solver.mpm_viscosity_linear, cQ = s.solver.mpm_viscosity_quadratic,
                cE = s.solver.mpm_viscosity_extrema;
@@ -473,7 +464,7 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
 
 template <class Shape>
 RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res, FieldSink* fields) {
-  const bool ref_vol = s.solver.mpm_strain == "reference";
+  const bool ref_vol = s.solver.mpm_strain == MpmStrain::reference;
   auto volume = [&P, ref_vol](std::size_t p) { return ref_vol ? P.V0[p] : P.V[p]; };
   if (s.physics.elastic()) {
     const double E = s.material.E_A;
@@ -495,9 +486,7 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
                std::vector<double>(P.size(), 0.0)};
   law.E_max = std::max(s.material.E_A, model.modulus(state[0]));
   // Batched point integration for the SUNDIALS integrators (the others gain nothing from it).
-  law.batch = s.solver.point.batch && (s.solver.point_integrator == "arkode-dirk" ||
-                                       s.solver.point_integrator == "arkode-erk" ||
-                                       s.solver.point_integrator == "cvode-bdf");
+  law.batch = s.solver.point.batch && point_integrator_entry(s.solver.point_integrator).traits.batchable;
   auto stored = [&] {
     double U = 0.0;
     for (std::size_t p = 0; p < P.size(); ++p) U += volume(p) * model.stored_energy(state[p]);
@@ -554,25 +543,17 @@ RodResult run_mpm(const Scene& s, FieldSink* fields) {
 
   RodResult res;
   res.solver = "mpm";
-  res.method = s.solver.mpm_update + "/" + s.solver.mpm_shape;
-  res.notes.push_back("mpm: traction at the loaded end applied as '" + s.solver.mpm_traction +
+  res.method = name_of(s.solver.mpm_update) + "/" + name_of(s.solver.mpm_shape);
+  res.notes.push_back("mpm: traction at the loaded end applied as '" + name_of(s.solver.mpm_traction) +
                       "'" +
-                      (s.solver.mpm_traction == "layers"
+                      (s.solver.mpm_traction == MpmTraction::layers
                            ? " over " + std::to_string(s.solver.mpm_traction_layers) + " cell layers"
                            : std::string()) +
-                      "; strain measure '" + s.solver.mpm_strain + "'");
-  if (s.solver.mpm_shape == "linear") return dispatch_law<mpm::Linear>(s, P, G, std::move(res), fields);
-  if (s.solver.mpm_shape == "gimp") return dispatch_law<mpm::Gimp>(s, P, G, std::move(res), fields);
+                      "; strain measure '" + name_of(s.solver.mpm_strain) + "'");
+  if (s.solver.mpm_shape == MpmShape::linear) return dispatch_law<mpm::Linear>(s, P, G, std::move(res), fields);
+  if (s.solver.mpm_shape == MpmShape::gimp) return dispatch_law<mpm::Gimp>(s, P, G, std::move(res), fields);
   return dispatch_law<mpm::BSpline2>(s, P, G, std::move(res), fields);
 }
 
-const std::vector<std::string>& mpm_update_names() {
-  static const std::vector<std::string> v = {"usl", "usf", "musl"};
-  return v;
-}
-const std::vector<std::string>& mpm_shape_names() {
-  static const std::vector<std::string> v = {"linear", "gimp", "bspline2"};
-  return v;
-}
 
 }  // namespace smawave

@@ -6,6 +6,7 @@
 
 #include "smawave/core/result.hpp"
 #include "smawave/material/params.hpp"
+#include "smawave/rod/registry.hpp"
 #include "smawave/scene/scene.hpp"
 
 namespace smawave::moltest {
@@ -28,8 +29,8 @@ inline Scene elastic_scene(int cells, const std::string& integrator, double S = 
   s.rod.cells = cells;
   s.loading.kind = LoadKind::traction;
   s.loading.history = History({0.0}, {S}, false);
-  s.solver.rod = "mol";
-  s.solver.mol_integrator = integrator;
+  s.solver.rod = RodSolver::mol;
+  s.solver.mol_integrator = parse_name<MolIntegrator>(integrator);
   s.solver.rtol = 1e-6;
   s.output.end_time = 1.5 / kC();
   s.output.plots = false;
@@ -54,7 +55,7 @@ inline Scene stiff_transformation(int cells, double Z1) {
   s.rod.density = 6000.0;
   s.rod.cells = cells;
   s.loading.history = History({0.0}, {700e6}, false);
-  s.solver.rod = "mol";
+  s.solver.rod = RodSolver::mol;
   s.output.end_time = 0.2e-3;
   s.output.profile_times = {0.2e-3};
   s.output.plots = false;

@@ -16,7 +16,7 @@ namespace bdata = boost::unit_test::data;
 
 BOOST_DATA_TEST_CASE(stiff_transformation_is_solved_cell_by_cell, bdata::make({"imex", "mri", "bdf"}), integ) {
   Scene st = stiff_transformation(200, 0.01e6), t2 = stiff_transformation(200, 10e6);
-  st.solver.mol_integrator = t2.solver.mol_integrator = integ;
+  st.solver.mol_integrator = t2.solver.mol_integrator = parse_name<MolIntegrator>(integ);
   const RodResult rs = run_mol(st), r2 = run_mol(t2);
   BOOST_TEST(rs.method.rfind(std::string(integ) + "/", 0) == 0u, rs.method);
   BOOST_TEST(rs.stats.at("cell_newton_cells") > 0.0);
@@ -40,7 +40,7 @@ BOOST_AUTO_TEST_CASE(an_elastic_cell_costs_no_newton_iteration) {
   // At 0.05 ms the composite wave has crossed 6 % of the rod: the other cells are elastic (the
   // precursor carries sigma_s, where the transformation does not flow) and are never solved.
   Scene s = stiff_transformation(200, 10e6);
-  s.solver.mol_integrator = "imex";
+  s.solver.mol_integrator = MolIntegrator::imex;
   s.output.end_time = 0.05e-3;
   s.output.profile_times = {0.05e-3};
   const RodResult r = run_mol(s);

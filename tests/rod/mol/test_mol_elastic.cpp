@@ -54,14 +54,11 @@ BOOST_AUTO_TEST_CASE(elastic_scene_has_no_constitutive_unknowns) {
 }
 
 BOOST_AUTO_TEST_CASE(unknown_names_are_input_errors) {
-  Scene s = elastic_scene(20, "rk4");
-  BOOST_CHECK_THROW(run_mol(s), InputError);
-  s.solver.mol_integrator = "erk";
-  s.solver.mol_scheme = "weno";
-  BOOST_CHECK_THROW(run_mol(s), InputError);
-  s.solver.mol_scheme = "muscl";
-  s.solver.mol_limiter = "superbee2";
-  BOOST_CHECK_THROW(run_mol(s), InputError);
+  // Names become enums once, through the registries (the case loader; rod/registry.hpp), so an
+  // unknown name is refused there and never reaches run_mol.
+  BOOST_CHECK_THROW(parse_name<MolIntegrator>("rk4"), InputError);
+  BOOST_CHECK_THROW(parse_name<MolScheme>("weno"), InputError);
+  BOOST_CHECK_THROW(parse_name<MolLimiter>("superbee2"), InputError);
 }
 
 // A smooth pulse sigma(x, t) = g(t - (L - x)/c), g = S sin^2(pi t / tau) for t < tau, travelling
@@ -78,7 +75,7 @@ double pulse_error(const std::string& scheme, int cells) {
     vv.push_back(S * std::pow(std::sin(PI * t / tau), 2));
   }
   s.loading.history = History(tt, vv, true);
-  s.solver.mol_scheme = scheme;
+  s.solver.mol_scheme = parse_name<MolScheme>(scheme);
   s.solver.rtol = 1e-9;
   const double tend = 0.6 / c;
   s.output.end_time = tend;
@@ -120,7 +117,7 @@ BOOST_AUTO_TEST_CASE(observed_order_of_convergence) {
 BOOST_DATA_TEST_CASE(no_overshoot_at_a_shock, bdata::make({"mc", "minmod", "vanleer", "superbee", "hybrid"}), lim) {
   Scene s = elastic_scene(400, "erk");
   const double c = kC(), S = 100e6;
-  s.solver.mol_limiter = lim;
+  s.solver.mol_limiter = parse_name<MolLimiter>(lim);
   s.output.end_time = 0.9 / c;
   s.output.profile_times = {0.3 / c, 0.6 / c, 0.9 / c};
   const RodResult r = run_mol(s);

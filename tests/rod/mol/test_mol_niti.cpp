@@ -28,8 +28,8 @@ Scene fig10(int cells, const std::string& integ) {
   s.physics.rate_dependence = false;
   s.rod.cells = cells;
   s.loading.history = History({0.0, 0.075e-3}, {500e6, 1000e6}, false);
-  s.solver.rod = "mol";
-  s.solver.mol_integrator = integ;
+  s.solver.rod = RodSolver::mol;
+  s.solver.mol_integrator = parse_name<MolIntegrator>(integ);
   s.solver.rtol = 1e-4;
   s.output.end_time = 0.3e-3;
   s.output.profile_times = {0.15e-3, 0.3e-3};
@@ -210,9 +210,9 @@ BOOST_AUTO_TEST_CASE(strong_compression_precursor_sits_at_the_transformation_sta
     s.material.nominal_strain_rate = 1000.0;
     s.rod.cells = 200;
     s.loading.history = History({0.0}, {-1700e6}, false);
-    s.solver.rod = "mol";
-    s.solver.mol_integrator = "bdf";
-    s.solver.mol_limiter = lim;
+    s.solver.rod = RodSolver::mol;
+    s.solver.mol_integrator = MolIntegrator::bdf;
+    s.solver.mol_limiter = parse_name<MolLimiter>(lim);
     s.solver.rtol = 1e-5;
     s.output.end_time = 0.15e-3;
     s.output.profile_times = {0.15e-3};

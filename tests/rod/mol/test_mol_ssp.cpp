@@ -98,7 +98,7 @@ BOOST_AUTO_TEST_CASE(elastic_step_is_sharp_at_the_cfl_step_count) {
   BOOST_TEST(e1 < 6e-4);
   BOOST_TEST(e2 < 7e-4);
   // van Leer everywhere is the less sharp scheme (1.2e-3 and 1.5e-3 measured).
-  s.solver.mol_limiter = "vanleer";
+  s.solver.mol_limiter = MolLimiter::vanleer;
   const RodResult v = run_mol(s);
   BOOST_TEST(step_error(v.profiles[0], 100e6) > 1.5 * e1);
 }
@@ -119,7 +119,7 @@ BOOST_AUTO_TEST_CASE(stiff_transformation_costs_what_table2_stiffness_costs) {
   // the first one's return map (FixedStep::relax_stage); SSPRK(3,3) (c = 0, 1, 1/2) has none.
   BOOST_TEST(st.stats.at("relax_reused") > 0.2 * st.stats.at("relax_cells"));
   Scene s33 = stiff_transformation(100, 10e6);
-  s33.solver.mol_ssp = "ssprk33";
+  s33.solver.mol_ssp = MolSsp::ssprk33;
   const RodResult r33 = run_mol(s33);
   BOOST_TEST(r33.stats.at("relax_cells") > 0.0);
   BOOST_TEST(r33.stats.at("relax_reused") == 0.0);
@@ -157,7 +157,7 @@ BOOST_AUTO_TEST_CASE(an_exhausted_step_budget_is_a_solver_error_with_statistics)
 
 BOOST_AUTO_TEST_CASE(split_needs_the_nominal_rate_source) {
   Scene s = stiff_transformation(20, 10e6);
-  s.solver.mol_integrator = "split";
+  s.solver.mol_integrator = MolIntegrator::split;
   s.material.rate_source = RateSource::local;
   BOOST_CHECK_THROW(run_mol(s), InputError);
 }
@@ -170,12 +170,12 @@ BOOST_AUTO_TEST_CASE(split_says_its_fronts_run_fast_on_flowing_material) {
     return std::string{};
   };
   Scene s = stiff_transformation(100, 10e6);
-  s.solver.mol_integrator = "split";
+  s.solver.mol_integrator = MolIntegrator::split;
   const std::string n = split_note(run_mol(s));
   BOOST_TEST(n.find("run fast") != std::string::npos, n);
   BOOST_TEST(n.find("\"local\"") != std::string::npos, n);
   BOOST_TEST(n.find('\n') == std::string::npos, n);
-  s.solver.mol_integrator = "local";
+  s.solver.mol_integrator = MolIntegrator::local;
   BOOST_TEST(split_note(run_mol(s)).empty());
   BOOST_TEST(split_note(run_mol(elastic_scene(100, "split"))).empty());  // nothing flows
 }

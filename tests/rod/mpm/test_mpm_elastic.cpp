@@ -45,13 +45,12 @@ BOOST_AUTO_TEST_CASE(front_speed_is_the_bar_speed) {
 // Every update order with every shape function carries the front at the bar speed (USL with
 // linear shapes is the exception: see usl_linear_small_mass_instability).
 BOOST_DATA_TEST_CASE(front_speed_every_variant,
-                     bdata::make(std::vector<std::string>{"usl", "usf", "musl"}) *
-                         bdata::make(std::vector<std::string>{"linear", "gimp", "bspline2"}),
+                     bdata::make(names_of(mpm_updates())) * bdata::make(names_of(mpm_shapes())),
                      update, shape) {
   if (update == "usl" && shape == "linear") return;
   Scene s = test::elastic_rod(600, 0.0);
-  s.solver.mpm_update = update;
-  s.solver.mpm_shape = shape;
+  s.solver.mpm_update = parse_name<MpmUpdate>(update);
+  s.solver.mpm_shape = parse_name<MpmShape>(shape);
   const double C = test::elastic_speed();
   const double c = measured_speed(s);
   BOOST_TEST_MESSAGE(update << "/" << shape << ": front speed " << c << " m/s, rel. error "
@@ -66,8 +65,8 @@ BOOST_DATA_TEST_CASE(front_speed_every_variant,
 // crosses the node at x = L after about 1.2e-4 s.
 BOOST_AUTO_TEST_CASE(usl_linear_small_mass_instability) {
   Scene s = test::elastic_rod(600, 2.0e-4);
-  s.solver.mpm_update = "usl";
-  s.solver.mpm_shape = "linear";
+  s.solver.mpm_update = MpmUpdate::usl;
+  s.solver.mpm_shape = MpmShape::linear;
   BOOST_CHECK_THROW(run_mpm(s), SolverError);
   s.output.end_time = 1.0e-4;  // before the crossing: fine
   BOOST_CHECK_NO_THROW(run_mpm(s));
@@ -76,7 +75,7 @@ BOOST_AUTO_TEST_CASE(usl_linear_small_mass_instability) {
 BOOST_AUTO_TEST_CASE(fixed_end_reflection_doubles_the_stress) {
   const double C = test::elastic_speed(), L = 1.0, load = 100e6;
   Scene s = test::elastic_rod(400, 1.5 * L / C, load);
-  s.solver.mpm_shape = "gimp";
+  s.solver.mpm_shape = MpmShape::gimp;
   s.output.gauges = {0.0, 0.5};
   const RodResult r = run_mpm(s);
   // Incident plateau at mid-rod, then the stress at the wall after the reflection.
@@ -95,7 +94,7 @@ BOOST_AUTO_TEST_CASE(energy_balance_elastic) {
   const double C = test::elastic_speed(), L = 1.0, sigma = 100e6, rho = 8000.0;
   for (const char* shape : {"linear", "gimp", "bspline2"}) {
     Scene s = test::elastic_rod(400, 1.8 * L / C, sigma);
-    s.solver.mpm_shape = shape;
+    s.solver.mpm_shape = parse_name<MpmShape>(shape);
     // Linear hats without the extrema-switched viscosity: with the default c_E = 0.5 their
     // cell-crossing noise puts the external work 3.1% off at 1.5 L / C (measured), the balance
     // still within the 1% checked below.
@@ -142,21 +141,11 @@ BOOST_AUTO_TEST_CASE(arrival_time_converges) {
 
 BOOST_AUTO_TEST_CASE(bad_input_is_an_input_error) {
   Scene s = test::elastic_rod(50, 1e-5);
-  {
-    Scene b = s;
-    b.solver.mpm_update = "usx";
-    BOOST_CHECK_THROW(run_mpm(b), InputError);
-  }
-  {
-    Scene b = s;
-    b.solver.mpm_shape = "cubic";
-    BOOST_CHECK_THROW(run_mpm(b), InputError);
-  }
-  {
-    Scene b = s;
-    b.solver.mpm_traction = "somewhere";
-    BOOST_CHECK_THROW(run_mpm(b), InputError);
-  }
+  // Names become enums once, through the registries (the case loader; rod/registry.hpp), so an
+  // unknown name is refused there and never reaches run_mpm.
+  BOOST_CHECK_THROW(parse_name<MpmUpdate>("usx"), InputError);
+  BOOST_CHECK_THROW(parse_name<MpmShape>("cubic"), InputError);
+  BOOST_CHECK_THROW(parse_name<MpmTraction>("somewhere"), InputError);
   {
     Scene b = s;
     b.rod.cells = 0;
@@ -176,7 +165,7 @@ BOOST_AUTO_TEST_CASE(step_above_stable_limit) {
   // Forced (USL, linear): the run goes unstable and stops with a SolverError.
   s.solver.force_dt = true;
   s.rod.cfl = 0.5;
-  s.solver.mpm_update = "usl";
+  s.solver.mpm_update = MpmUpdate::usl;
   s.solver.dt = 1.2 * h / C;
   s.output.end_time = 1e-3;
   s.output.xt_interval = 1e-3;

@@ -108,11 +108,12 @@ BOOST_AUTO_TEST_CASE(every_point_integrator) {
   Scene s = fig10(200);
   s.output.end_time = 0.15e-3;
   s.output.profile_times = {0.15e-3};
-  s.solver.point_integrator = "return-map";
+  s.solver.point_integrator = PointMethod::return_map;
   const RodResult base = run_mpm(s);
   const double W0 = base.energy.back().external_work;
-  for (const char* name : {"return-map", "arkode-dirk", "arkode-erk", "cvode-bdf", "semi-implicit"}) {
-    s.solver.point_integrator = name;
+  for (const auto& entry : point_integrators()) {
+    const std::string name(entry.name);
+    s.solver.point_integrator = entry.id;
     const RodResult r = run_mpm(s);
     const auto& e = r.energy.back();
     BOOST_TEST_MESSAGE(name << ": W " << e.external_work << " J, balance error " << e.balance_error
@@ -125,7 +126,7 @@ BOOST_AUTO_TEST_CASE(every_point_integrator) {
     BOOST_TEST(std::abs(e.balance_error) < 0.02);
     // semi-implicit (eq. 46, one fixed-point pass per step) transforms less here: W is 12%
     // higher at 200 cells; the four others agree within 1%.
-    if (std::string(name) != "semi-implicit")
+    if (name != "semi-implicit")
       BOOST_TEST(std::abs(e.external_work - W0) / W0 < 0.01);
   }
 }
