@@ -450,8 +450,12 @@ const std::vector<Key>& schema() {
                        "time integrator of the method-of-lines rod (local: SSP at the CFL step, flowing cells relaxed per cell)",
                        [](S& s) -> std::string& { return s.solver.mol_integrator; },
                        mol_integrator_names()));
-    k.push_back(choice("solver", "mol_ssp", "SSP Runge-Kutta table of mol_integrator = ssp, split or local",
-                       [](S& s) -> std::string& { return s.solver.mol_ssp; }, {"ssprk104", "ssprk33"}));
+    k.push_back(choice("solver", "mol_ssp",
+                       "SSP Runge-Kutta table of mol_integrator = ssp, split or local (auto: ssprk33 for split, ssprk104 otherwise)",
+                       [](S& s) -> std::string& { return s.solver.mol_ssp; }, {"auto", "ssprk104", "ssprk33"}));
+    k.push_back(number("solver", "mol_split_cfl",
+                       "-, largest c_max h / dx of mol_integrator = split's step while cells flow (0: the SSP step; docs/mol.md)",
+                       [](S& s) -> double& { return s.solver.mol_split_cfl; }, 1.0, nonnegative));
     k.push_back(number("solver", "rtol", "-, relative tolerance (rod integrator and point integrator)",
                        [](S& s) -> double& { return s.solver.rtol; }, 1.0, positive));
     k.push_back(number("solver", "atol", "-, absolute tolerance of the rod integrator (scaled unknowns)",

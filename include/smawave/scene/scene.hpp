@@ -69,7 +69,13 @@ struct SolverOptions {
   // Step budget of one MOL run (all segments); 0 = 20 (ssp, split, local) or 100 (erk, imex,
   // mri, bdf) times the CFL step count T / (rod.cfl dx / c_max), at least 5000 (docs/mol.md).
   long mol_max_steps = 0;
-  std::string mol_ssp = "ssprk104";           // SSP table of mol_integrator = ssp | split
+  // SSP table of mol_integrator = ssp | split | local; "auto": ssprk33 for split (its step is
+  // limited by mol_split_cfl while cells flow, so SSPRK(10,4)'s larger step is of no use there),
+  // ssprk104 for ssp and local.
+  std::string mol_ssp = "auto";
+  // split: while cells flow, the step is at most mol_split_cfl dx / c_max (its relaxations must
+  // come often: docs/mol.md, "split on flowing material"); 0 = the SSP step C_ssp rod.cfl dx / c_max.
+  double mol_split_cfl = 0.1;
 };
 
 struct PointControl {

@@ -18,6 +18,7 @@
 #include "smawave/core/clock.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/core/units.hpp"
+#include "ssp.hpp"
 #include "steppers.hpp"
 #include "sundials_util.hpp"
 
@@ -259,12 +260,16 @@ RodResult run_mol(const Scene& scene, FieldSink* field_sink) {
     res.notes.push_back("the load decreases: the model has no reverse transformation on unloading");
   // split's known error (docs/mol.md, "split on flowing material"): between two relaxations the
   // wave step loads a flowing cell with its elastic modulus, which smears and speeds up the
-  // transformation and plastic fronts at the CFL step, at Table 2's stiffness and below.
-  if (integ == "split" && lay.inelastic())
+  // transformation and plastic fronts when the step is the CFL step, at Table 2's stiffness and
+  // below; solver.mol_split_cfl (0.1 by default) limits the step while cells flow.
+  const double split_cfl = scene.solver.mol_split_cfl;
+  const double ssp_cfl =
+      mol::ssp_table(mol::resolve_ssp_table(scene.solver)).ssp_coefficient * scene.rod.cfl;
+  if (integ == "split" && lay.inelastic() && !(split_cfl > 0.0 && split_cfl < ssp_cfl))
     res.notes.push_back("split: the fronts of a flowing material run fast at the CFL step (the wave step "
                         "loads flowing cells elastically between relaxations: +8.6 % on "
-                        "cases/stiff_mol.toml, docs/mol.md); mol_integrator = \"local\" relaxes "
-                        "within the stages and does not");
+                        "cases/stiff_mol.toml, docs/mol.md); solver.mol_split_cfl = 0.1 (the default) "
+                        "or mol_integrator = \"local\" does not");
   return res;
 }
 

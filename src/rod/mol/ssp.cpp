@@ -59,6 +59,11 @@ const std::vector<std::string>& ssp_table_names() {
   return n;
 }
 
+std::string resolve_ssp_table(const SolverOptions& solver) {
+  if (solver.mol_ssp != "auto") return solver.mol_ssp;
+  return solver.mol_integrator == "split" && solver.mol_split_cfl > 0.0 ? "ssprk33" : "ssprk104";
+}
+
 SspTable ssp_table(const std::string& name) {
   SspTable t;
   if (name == "ssprk104") t = ssprk104();

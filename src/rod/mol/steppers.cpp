@@ -535,7 +535,7 @@ class FixedStep final : public Base {
   FixedStep(RodSystem& sys, SUNContext ctx, N_Vector y0, Mode mode)
       : Base(sys, ctx, mode == Mode::ssp ? "ssp" : mode == Mode::split ? "split" : "local"),
         split_(mode == Mode::split), local_(mode == Mode::local && sys.layout().inelastic()),
-        table_(ssp_table(sys.scene().solver.mol_ssp)), ycur_(sys.layout().size(), ctx),
+        table_(ssp_table(resolve_ssp_table(sys.scene().solver))), ycur_(sys.layout().size(), ctx),
         yprev_(sys.layout().size(), ctx) {
     const Scene& sc = sys.scene();
     if (split_ && sc.material.rate_source == RateSource::local)
@@ -692,6 +692,7 @@ class FixedStep final : public Base {
     s["rhs_explicit"] = double(v); s["rhs_implicit"] = 0; s["err_test_fails"] = 0;
     s["nonlin_iters"] = 0; s["lin_iters"] = 0; s["nonlin_conv_fails"] = 0; s["lin_conv_fails"] = 0;
     s["cfl_number"] = table_.table().ssp_coefficient * sys_.cfl();
+    if (split_) s["steps_split_limited"] = double(split_limited_);
     s["ssp_stages"] = table_.table().stages;
     s["last_step_s"] = h_last_;
     if (point_ && relax_cells_ > 0) {
@@ -706,9 +707,18 @@ class FixedStep final : public Base {
   }
 
  private:
-  double step_size() const {
+  // The SSP step C_ssp rod.cfl dx / c_max; split's at most solver.mol_split_cfl dx / c_max while
+  // the last relaxation found flowing cells (its splitting error grows with the time between two
+  // relaxations, not with the stiffness: docs/mol.md, "split on flowing material").
+  double step_size() {
     const double c = sys_.current_max_speed(ycur_.data());
-    return table_.table().ssp_coefficient * sys_.cfl() * sys_.dx() / c;
+    const double h = table_.table().ssp_coefficient * sys_.cfl() * sys_.dx() / c;
+    const double split_cfl = sys_.scene().solver.mol_split_cfl;
+    if (!(split_ && flowing_ && split_cfl > 0.0)) return h;
+    const double hs = split_cfl * sys_.dx() / c;
+    if (hs >= h) return h;
+    ++split_limited_;
+    return hs;
   }
   void wave_step(double h) {
     void* m = mem_.get();
@@ -732,9 +742,11 @@ class FixedStep final : public Base {
     if (!lay.inelastic()) return;  // an elastic scene has no relaxation and no D, H slots
     double* y = ycur_.data();
     double dis = 0.0, hyp = 0.0;
+    flowing_ = false;
     for (int i = 0; i < lay.cells; ++i) {
       State1D st = sys_.cell_state(y, i);
       if (model.elastic(st, 0.0)) continue;
+      flowing_ = true;
       const State1D s0 = st;
       point_->advance(st, 0.0, dt);
       sys_.set_cell_state(y, i, st);
@@ -765,6 +777,8 @@ class FixedStep final : public Base {
   }
 
   bool split_, local_;
+  bool flowing_ = false;    // split: the last relaxation found a flowing cell
+  long split_limited_ = 0;  // split: steps limited by solver.mol_split_cfl
   double h_now_ = 0.0;
   std::vector<State1D> s0_;
   std::vector<double> eps0_;
@@ -801,10 +815,13 @@ int relax_stage_cb(realtype t, N_Vector y, void* ud) {
 long step_budget(const RodSystem& sys) {
   const long set = sys.scene().solver.mol_max_steps;
   if (set > 0) return set;
-  const double n = std::ceil(sys.scene().output.end_time / sys.stable_step());
-  // The fixed-step integrators take n / C_ssp steps unless the moduli grow; the error-controlled
-  // ones legitimately take 10-30 n at tight tolerances on a step load (docs/perf/mol.md).
+  double n = std::ceil(sys.scene().output.end_time / sys.stable_step());
+  // The fixed-step integrators take n / C_ssp steps unless the moduli grow (split up to
+  // n rod.cfl / mol_split_cfl while cells flow); the error-controlled ones legitimately take
+  // 10-30 n at tight tolerances on a step load (docs/perf/mol.md).
   const auto& integ = sys.scene().solver.mol_integrator;
+  const double split_cfl = sys.scene().solver.mol_split_cfl;
+  if (integ == "split" && split_cfl > 0.0 && split_cfl < sys.cfl()) n *= sys.cfl() / split_cfl;
   const double factor = integ == "ssp" || integ == "split" || integ == "local" ? 20.0 : 100.0;
   return std::max(5000L, static_cast<long>(factor * n));
 }

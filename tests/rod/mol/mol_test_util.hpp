@@ -61,6 +61,29 @@ inline Scene stiff_transformation(int cells, double Z1) {
   return s;
 }
 
+// cases/stiff_mol.toml: Table 2 (tension) with Z1, Z2 100 times smaller, 0.2 m, 100 cells, an
+// 800 MPa step. Exact composite shock (front tracking): 381 -> 772 MPa at 884.2 m/s.
+inline Scene stiff_mol(const std::string& integrator) {
+  Scene s;
+  s.name = "stiff_mol";
+  s.material = preset("niti-tension");
+  s.material.nominal_strain_rate = 1000.0;
+  s.material.Z1 = 0.1e6;
+  s.material.Z2 = 1.7e6;
+  s.physics.rate_dependence = false;
+  s.rod.length = 0.2;
+  s.rod.density = 6450.0;
+  s.rod.cells = 100;
+  s.loading.history = History({0.0}, {800e6}, false);
+  s.solver.rod = "mol";
+  s.solver.mol_integrator = integrator;
+  s.solver.rtol = 1e-5;
+  s.output.end_time = 0.05e-3;
+  s.output.profile_times = {0.025e-3, 0.05e-3};
+  s.output.plots = false;
+  return s;
+}
+
 // x where the profile first reaches `level` coming from the fixed end (linear interpolation).
 inline double crossing(const Profile& p, double level) {
   for (std::size_t i = 1; i < p.x.size(); ++i)

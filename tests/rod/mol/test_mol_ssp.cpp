@@ -163,7 +163,8 @@ BOOST_AUTO_TEST_CASE(split_needs_the_nominal_rate_source) {
 }
 
 BOOST_AUTO_TEST_CASE(split_says_its_fronts_run_fast_on_flowing_material) {
-  // docs/mol.md, "split on flowing material": one line naming the reason and local.
+  // docs/mol.md, "split on flowing material": one line naming the reason and the remedies, when
+  // solver.mol_split_cfl does not limit the step.
   auto split_note = [](const RodResult& r) {
     for (const auto& n : r.notes)
       if (n.rfind("split:", 0) == 0) return n;
@@ -171,11 +172,39 @@ BOOST_AUTO_TEST_CASE(split_says_its_fronts_run_fast_on_flowing_material) {
   };
   Scene s = stiff_transformation(100, 10e6);
   s.solver.mol_integrator = "split";
+  s.solver.mol_split_cfl = 0.0;
   const std::string n = split_note(run_mol(s));
   BOOST_TEST(n.find("run fast") != std::string::npos, n);
   BOOST_TEST(n.find("\"local\"") != std::string::npos, n);
+  BOOST_TEST(n.find("mol_split_cfl") != std::string::npos, n);
   BOOST_TEST(n.find('\n') == std::string::npos, n);
+  s.solver.mol_split_cfl = 0.1;  // the default
+  BOOST_TEST(split_note(run_mol(s)).empty());
+  s.solver.mol_split_cfl = 0.0;
   s.solver.mol_integrator = "local";
   BOOST_TEST(split_note(run_mol(s)).empty());
   BOOST_TEST(split_note(run_mol(elastic_scene(100, "split"))).empty());  // nothing flows
+}
+
+BOOST_AUTO_TEST_CASE(split_limits_its_step_while_cells_flow) {
+  // At the CFL step split's fronts run fast on flowing material (docs/mol.md: +8.6 % on
+  // cases/stiff_mol.toml); with its step limited to 0.1 dx / c_max while cells flow (the
+  // default), the composite shock 381 -> 772 MPa runs at the exact 884.2 m/s within 2 %
+  // (speed of the 590 MPa crossing between the two profiles).
+  auto speed = [](const RodResult& r) {
+    const Profile &a = r.profiles.at(0), &b = r.profiles.at(1);
+    return (crossing(a, 590e6) - crossing(b, 590e6)) / (b.t - a.t);
+  };
+  Scene s = stiff_mol("split");
+  const RodResult r = run_mol(s);
+  BOOST_TEST(r.stats.at("steps_split_limited") > 0.5 * r.stats.at("steps"));
+  BOOST_TEST_MESSAGE("split composite " << speed(r) << " m/s (exact 884.2)");
+  BOOST_TEST(std::abs(speed(r) / 884.2 - 1.0) < 0.02);
+  s.solver.mol_split_cfl = 0.0;  // the CFL step
+  const RodResult r0 = run_mol(s);
+  BOOST_TEST_MESSAGE("split at the CFL step " << speed(r0) << " m/s");
+  BOOST_TEST(speed(r0) / 884.2 - 1.0 > 0.02);  // 906.4 m/s here; the wave table says 960.1
+  BOOST_TEST(r0.stats.at("steps_split_limited") == 0.0);
+  // Before anything flows the step is the SSP step: an elastic scene is never limited.
+  BOOST_TEST(run_mol(elastic_scene(100, "split")).stats.at("steps_split_limited") == 0.0);
 }
