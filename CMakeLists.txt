@@ -23,6 +23,7 @@ include(cmake/Dependencies.cmake)
 include(cmake/Layers.cmake)
 
 add_subdirectory(src/core)
+add_subdirectory(src/sundials)
 add_subdirectory(src/material)
 add_subdirectory(src/point)
 add_subdirectory(src/scene)

@@ -2,6 +2,10 @@
 # Defines the static library smawave_NAME. DEPENDS lists lower layers (by short name); linking
 # to a higher layer is impossible because its target does not exist yet when this one is defined.
 # Every layer is installed and exported as smawave::NAME (cmake/Install.cmake).
+# The order (CMakeLists.txt adds them so, lowest first):
+#   core -> sundials -> material -> point -> scene -> reference -> rod -> analysis -> io -> calibrate -> cli
+# sundials (the RAII owners, flag checks and callback guard of every SUNDIALS user) depends on core
+# only; point, rod and calibrate reach SUNDIALS through it.
 set(SMAWAVE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 function(smawave_layer name)
   cmake_parse_arguments(L "" "" "SOURCES;DEPENDS;LIBS" ${ARGN})

@@ -24,7 +24,9 @@
 
 #include "smawave/calibrate/calibrate.hpp"
 #include "smawave/core/error.hpp"
-#include "smawave/point/sundials_owners.hpp"
+#include "smawave/sundials/callback.hpp"
+#include "smawave/sundials/check.hpp"
+#include "smawave/sundials/owners.hpp"
 
 namespace smawave::calibrate {
 
@@ -78,14 +80,13 @@ bool unseen(const std::string& key) {
   return false;
 }
 
-// Owners of the SUNDIALS objects: the point layer's (point/sundials_owners.hpp), plus the
-// CVODES memory (cvodes.h, which the point layer's private header does not include).
-using detail::Context;
-using detail::LinSol;
-using detail::Matrix;
-using detail::NVector;
-void free_cvodes(void* m) { CVodeFree(&m); }
-using CvMem = detail::Owner<void*, free_cvodes>;
+// Owners of the SUNDIALS objects: the SUNDIALS layer's (smawave/sundials/owners.hpp); the CVODES
+// memory is named here, where cvodes.h (not the layer's cvode.h) declares CVodeFree.
+using sundials::Context;
+using sundials::LinSol;
+using sundials::Matrix;
+using sundials::NVector;
+using CvMem = sundials::Memory<CVodeFree>;
 
 // The sensitivity vectors (an N_Vector array).
 class VectorArray {
@@ -112,7 +113,7 @@ struct UserData {
   double eps_dot = 0.0;
   std::vector<double> p;  // SI values; CVODES perturbs them in its difference quotients
   std::vector<const MaterialKey*> map;
-  std::exception_ptr error;
+  sundials::CallbackGuard guard;  // no exception crosses into CVODES
   // Each mode's right-hand side is smooth: before saturation the flow's rates at |eps_tr| >=
   // eps_m are those just below it (a continuous extension, so that CVODES' Newton iterations and
   // difference quotients never see the switch); after the root the transformation flow is off.
@@ -136,22 +137,19 @@ struct UserData {
 // No exception crosses into C: stored and rethrown after CVODE returns.
 int rhs(double /*t*/, N_Vector y, N_Vector ydot, void* ud) {
   auto* u = static_cast<UserData*>(ud);
-  try {
+  return u->guard([&] {
     State1D d;
     u->rates(State1D::unpack(N_VGetArrayPointer(y)), d);
     d.store(N_VGetArrayPointer(ydot));
     for (int i = 0; i < 6; ++i)
       if (!std::isfinite(N_VGetArrayPointer(ydot)[i])) return 1;  // recoverable: a smaller step
     return 0;
-  } catch (...) {
-    u->error = std::current_exception();
-    return -1;
-  }
+  });
 }
 
 int jac(double /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* ud, N_Vector, N_Vector, N_Vector) {
   auto* u = static_cast<UserData*>(ud);
-  try {
+  return u->guard([&] {
     Physics ph = u->phys;
     if (u->saturated) ph.transformation = false;
     const Model1D m(u->params(), ph);
@@ -160,10 +158,7 @@ int jac(double /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* ud, N_Vect
     for (int i = 0; i < 6; ++i)
       for (int j = 0; j < 6; ++j) SM_ELEMENT_D(J, i, j) = a[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
     return 0;
-  } catch (...) {
-    u->error = std::current_exception();
-    return -1;
-  }
+  });
 }
 
 // The stage boundaries of monotone loading: transformation onset (F_tr = 0), saturation
@@ -179,18 +174,13 @@ double event_g(int k, const State1D& y, const MaterialParams& mp, const Physics&
 
 int roots(double /*t*/, N_Vector y, double* g, void* ud) {
   auto* u = static_cast<UserData*>(ud);
-  try {
+  return u->guard([&] {
     const State1D s = State1D::unpack(N_VGetArrayPointer(y));
     const MaterialParams mp = u->params();
     for (int k = 0; k < kEvents; ++k) g[k] = u->done[static_cast<std::size_t>(k)] ? 1.0 : event_g(k, s, mp, u->phys, u->eps_dot);
     return 0;
-  } catch (...) {
-    u->error = std::current_exception();
-    return -1;
-  }
+  });
 }
-
-std::string flag_name(int flag) { return detail::take_name(CVodeGetReturnFlagName(flag)); }
 
 }  // namespace
 
@@ -231,7 +221,7 @@ PointSensitivity point_sensitivity(const Scene& s, const std::vector<std::string
   // the eps_m quotient straddled the kink over the last 4e-5 of strain and was 12% off there).
   for (std::size_t j = 0; j < u.p.size(); ++j) pbar[j] = 1e-3 * (u.p[j] != 0.0 ? std::abs(u.p[j]) : u.map[j]->to_si);
 
-  Context ctx = detail::make_context();
+  Context ctx = sundials::make_context();
   NVector y(N_VNew_Serial(6, ctx.get())), atol(N_VNew_Serial(6, ctx.get()));
   if (!y.get() || !atol.get()) throw SolverError("cvodes", "N_VNew_Serial", -1, "SUN_ERR_MEM", 0.0);
   N_VConst(0.0, y.get());
@@ -245,8 +235,8 @@ PointSensitivity point_sensitivity(const Scene& s, const std::vector<std::string
   void* m = cv.get();
   double t = 0.0;
   auto check = [&](int flag, const char* fn) {
-    if (u.error) std::rethrow_exception(std::exchange(u.error, nullptr));
-    if (flag < 0) throw SolverError("cvodes", fn, flag, flag_name(flag), t);
+    u.guard.rethrow_if_any();
+    sundials::check(flag, sundials::Family::cvode, "cvodes", fn, t);
   };
   check(CVodeInit(m, rhs, 0.0, y.get()), "CVodeInit");
   check(CVodeSetUserData(m, &u), "CVodeSetUserData");

@@ -1,9 +1,8 @@
 smawave_layer(point
-  SOURCES registry.cpp sundials_integrators.cpp batch.cpp task_local_nls.cpp stage_newton.cpp implicit_euler.cpp driver.cpp
-  DEPENDS material
+  SOURCES registry.cpp sundials_integrators.cpp batch.cpp stage_newton.cpp implicit_euler.cpp driver.cpp
+  DEPENDS material sundials
   LIBS SUNDIALS::arkode_shared SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
        SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
        SUNDIALS::sunmatrixband_shared SUNDIALS::sunlinsolband_shared)
-# CVODES (not CVODE): the calibrate layer integrates forward sensitivities with CVODES, and CVODE
-# and CVODES export the same CVode* symbols, so the whole program links CVODES, which is a
-# superset of CVODE with the same API (cvode/cvode.h calls resolve to it).
+# The SUNDIALS owners, flag checks, callback guard and task-local nonlinear solver come from the
+# sundials layer (src/sundials, which says why the program links CVODES and not CVODE).

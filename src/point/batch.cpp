@@ -17,8 +17,8 @@
 
 #include "common.hpp"
 #include "smawave/core/small_lu.hpp"
-#include "smawave/point/task_local_nls.hpp"
-#include "sundials_util.hpp"
+#include "smawave/sundials/task_local_nls.hpp"
+#include "arkode_options.hpp"
 
 namespace smawave::detail {
 
@@ -94,7 +94,7 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
     stats.lin_setups += nls_jac_ - nls_jac0;
     stats.error_test_fails += c.netf;
     stats.conv_fails += c.ncf;
-    if (flag < 0) throw SolverError(name_, evolve_name(), flag, flag_name(flag), t);
+    if (flag < 0) sundials::check(flag, family(), name_, evolve_name(), t);
     for (std::size_t i = 0; i < m; ++i) {
       State1D s = State1D::unpack(v + B * i);
       snap_saturation(model_, s);
@@ -136,7 +136,7 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
   };
 
   void check(int flag, const char* fn) const {
-    if (flag < 0) throw SolverError(name_, fn, flag, "flag " + std::to_string(flag), 0.0);
+    if (flag < 0) sundials::check(flag, Family::other, name_, fn, 0.0);  // "flag <value>"
   }
 
   void build(std::size_t cap) {
@@ -227,10 +227,8 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
   const char* evolve_name() const noexcept {
     return kind_ == BatchKind::dirk ? "ARKStepEvolve" : kind_ == BatchKind::erk ? "ERKStepEvolve" : "CVode";
   }
-  std::string flag_name(int flag) const {
-    if (kind_ == BatchKind::dirk) return take_name(ARKStepGetReturnFlagName(flag));
-    if (kind_ == BatchKind::erk) return take_name(ERKStepGetReturnFlagName(flag));
-    return take_name(CVodeGetReturnFlagName(flag));
+  Family family() const noexcept {
+    return kind_ == BatchKind::dirk ? Family::arkstep : kind_ == BatchKind::erk ? Family::erkstep : Family::cvode;
   }
 
   // Counter differences since the last call (cumulative in ARKODE after Reset; CVodeReInit zeroes).
@@ -267,7 +265,7 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
 
   static int rhs(sunrealtype, N_Vector yv, N_Vector ydot, void* user) {
     auto* self = static_cast<Engine*>(user);
-    try {
+    return self->guard_([&] {
       const double* y = NV_DATA_S(yv);
       double* f = NV_DATA_S(ydot);
       for (std::size_t k = 0; k < self->m_; ++k) {
@@ -278,10 +276,7 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
       }
       std::fill(f + B * self->m_, f + B * self->cap_, 0.0);
       return 0;
-    } catch (...) {
-      self->guard_.error = std::current_exception();
-      return -1;
-    }
+    });
   }
 
   // Task-local Newton (task_local_nls.hpp): every block solves r_b(c) = c - gamma f_b(pred_b + c)

@@ -9,7 +9,7 @@
 
 #include "smawave/core/error.hpp"
 #include "smawave/core/small_lu.hpp"
-#include "smawave/point/task_local_nls.hpp"
+#include "smawave/sundials/task_local_nls.hpp"
 
 namespace smawave {
 

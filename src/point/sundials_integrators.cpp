@@ -14,6 +14,8 @@
 #include <arkode/arkode_arkstep.h>
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
 
 #include <algorithm>
 #include <cmath>
@@ -21,7 +23,7 @@
 
 #include "batch.hpp"
 #include "common.hpp"
-#include "sundials_util.hpp"
+#include "arkode_options.hpp"
 
 namespace smawave::detail {
 
@@ -59,7 +61,7 @@ class SundialsBase : public PointIntegrator {
       const int flag = evolve(dt, t);
       guard_.rethrow_if_any();
       collect();
-      if (flag < 0) throw SolverError(std::string(name()), evolve_name(), flag, flag_name(flag), t);
+      if (flag < 0) sundials::check(flag, family(), std::string(name()), evolve_name(), t);
       if (flag != root_flag() || t >= dt) break;
       // Restart at the switch: the right-hand side changes its form here.
       double* v = N_VGetArrayPointer(y_.get());
@@ -134,23 +136,20 @@ class SundialsBase : public PointIntegrator {
 
   static int rhs(sunrealtype, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<SundialsBase*>(user);
-    try {
+    return self->guard_([&] {
       const State1D s = State1D::unpack(N_VGetArrayPointer(y));
       State1D d;
       self->model_.rates(s, self->eps_dot_, d);
       if (!finite(d)) return 1;  // recoverable: the solver retries with a smaller step
       d.store(N_VGetArrayPointer(ydot));
       return 0;
-    } catch (...) {
-      self->guard_.error = std::current_exception();
-      return -1;
-    }
+    });
   }
 
   static int jac(sunrealtype, N_Vector y, N_Vector, SUNMatrix J, void* user, N_Vector, N_Vector,
                  N_Vector) {
     auto* self = static_cast<SundialsBase*>(user);
-    try {
+    return self->guard_([&] {
       const State1D s = State1D::unpack(N_VGetArrayPointer(y));
       Jacobian6 a;
       self->model_.jacobian(s, self->eps_dot_, a);
@@ -163,15 +162,12 @@ class SundialsBase : public PointIntegrator {
         }
       }
       return 0;
-    } catch (...) {
-      self->guard_.error = std::current_exception();
-      return -1;
-    }
+    });
   }
 
   static int roots_fn(sunrealtype, N_Vector y, sunrealtype* g, void* user) {
     auto* self = static_cast<SundialsBase*>(user);
-    try {
+    return self->guard_([&] {
       const State1D s = State1D::unpack(N_VGetArrayPointer(y));
       const Model1D& m = self->model_;
       const Thresholds th = m.thresholds_for(self->eps_dot_);
@@ -180,14 +176,11 @@ class SundialsBase : public PointIntegrator {
       g[1] = ph.plasticity ? m.F_p(s, th) : 1.0;
       g[2] = ph.transformation ? std::abs(s.eps_tr) - m.params().eps_m : 1.0;
       return 0;
-    } catch (...) {
-      self->guard_.error = std::current_exception();
-      return -1;
-    }
+    });
   }
 
   void check(int flag, const char* fn) const {
-    if (flag < 0) throw SolverError(std::string(name()), fn, flag, flag_name(flag), 0.0);
+    if (flag < 0) sundials::check(flag, family(), std::string(name()), fn, 0.0);
   }
   void set_roots(bool on) {
     if (on == roots_on_) return;
@@ -199,7 +192,7 @@ class SundialsBase : public PointIntegrator {
   virtual int evolve(double tout, double& t) = 0;
   virtual void collect() = 0;  // add the solver counters of the last segment to stats_
   virtual void root_init(int n) = 0;
-  virtual std::string flag_name(int flag) const = 0;
+  virtual Family family() const noexcept = 0;  // the flag-name table of its SUNDIALS calls
   virtual const char* evolve_name() const noexcept = 0;
   virtual int root_flag() const noexcept = 0;
 
@@ -285,9 +278,7 @@ class ArkodeDirk final : public SundialsBase {
     check(ARKStepRootInit(mem_.get(), n, n > 0 ? roots_fn : nullptr), "ARKStepRootInit");
     if (n > 0) check(ARKStepSetNoInactiveRootWarn(mem_.get()), "ARKStepSetNoInactiveRootWarn");
   }
-  std::string flag_name(int flag) const override {
-    return take_name(ARKStepGetReturnFlagName(flag));
-  }
+  Family family() const noexcept override { return Family::arkstep; }
   const char* evolve_name() const noexcept override { return "ARKStepEvolve"; }
   int root_flag() const noexcept override { return ARK_ROOT_RETURN; }
 
@@ -336,9 +327,7 @@ class ArkodeErk final : public SundialsBase {
     check(ERKStepRootInit(mem_.get(), n, n > 0 ? roots_fn : nullptr), "ERKStepRootInit");
     if (n > 0) check(ERKStepSetNoInactiveRootWarn(mem_.get()), "ERKStepSetNoInactiveRootWarn");
   }
-  std::string flag_name(int flag) const override {
-    return take_name(ERKStepGetReturnFlagName(flag));
-  }
+  Family family() const noexcept override { return Family::erkstep; }
   const char* evolve_name() const noexcept override { return "ERKStepEvolve"; }
   int root_flag() const noexcept override { return ARK_ROOT_RETURN; }
 
@@ -396,9 +385,7 @@ class CvodeBdf final : public SundialsBase {
     check(CVodeRootInit(mem_.get(), n, n > 0 ? roots_fn : nullptr), "CVodeRootInit");
     if (n > 0) check(CVodeSetNoInactiveRootWarn(mem_.get()), "CVodeSetNoInactiveRootWarn");
   }
-  std::string flag_name(int flag) const override {
-    return take_name(CVodeGetReturnFlagName(flag));
-  }
+  Family family() const noexcept override { return Family::cvode; }
   const char* evolve_name() const noexcept override { return "CVode"; }
   int root_flag() const noexcept override { return CV_ROOT_RETURN; }
 

@@ -27,7 +27,7 @@
 #include "rod_system.hpp"
 #include "smawave/point/integrator.hpp"
 #include "smawave/point/stage_newton.hpp"
-#include "smawave/point/task_local_nls.hpp"
+#include "smawave/sundials/task_local_nls.hpp"
 
 namespace smawave::mol {
 

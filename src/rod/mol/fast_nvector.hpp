@@ -9,8 +9,18 @@
 // fallback they replace.
 #include <nvector/nvector_serial.h>
 
+#include "smawave/sundials/owners.hpp"
+
 namespace smawave::mol {
 
 void use_fast_ops(N_Vector v) noexcept;
+
+// A serial vector of n entries with the fast operations (and so every clone the integrators
+// make of it). Failure: SolverError("mol", "N_VNew_Serial").
+inline sundials::NVector fast_vector(sunindextype n, SUNContext ctx) {
+  sundials::NVector v = sundials::make_serial(n, ctx, "mol");
+  use_fast_ops(v);
+  return v;
+}
 
 }  // namespace smawave::mol

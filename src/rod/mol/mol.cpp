@@ -18,8 +18,8 @@
 #include "smawave/core/clock.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/core/units.hpp"
+#include "fast_nvector.hpp"
 #include "steppers.hpp"
-#include "sundials_util.hpp"
 
 namespace smawave {
 
@@ -103,10 +103,10 @@ RodResult run_mol(const Scene& scene, FieldSink* field_sink) {
 
   mol::RodSystem sys(scene);
   const auto& lay = sys.layout();
-  mol::Context ctx;
-  mol::Vector y(lay.size(), ctx);
+  const sundials::Context ctx = sundials::make_context("mol");
+  const sundials::NVector y = mol::fast_vector(lay.size(), ctx.get());
   std::fill(y.data(), y.data() + lay.size(), 0.0);
-  auto stepper = mol::make_stepper(integ, sys, ctx, y);
+  auto stepper = mol::make_stepper(integ, sys, ctx.get(), y);
 
   RodResult res;
   res.solver = "mol";

@@ -20,7 +20,7 @@
 #include <string>
 
 #include "rod_system.hpp"
-#include "sundials_util.hpp"
+#include "smawave/sundials/owners.hpp"
 
 namespace smawave::mol {
 

@@ -1,5 +1,5 @@
 // The task-local SUNNonlinearSolver shell (see task_local_nls.hpp).
-#include "smawave/point/task_local_nls.hpp"
+#include "smawave/sundials/task_local_nls.hpp"
 
 #include <arkode/arkode_arkstep.h>
 #include <cvode/cvode.h>
@@ -27,10 +27,6 @@ bool stage_system(StageOwner owner, void* mem, StageSystem& out) {
   return out.pred && out.s;
 }
 
-void TaskLocalSolver::rethrow_if_any() {
-  if (error) std::rethrow_exception(std::exchange(error, nullptr));
-}
-
 namespace {
 
 TaskLocalSolver* solver(SUNNonlinearSolver n) { return static_cast<TaskLocalSolver*>(n->content); }
@@ -38,12 +34,7 @@ TaskLocalSolver* solver(SUNNonlinearSolver n) { return static_cast<TaskLocalSolv
 int nls_solve(SUNNonlinearSolver S, N_Vector zpred, N_Vector zcor, N_Vector w, realtype tol,
               booleantype, void* mem) {
   TaskLocalSolver* s = solver(S);
-  try {
-    return s->solve(zpred, zcor, w, tol, mem);
-  } catch (...) {  // no exception crosses into C
-    s->error = std::current_exception();
-    return SUN_NLS_EXT_FAIL;
-  }
+  return s->guard([&] { return s->solve(zpred, zcor, w, tol, mem); }, SUN_NLS_EXT_FAIL);
 }
 
 }  // namespace

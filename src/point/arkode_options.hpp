@@ -1,42 +1,26 @@
 #pragma once
-// SUNDIALS at the boundary: the ARKODE/CVODE memories and flag checks (private to the point
-// layer), on the shared owners of smawave/point/sundials_owners.hpp.
-#include <cstdlib>
-#include <exception>
-#include <string>
-#include <utility>
-
-#include <arkode/arkode_arkstep.h>
-#include <arkode/arkode_erkstep.h>
-#include <cvode/cvode.h>
-#include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.h>
-#include <sundials/sundials_linearsolver.h>
-#include <sundials/sundials_matrix.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
-
-#include "smawave/core/error.hpp"
-#include "smawave/core/handle.hpp"
-#include "smawave/point/sundials_owners.hpp"
+// The ARKODE options shared by the per-point and the batched point integrators (private to the
+// point layer); the owners, flag checks and callback guard are the SUNDIALS layer's
+// (include/smawave/sundials/).
 #include "smawave/point/integrator.hpp"
+#include "smawave/sundials/arkode.hpp"
+#include "smawave/sundials/callback.hpp"
+#include "smawave/sundials/check.hpp"
+#include "smawave/sundials/cvode.hpp"
+#include "smawave/sundials/owners.hpp"
 
 namespace smawave::detail {
 
-inline void free_arkode(void* mem) { ARKStepFree(&mem); }
-inline void free_erk(void* mem) { ERKStepFree(&mem); }
-inline void free_cvode(void* mem) { CVodeFree(&mem); }
-using ArkMem = Owner<void*, free_arkode>;
-using ErkMem = Owner<void*, free_erk>;
-using CvMem = Owner<void*, free_cvode>;
-
-// Exception raised inside a C callback: stored and rethrown after the SUNDIALS call returns.
-struct CallbackGuard {
-  std::exception_ptr error;
-  void rethrow_if_any() {
-    if (error) std::rethrow_exception(std::exchange(error, nullptr));
-  }
-};
+using sundials::ArkMem;
+using sundials::CallbackGuard;
+using sundials::Context;
+using sundials::CvMem;
+using sundials::ErkMem;
+using sundials::Family;
+using sundials::LinSol;
+using sundials::Matrix;
+using sundials::NVector;
+using sundials::make_context;
 
 // Options shared by the per-point and the batched ARKODE integrators; check(flag, fn) throws.
 template <class Check>

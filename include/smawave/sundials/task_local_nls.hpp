@@ -2,16 +2,17 @@
 // A task-local SUNNonlinearSolver: the implicit stage of ARKStep or CVODE solved block by block,
 // each block (a material point, a MOL cell) with its own Newton iteration and convergence test,
 // as SUNDIALS' example ark_brusselator1D_task_local_nls.cpp does. Used by the point batch
-// (src/point/batch.cpp) and the MOL imex integrator (src/rod/mol/cell_newton.cpp).
+// (src/point/batch.cpp) and the MOL imex integrator (src/rod/mol/cell_newton.cpp). Part of the
+// SUNDIALS boundary layer (src/sundials): the owner of the SUNNonlinearSolver it builds.
 //
 // The system SUNDIALS hands over (StageSystem): z = pred + c and
 //     G(c) = c - gamma f(z) - ssign s = 0,
 // i.e. z = a + gamma f(z) with a = pred + ssign s: a backward-Euler step of length gamma from a.
 // ARKStep: s = sdata, ssign = 1; CVODE: s = zn[1], ssign = -rl1.
-#include <exception>
-
 #include <sundials/sundials_nonlinearsolver.h>
 #include <sundials/sundials_nvector.h>
+
+#include "smawave/sundials/callback.hpp"
 
 namespace smawave {
 
@@ -57,8 +58,8 @@ class TaskLocalSolver {
   virtual int solve(N_Vector zpred, N_Vector zcor, N_Vector w, double tol, void* mem) = 0;
   int max_iters = 3;
   long last_iters = 0, last_fails = 0;
-  std::exception_ptr error;  // an exception thrown by solve(): rethrow after the SUNDIALS call
-  void rethrow_if_any();
+  sundials::CallbackGuard guard;  // an exception thrown by solve(): rethrown after the SUNDIALS call
+  void rethrow_if_any() { guard.rethrow_if_any(); }
 };
 
 // Owner of the SUNNonlinearSolver (the TaskLocalSolver outlives it and is not owned).
