@@ -912,6 +912,9 @@ void validate(const Scene& s, const Origins& o) {
            fmt::format("must be at most rod.cells = {}", r.cells));
   }
   if (s.solver.rod == "mol" && r.cells < 2) fail("rod.cells", r.cells, "the MOL rod needs at least 2 cells");
+  if (s.solver.rod == "mol" && s.solver.mol_integrator == "split" && s.material.rate_source == RateSource::local)
+    o.fail("solver.mol_integrator", "split",
+           "the split relaxation runs at zero strain rate and needs material.rate_source = \"nominal\" (use imex or bdf)");
   const auto& h = s.loading.history;
   const std::string values_key =
       s.loading.kind == LoadKind::traction ? "loading.values_MPa" : "loading.values_m_per_s";
