@@ -155,6 +155,31 @@ BOOST_AUTO_TEST_CASE(inconsistent_values) {
   expect_error(base, {"material.preset=niti-steel"}, "material.preset", "niti-tension");
 }
 
+// The rod solvers' options are checked at load under their keys (the solvers do not re-check
+// them; these assertions were made on run_mpm and run_mol before issue #16).
+BOOST_AUTO_TEST_CASE(rod_solver_options_are_checked_at_load) {
+  // MPM (was tests/rod/mpm/test_mpm_elastic.cpp, bad_input_is_an_input_error and
+  // step_above_stable_limit's rod.cfl = 1.5).
+  expect_error(base, {"solver.mpm_update=usx"}, "solver.mpm_update", "unknown value");
+  expect_error(base, {"solver.mpm_shape=cubic"}, "solver.mpm_shape", "unknown value");
+  expect_error(base, {"solver.mpm_traction=somewhere"}, "solver.mpm_traction", "unknown value");
+  expect_error(base, {"rod.cells=0"}, "rod.cells", "must be an integer in 1..");
+  expect_error(base, {"rod.cfl=1.5"}, "rod.cfl", "must be at most 1");
+  expect_error(base, {"rod.particles_per_cell=17"}, "rod.particles_per_cell", "must be in 1..16");
+  expect_error(base, {"solver.mpm_shape=gimp", "rod.particles_per_cell=1"}, "rod.particles_per_cell",
+               "GIMP");
+  expect_error(base, {"rod.cells=4", "solver.mpm_traction_layers=5"}, "solver.mpm_traction_layers",
+               "at most rod.cells");
+  // MOL (was tests/rod/mol/test_mol_elastic.cpp, unknown_names_are_input_errors, and
+  // tests/rod/mol/test_mol_ssp.cpp, split_needs_the_nominal_rate_source).
+  expect_error(base, {"solver.rod=mol", "solver.mol_integrator=rk4"}, "solver.mol_integrator", "unknown value");
+  expect_error(base, {"solver.rod=mol", "solver.mol_scheme=weno"}, "solver.mol_scheme", "unknown value");
+  expect_error(base, {"solver.rod=mol", "solver.mol_limiter=superbee2"}, "solver.mol_limiter", "unknown value");
+  expect_error(base, {"solver.rod=mol", "rod.cells=1"}, "rod.cells", "at least 2 cells");
+  expect_error(base, {"solver.rod=mol", "solver.mol_integrator=split", "material.rate_source=local"},
+               "solver.mol_integrator", "needs material.rate_source = \"nominal\"");
+}
+
 BOOST_AUTO_TEST_CASE(nearest_key) {
   BOOST_TEST(io::nearest("cels", {"cells", "cfl", "length_m"}) == "cells");
   BOOST_TEST(io::nearest("zzzzzzzz", {"cells", "cfl"}).empty());

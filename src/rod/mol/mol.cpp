@@ -49,13 +49,9 @@ std::vector<Event> schedule(const Scene& s, double field_dt) {
     const auto ng = static_cast<long>(std::floor(T / dg * (1.0 + 1e-12)));
     for (long k = 0; k <= ng; ++k) ev.push_back({static_cast<double>(k) * dg, false, true, -1});
   }
-  for (std::size_t p = 0; p < s.output.profile_times.size(); ++p) {
-    const double tp = s.output.profile_times[p];
-    if (tp < 0.0 || tp > T * (1.0 + 1e-12))
-      throw InputError(s.source, "output.profile_times_ms", fmt::format("{:g}", units::s_to_ms(tp)),
-                       "profile time outside [0, end_time]");
-    ev.push_back({std::min(tp, T), false, false, static_cast<int>(p)});
-  }
+  // Profile times lie in [0, end_time] (checked at load, output.profile_times_ms).
+  for (std::size_t p = 0; p < s.output.profile_times.size(); ++p)
+    ev.push_back({std::min(s.output.profile_times[p], T), false, false, static_cast<int>(p)});
   if (field_dt > 0.0) {
     // Snapshot times: 0 and every field_dt; every CFL step (field_interval 0) adds the profile
     // times, so that the series holds the profiles' states. A snapshot within round-off of a
@@ -90,14 +86,9 @@ double at_x(const std::vector<double>& xc, const std::vector<double>& f, double 
 }  // namespace
 
 RodResult run_mol(const Scene& scene, FieldSink* field_sink) {
-  const auto& names = mol_integrator_names();
+  // The options are checked at load (io::load_case: solver.mol_integrator among
+  // mol_integrator_names(), output.end_time_ms positive, rod.* by RodSystem's needs).
   const std::string& integ = scene.solver.mol_integrator;
-  if (std::find(names.begin(), names.end(), integ) == names.end())
-    throw InputError(scene.source, "solver.mol_integrator", integ,
-                     "unknown MOL integrator (known: erk, imex, mri, bdf, ssp, split, local)");
-  if (!(scene.output.end_time > 0.0))
-    throw InputError(scene.source, "output.end_time_ms", fmt::format("{:g}", units::s_to_ms(scene.output.end_time)),
-                     "must be positive");
   const auto wall0 = std::chrono::steady_clock::now();
   const double cpu0 = thread_cpu_seconds();
 

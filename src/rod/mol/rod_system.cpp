@@ -17,8 +17,7 @@ enum { S = 0, TR = 1, A = 2, P = 3, B = 4, R = 5 };
 Scheme parse_scheme(const Scene& s) {
   if (s.solver.mol_scheme == "godunov") return Scheme::godunov;
   if (s.solver.mol_scheme == "muscl") return Scheme::muscl;
-  throw InputError(s.source, "solver.mol_scheme", s.solver.mol_scheme,
-                   "unknown MOL scheme (known: godunov, muscl)");
+  throw InternalError("mol: unknown scheme '" + s.solver.mol_scheme + "' (solver.mol_scheme is checked at load)");
 }
 
 // "auto" (the default): superbee on an elastic scene, van Leer as soon as a flow is switched on
@@ -35,8 +34,7 @@ Limiter parse_limiter(const Scene& s) {
   if (name == "vanleer") return Limiter::vanleer;
   if (name == "superbee") return Limiter::superbee;
   if (name == "hybrid") return Limiter::hybrid;
-  throw InputError(s.source, "solver.mol_limiter", s.solver.mol_limiter,
-                   "unknown limiter (known: minmod, mc, vanleer, superbee, hybrid, auto)");
+  throw InternalError("mol: unknown limiter '" + s.solver.mol_limiter + "' (solver.mol_limiter is checked at load)");
 }
 
 }  // namespace
@@ -44,10 +42,10 @@ Limiter parse_limiter(const Scene& s) {
 RodSystem::RodSystem(const Scene& scene)
     : scene_(scene), model_(scene.material, scene.physics) {
   const auto& g = scene.rod;
-  if (g.cells < 2) throw InputError(scene.source, "rod.cells", std::to_string(g.cells), "need at least 2 cells");
-  if (!(g.length > 0.0)) throw InputError(scene.source, "rod.length_m", std::to_string(g.length), "must be positive");
-  if (!(g.density > 0.0)) throw InputError(scene.source, "rod.density_kg_m3", std::to_string(g.density), "must be positive");
-  if (!(g.cfl > 0.0)) throw InputError(scene.source, "rod.cfl", std::to_string(g.cfl), "must be positive");
+  // The case load checks rod.cells >= 2 for MOL and positive length, density and cfl; a scene
+  // built in code that skipped it is a programming error.
+  if (g.cells < 2 || !(g.length > 0.0) || !(g.density > 0.0) || !(g.cfl > 0.0) || !(scene.output.end_time > 0.0))
+    throw InternalError("RodSystem: the scene's rod or end time was not checked (io::load_case checks them)");
   scheme_ = parse_scheme(scene);
   limiter_ = parse_limiter(scene);
   traction_ = scene.loading.kind == LoadKind::traction;

@@ -27,7 +27,7 @@ std::unique_ptr<Stepper> make_stepper(const std::string& name, RodSystem& sys, S
   if (name == "ssp") return make_fixed_step(sys, ctx, y0, Mode::ssp);
   if (name == "split") return make_fixed_step(sys, ctx, y0, Mode::split);
   if (name == "local") return make_fixed_step(sys, ctx, y0, Mode::local);
-  throw InputError(sys.scene().source, "solver.mol_integrator", name,
-                   "unknown MOL integrator (known: erk, imex, mri, bdf, ssp, split, local)");
+  // solver.mol_integrator is checked at load against mol_integrator_names().
+  throw InternalError("make_stepper: no MOL integrator named '" + name + "' (mol_integrator_names() and this list differ)");
 }
 }  // namespace smawave::mol

@@ -36,10 +36,9 @@ class FixedStep final : public Base {
         table_(ssp_table(sys.scene().solver.mol_ssp)), ycur_(fast_vector(sys.layout().size(), ctx)),
         yprev_(fast_vector(sys.layout().size(), ctx)) {
     const Scene& sc = sys.scene();
+    // split with material.rate_source = "local" is refused at load (io::load_case).
     if (split_ && sc.material.rate_source == RateSource::local)
-      throw InputError(sc.source, "solver.mol_integrator", "split",
-                       "the split relaxation runs at zero strain rate and needs material.rate_source = "
-                       "\"nominal\" (use imex or bdf)");
+      throw InternalError("mol split: the scene's rate source was not checked (io::load_case refuses \"local\")");
     N_VScale(1.0, y0, ycur_);
     const auto F = Family::erkstep;
     const bool wave_only = mode != Mode::ssp;

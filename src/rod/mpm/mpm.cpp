@@ -34,54 +34,17 @@ namespace {
 using mpm::Particles;
 
 
-InputError bad(const Scene& s, const std::string& key, const std::string& value,
-               const std::string& reason) {
-  return InputError(s.source, key, value, reason);
-}
-
-// The checks of a scene that only the MPM rod makes.
-void validate(const Scene& s) {
+// The case load (src/io/case.cpp) checks every option of the MPM rod under its key and unit; what
+// is left here are the invariants the arithmetic below relies on, as programming-error checks (a
+// scene built in code that skipped the load).
+void require_checked(const Scene& s) {
   const auto& r = s.rod;
-  if (!(r.length > 0.0)) throw bad(s, "rod.length_m", std::to_string(r.length), "must be positive");
-  if (!(r.density > 0.0))
-    throw bad(s, "rod.density_kg_m3", std::to_string(r.density), "must be positive");
-  if (!(r.area > 0.0)) throw InternalError("mpm: the rod's cross-section area must be positive");
-  if (r.cells < 1) throw bad(s, "rod.cells", std::to_string(r.cells), "must be at least 1");
-  if (r.particles_per_cell < 1 || r.particles_per_cell > 16)
-    throw bad(s, "rod.particles_per_cell", std::to_string(r.particles_per_cell),
-              "must be in 1..16");
-  if (!(r.cfl > 0.0)) throw bad(s, "rod.cfl", std::to_string(r.cfl), "must be positive");
-  if (r.cfl > 1.0 && !s.solver.force_dt)
-    throw bad(s, "rod.cfl", std::to_string(r.cfl),
-              "a CFL factor above 1 exceeds the stable step (set solver.force_dt to study it)");
-  const auto& o = s.solver;
-  if (o.mpm_update != "usl" && o.mpm_update != "usf" && o.mpm_update != "musl")
-    throw bad(s, "solver.mpm_update", o.mpm_update, "unknown update order (known: usl, usf, musl)");
-  if (o.mpm_shape != "linear" && o.mpm_shape != "gimp" && o.mpm_shape != "bspline2")
-    throw bad(s, "solver.mpm_shape", o.mpm_shape,
-              "unknown shape function (known: linear, gimp, bspline2)");
-  if (o.mpm_traction != "boundary_node" && o.mpm_traction != "layers" && o.mpm_traction != "surface")
-    throw bad(s, "solver.mpm_traction", o.mpm_traction,
-              "unknown traction application (known: surface, layers, boundary_node)");
-  if (o.mpm_traction_layers < 1 || o.mpm_traction_layers > r.cells)
-    throw bad(s, "solver.mpm_traction_layers", std::to_string(o.mpm_traction_layers),
-              "must be in 1..rod.cells");
-  if (o.mpm_strain != "reference" && o.mpm_strain != "current")
-    throw bad(s, "solver.mpm_strain", o.mpm_strain, "unknown strain measure (known: reference, current)");
-  if (!(o.mpm_viscosity_linear >= 0.0))
-    throw bad(s, "solver.mpm_viscosity_linear", std::to_string(o.mpm_viscosity_linear), "must not be negative");
-  if (!(o.mpm_viscosity_quadratic >= 0.0))
-    throw bad(s, "solver.mpm_viscosity_quadratic", std::to_string(o.mpm_viscosity_quadratic), "must not be negative");
-  if (!(o.mpm_pic >= 0.0 && o.mpm_pic <= 1.0))
-    throw bad(s, "solver.mpm_pic", std::to_string(o.mpm_pic), "must be in [0, 1]");
-  if (o.dt < 0.0) throw bad(s, "solver.dt_us", fmt::format("{:g}", o.dt * 1e6), "must not be negative");
-  if (!(s.output.end_time > 0.0))
-    throw bad(s, "output.end_time_ms", std::to_string(s.output.end_time), "must be positive");
-  if (o.mpm_shape == "gimp" && r.particles_per_cell < 2)
-    throw bad(s, "rod.particles_per_cell", std::to_string(r.particles_per_cell),
-              "GIMP needs at least 2 particles per cell (particle size <= cell size / 2)");
-  if (s.loading.history.empty())
-    throw bad(s, "loading", "", "the loading history is empty");
+  const bool ok = r.length > 0.0 && r.density > 0.0 && r.area > 0.0 && r.cells >= 1 &&
+                  r.particles_per_cell >= 1 && r.particles_per_cell <= 16 && r.cfl > 0.0 &&
+                  s.solver.mpm_traction_layers >= 1 && s.solver.mpm_traction_layers <= r.cells &&
+                  (s.solver.mpm_shape != "gimp" || r.particles_per_cell >= 2) && s.output.end_time > 0.0 &&
+                  !s.loading.history.empty();
+  if (!ok) throw InternalError("run_mpm: the scene's rod, solver or loading was not checked (io::load_case checks them)");
 }
 
 // Linear interpolation of a particle field at reference position X (particles are ordered by
@@ -293,10 +256,6 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
   for (double t : s.output.profile_times)
     if (t >= 0.0 && t <= T * (1.0 + 1e-12)) prof_t.push_back(std::min(t, T));
   std::sort(prof_t.begin(), prof_t.end());
-  for (double t : s.output.profile_times)
-    if (t > T * (1.0 + 1e-12) || t < 0.0)
-      res.notes.push_back("profile time " + std::to_string(units::s_to_ms(t)) +
-                          " ms outside [0, end_time]: not written");
 
   // Time step: CFL on the stiffest modulus (and the particle speed).
   // With an artificial viscosity the limit shrinks to h / (C (sqrt(1 + a^2) + a)), a = c_L
@@ -528,7 +487,7 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
 }  // namespace
 
 RodResult run_mpm(const Scene& s, FieldSink* fields) {
-  validate(s);
+  require_checked(s);
   const double L = s.rod.length, rho = s.rod.density, A = s.rod.area;
   const int cells = s.rod.cells, ppc = s.rod.particles_per_cell;
   const std::size_t n = static_cast<std::size_t>(cells) * static_cast<std::size_t>(ppc);

@@ -53,16 +53,8 @@ BOOST_AUTO_TEST_CASE(elastic_scene_has_no_constitutive_unknowns) {
   BOOST_TEST(e.balance_error < 0.03);
 }
 
-BOOST_AUTO_TEST_CASE(unknown_names_are_input_errors) {
-  Scene s = elastic_scene(20, "rk4");
-  BOOST_CHECK_THROW(run_mol(s), InputError);
-  s.solver.mol_integrator = "erk";
-  s.solver.mol_scheme = "weno";
-  BOOST_CHECK_THROW(run_mol(s), InputError);
-  s.solver.mol_scheme = "muscl";
-  s.solver.mol_limiter = "superbee2";
-  BOOST_CHECK_THROW(run_mol(s), InputError);
-}
+// Unknown integrator, scheme and limiter names are refused at load: see tests/io/test_case.cpp,
+// rod_solver_options_are_checked_at_load.
 
 // A smooth pulse sigma(x, t) = g(t - (L - x)/c), g = S sin^2(pi t / tau) for t < tau, travelling
 // from the loaded end; L1 error of the cell values against exact cell averages at t = 0.6 L/c.

@@ -155,12 +155,8 @@ BOOST_AUTO_TEST_CASE(an_exhausted_step_budget_is_a_solver_error_with_statistics)
   }
 }
 
-BOOST_AUTO_TEST_CASE(split_needs_the_nominal_rate_source) {
-  Scene s = stiff_transformation(20, 10e6);
-  s.solver.mol_integrator = "split";
-  s.material.rate_source = RateSource::local;
-  BOOST_CHECK_THROW(run_mol(s), InputError);
-}
+// split with material.rate_source = "local" is refused at load: see tests/io/test_case.cpp,
+// rod_solver_options_are_checked_at_load.
 
 BOOST_AUTO_TEST_CASE(split_says_its_fronts_run_fast_on_flowing_material) {
   // docs/mol.md, "split on flowing material": one line naming the reason and local.

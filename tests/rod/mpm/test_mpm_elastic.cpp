@@ -140,29 +140,8 @@ BOOST_AUTO_TEST_CASE(arrival_time_converges) {
   }
 }
 
-BOOST_AUTO_TEST_CASE(bad_input_is_an_input_error) {
-  Scene s = test::elastic_rod(50, 1e-5);
-  {
-    Scene b = s;
-    b.solver.mpm_update = "usx";
-    BOOST_CHECK_THROW(run_mpm(b), InputError);
-  }
-  {
-    Scene b = s;
-    b.solver.mpm_shape = "cubic";
-    BOOST_CHECK_THROW(run_mpm(b), InputError);
-  }
-  {
-    Scene b = s;
-    b.solver.mpm_traction = "somewhere";
-    BOOST_CHECK_THROW(run_mpm(b), InputError);
-  }
-  {
-    Scene b = s;
-    b.rod.cells = 0;
-    BOOST_CHECK_THROW(run_mpm(b), InputError);
-  }
-}
+// Bad option values (update order, shape, traction, cells) are refused at load: see
+// tests/io/test_case.cpp, rod_solver_options_are_checked_at_load.
 
 // A step above the stable limit h / C is refused unless the scene forces it.
 BOOST_AUTO_TEST_CASE(step_above_stable_limit) {
@@ -170,9 +149,7 @@ BOOST_AUTO_TEST_CASE(step_above_stable_limit) {
   const double h = 1.0 / 50, C = test::elastic_speed();
   s.solver.dt = 1.2 * h / C;
   BOOST_CHECK_THROW(run_mpm(s), InputError);
-  s.rod.cfl = 1.5;
-  s.solver.dt = 0.0;
-  BOOST_CHECK_THROW(run_mpm(s), InputError);
+  // rod.cfl = 1.5 without force_dt is refused at load (tests/io/test_case.cpp).
   // Forced (USL, linear): the run goes unstable and stops with a SolverError.
   s.solver.force_dt = true;
   s.rod.cfl = 0.5;
