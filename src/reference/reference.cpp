@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "smawave/core/clock.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/core/units.hpp"
 #include "smawave/reference/backbone.hpp"
@@ -122,9 +123,15 @@ ref::Curve reference_backbone(const Scene& sc) {
   return ref::scene_backbone(sc, sigma_cap, eps_cap, traction ? 1.05 * load_max : 0.0);
 }
 
-RodResult run_reference(const Scene& sc) { return run_reference(sc, reference_backbone(sc)); }
+RodResult run_reference(const Scene& sc) {
+  const RunClock clock;
+  RodResult r = run_reference(sc, reference_backbone(sc));
+  clock.write(r.stats);  // the backbone included
+  return r;
+}
 
 RodResult run_reference(const Scene& sc, const ref::Curve& dense) {
+  const RunClock clock;
   const auto& h = sc.loading.history;
   const double sgn = loading_sign(sc);
   const bool traction = sc.loading.kind == LoadKind::traction;
@@ -263,6 +270,7 @@ RodResult run_reference(const Scene& sc, const ref::Curve& dense) {
   out.stats["polygon_segments"] = static_cast<double>(poly.size() - 1);
   out.stats["backbone_max_stress_MPa"] = units::Pa_to_MPa(dense.sigma.back());
   out.stats["unloading_violations"] = static_cast<double>(tr.violations.size());
+  clock.write(out.stats);  // cpu_s (thread CPU) and wall_s
 
   out.notes.push_back("reference: entropy solution of the p-system on the " + sc.solver.backbone +
                       " backbone of monotone loading (front tracking on " +

@@ -7,7 +7,6 @@
 #include "smawave/rod/mol.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -89,8 +88,7 @@ RodResult run_mol(const Scene& scene, FieldSink* field_sink) {
   // The options are checked at load (io::load_case: solver.mol_integrator among
   // mol_integrator_names(), output.end_time_ms positive, rod.* by RodSystem's needs).
   const std::string& integ = scene.solver.mol_integrator;
-  const auto wall0 = std::chrono::steady_clock::now();
-  const double cpu0 = thread_cpu_seconds();
+  const RunClock clock;
 
   mol::RodSystem sys(scene);
   const auto& lay = sys.layout();
@@ -226,9 +224,7 @@ RodResult run_mol(const Scene& scene, FieldSink* field_sink) {
   res.sundials_stats_table = stepper->print_stats(false);
   res.sundials_stats_csv = stepper->print_stats(true);
   // cpu_s is thread CPU time in every solver (wall_s the wall time).
-  const double cpu = thread_cpu_seconds() - cpu0;
-  res.stats["cpu_s"] = cpu;
-  res.stats["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double cpu = clock.write(res.stats);
   res.stats["cells"] = N;
   res.stats["unknowns"] = static_cast<double>(lay.size());
   res.stats["unknowns_per_cell"] = lay.per_cell;

@@ -13,7 +13,6 @@
 #include <time.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -324,8 +323,7 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
     rec.energy_.push_back(e);
   };
 
-  const double cpu0 = thread_cpu_seconds();
-  const auto wall0 = std::chrono::steady_clock::now();
+  const RunClock clock;
   double t = 0.0, vmax = 0.0, dt_min = 1e300, dt_max = 0.0;
   long steps = 0;
   std::size_t next_prof = 0, next_ev = 0;
@@ -404,9 +402,7 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
       throw SolverError("mpm", "step", 0, "NON_FINITE", t, "a particle's state is not finite");
   if (rec.energy_.empty() || rec.energy_.back().t < T) energy(T);
   fields.end();
-  const double cpu = thread_cpu_seconds() - cpu0;
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double cpu = clock.write(res.stats);  // cpu_s (thread CPU) and wall_s
 
   res.profiles = std::move(rec.profiles_);
   res.gauges = std::move(rec.gauges_);
@@ -421,8 +417,6 @@ RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_sti
   res.stats["particles"] = np;
   res.stats["cells"] = s.rod.cells;
   res.stats["particle_updates"] = np * static_cast<double>(steps);
-  res.stats["cpu_s"] = cpu;
-  res.stats["wall_s"] = wall;
   res.stats["particle_updates_per_s"] = cpu > 0.0 ? np * static_cast<double>(steps) / cpu : 0.0;
   res.stats["grid_nodes"] = static_cast<double>(G.size());
   res.stats["end_position_m"] = kernel.end_position();
