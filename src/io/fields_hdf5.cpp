@@ -111,6 +111,40 @@ void string_attribute(const Checker& ok, hid_t obj, const char* name, const std:
   ok(H5Awrite(attr.get(), type.get(), &v), "H5Awrite");
 }
 
+// /time [nt], extended by one value per snapshot, in ms.
+Id create_time(const Checker& ok, hid_t f) {
+  const hsize_t d1[1] = {0}, m1[1] = {H5S_UNLIMITED}, c1[1] = {1024};
+  Id dcpl1 = ok(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "H5Pcreate");
+  ok(H5Pset_chunk(dcpl1.get(), 1, c1), "H5Pset_chunk");
+  Id sp = ok(H5Screate_simple(1, d1, m1), H5Sclose, "H5Screate_simple");
+  Id time = ok(H5Dcreate2(f, "time", H5T_IEEE_F64LE, sp.get(), H5P_DEFAULT, dcpl1.get(), H5P_DEFAULT), H5Dclose,
+               "H5Dcreate2");
+  string_attribute(ok, time.get(), "units", "ms");
+  return time;
+}
+
+// The 1D grid for XDMF: segment k joins points k and k + 1 (points stay ordered along the rod),
+// and the zero y, z coordinates.
+void write_grid(const Checker& ok, hid_t f, std::size_t points) {
+  const auto n = static_cast<hsize_t>(points);
+  std::vector<std::int32_t> conn(2 * (points - 1));
+  for (std::size_t k = 0; k + 1 < points; ++k) {
+    conn[2 * k] = static_cast<std::int32_t>(k);
+    conn[2 * k + 1] = static_cast<std::int32_t>(k + 1);
+  }
+  const hsize_t dc[2] = {n - 1, 2};
+  Id sp = ok(H5Screate_simple(2, dc, nullptr), H5Sclose, "H5Screate_simple");
+  Id ds = ok(H5Dcreate2(f, "connectivity", H5T_STD_I32LE, sp.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+             H5Dclose, "H5Dcreate2");
+  ok(H5Dwrite(ds.get(), H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, conn.data()), "H5Dwrite");
+  const std::vector<double> zeros(points, 0.0);
+  const hsize_t dz[1] = {n};
+  Id spz = ok(H5Screate_simple(1, dz, nullptr), H5Sclose, "H5Screate_simple");
+  Id dsz = ok(H5Dcreate2(f, "zeros", H5T_IEEE_F64LE, spz.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
+              "H5Dcreate2");
+  ok(H5Dwrite(dsz.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, zeros.data()), "H5Dwrite");
+}
+
 // One field's dataset [nt, n], extended by one row per snapshot.
 struct Series {
   std::string name;
@@ -158,16 +192,7 @@ void Hdf5FieldWriter::begin(const FieldLayout& layout) {
   Id space2 = ok(H5Screate_simple(2, dims2, max2), H5Sclose, "H5Screate_simple");
   auto units_attribute = [&](hid_t ds, const std::string& u) { string_attribute(ok, ds, "units", u); };
 
-  // /time [nt]
-  {
-    const hsize_t d1[1] = {0}, m1[1] = {H5S_UNLIMITED}, c1[1] = {1024};
-    Id dcpl1 = ok(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "H5Pcreate");
-    ok(H5Pset_chunk(dcpl1.get(), 1, c1), "H5Pset_chunk");
-    Id sp = ok(H5Screate_simple(1, d1, m1), H5Sclose, "H5Screate_simple");
-    h->time = ok(H5Dcreate2(f, "time", H5T_IEEE_F64LE, sp.get(), H5P_DEFAULT, dcpl1.get(), H5P_DEFAULT), H5Dclose,
-                 "H5Dcreate2");
-    units_attribute(h->time.get(), "ms");
-  }
+  h->time = create_time(ok, f);
   // /x: [nt, n] for moving points, else [n] written at the first snapshot.
   if (layout.moving) {
     h->x = ok(H5Dcreate2(f, "x", H5T_IEEE_F64LE, space2.get(), H5P_DEFAULT, dcpl2.get(), H5P_DEFAULT), H5Dclose,
@@ -197,25 +222,7 @@ void Hdf5FieldWriter::begin(const FieldLayout& layout) {
                        "0 austenite_elastic, 1 transformation, 2 martensite_elastic, 3 plastic, 4 mixed");
     h->series.push_back(std::move(s));
   }
-  // The 1D grid for XDMF: segment k joins points k and k + 1 (points stay ordered along the rod).
-  {
-    std::vector<std::int32_t> conn(2 * (layout.points - 1));
-    for (std::size_t k = 0; k + 1 < layout.points; ++k) {
-      conn[2 * k] = static_cast<std::int32_t>(k);
-      conn[2 * k + 1] = static_cast<std::int32_t>(k + 1);
-    }
-    const hsize_t dc[2] = {n - 1, 2};
-    Id sp = ok(H5Screate_simple(2, dc, nullptr), H5Sclose, "H5Screate_simple");
-    Id ds = ok(H5Dcreate2(f, "connectivity", H5T_STD_I32LE, sp.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-               H5Dclose, "H5Dcreate2");
-    ok(H5Dwrite(ds.get(), H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, conn.data()), "H5Dwrite");
-    const std::vector<double> zeros(layout.points, 0.0);
-    const hsize_t dz[1] = {n};
-    Id spz = ok(H5Screate_simple(1, dz, nullptr), H5Sclose, "H5Screate_simple");
-    Id dsz = ok(H5Dcreate2(f, "zeros", H5T_IEEE_F64LE, spz.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
-                "H5Dcreate2");
-    ok(H5Dwrite(dsz.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, zeros.data()), "H5Dwrite");
-  }
+  write_grid(ok, f, layout.points);
   string_attribute(ok, f, "program", "smawave");
   string_attribute(ok, f, "version", version_string());
   string_attribute(ok, f, "solver", layout.solver);
