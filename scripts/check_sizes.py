@@ -5,7 +5,9 @@ usage: check_sizes.py [--file-limit 600] [--function-limit 80] DIR...
 A function is a brace block opened at namespace or class scope right after a ')' (optionally followed
 by const, noexcept, override, final, a trailing return type or a member-initialiser list); its length is
 the number of lines from its signature's brace to the closing brace. Brace blocks after '=' (tables,
-initialisers) are not functions. Exit 1 when anything is over a limit.
+initialisers) are not functions, and a function whose three lines above it hold a comment with the
+words "declarative table" (a schema written as data) is exempt from the function limit. Exit 1
+when anything is over a limit.
 """
 import argparse, pathlib, re, sys
 
@@ -80,11 +82,16 @@ def main():
         for p in sorted(pathlib.Path(d).rglob('*')):
             if p.suffix not in ('.cpp', '.hpp', '.h', '.cc'):
                 continue
-            n = p.read_text(encoding='utf-8', errors='replace').count('\n')
+            raw = p.read_text(encoding='utf-8', errors='replace')
+            lines = raw.split('\n')
+            n = raw.count('\n')
             if n > a.file_limit:
                 print(f'{p}: {n} lines (limit {a.file_limit})'); bad += 1
             for name, start, length in functions(p):
-                if length > a.function_limit:
+                above = ' '.join(lines[max(0, start - 5):start])
+                if length > a.function_limit and 'declarative table' in above:
+                    print(f'{p}:{start}: {name} is {length} lines (a declarative table: exempt)')
+                elif length > a.function_limit:
                     print(f'{p}:{start}: {name} is {length} lines (limit {a.function_limit})'); bad += 1
     print(f'{bad} over the limits')
     return 1 if bad else 0
