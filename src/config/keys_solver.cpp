@@ -50,8 +50,12 @@ void add_solver_choice_and_tolerances(std::vector<Key>& k) {
                      "time integrator of the method-of-lines rod (local: SSP at the CFL step, flowing cells relaxed per cell)",
                      std::function([](S& s) -> MolIntegrator& { return s.solver.mol_integrator; }),
                      mol_integrators()));
-  k.push_back(choice("solver", "mol_ssp", "SSP Runge-Kutta table of mol_integrator = ssp, split or local",
+  k.push_back(choice("solver", "mol_ssp",
+                     "SSP Runge-Kutta table of mol_integrator = ssp, split or local (auto: ssprk33 for split, ssprk104 otherwise)",
                      std::function([](S& s) -> MolSsp& { return s.solver.mol_ssp; }), mol_ssp_tables()));
+  k.push_back(number("solver", "mol_split_cfl",
+                     "-, largest c_max h / dx of mol_integrator = split's step while cells flow (0: the SSP step; docs/mol.md)",
+                     [](S& s) -> double& { return s.solver.mol_split_cfl; }, 1.0, nonnegative));
   k.push_back(number("solver", "rtol", "-, relative tolerance (rod integrator and point integrator)",
                      [](S& s) -> double& { return s.solver.rtol; }, 1.0, positive));
   k.push_back(number("solver", "atol", "-, absolute tolerance of the rod integrator (scaled unknowns)",

@@ -20,7 +20,8 @@ constexpr NamedChoice<MolScheme> kSchemes[] = {{MolScheme::godunov, "godunov"}, 
 constexpr NamedChoice<MolLimiter> kLimiters[] = {
     {MolLimiter::minmod, "minmod"},     {MolLimiter::mc, "mc"},         {MolLimiter::vanleer, "vanleer"},
     {MolLimiter::superbee, "superbee"}, {MolLimiter::hybrid, "hybrid"}, {MolLimiter::automatic, "auto"}};
-constexpr NamedChoice<MolSsp> kSsp[] = {{MolSsp::ssprk104, "ssprk104"}, {MolSsp::ssprk33, "ssprk33"}};
+constexpr NamedChoice<MolSsp> kSsp[] = {
+    {MolSsp::automatic, "auto"}, {MolSsp::ssprk104, "ssprk104"}, {MolSsp::ssprk33, "ssprk33"}};
 constexpr NamedChoice<MpmUpdate> kUpdates[] = {
     {MpmUpdate::usl, "usl"}, {MpmUpdate::usf, "usf"}, {MpmUpdate::musl, "musl"}};
 constexpr NamedChoice<MpmShape> kShapes[] = {

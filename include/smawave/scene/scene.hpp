@@ -32,7 +32,7 @@ enum class MolIntegrator { erk, imex, mri, bdf, ssp, split, local };
 enum class MolScheme { godunov, muscl };
 // automatic ("auto"): superbee on an elastic scene, vanleer otherwise (docs/mol.md)
 enum class MolLimiter { minmod, mc, vanleer, superbee, hybrid, automatic };
-enum class MolSsp { ssprk104, ssprk33 };
+enum class MolSsp { automatic, ssprk104, ssprk33 };
 enum class MpmUpdate { usl, usf, musl };
 enum class MpmShape { linear, gimp, bspline2 };
 enum class MpmTraction { surface, layers, boundary_node };
@@ -87,7 +87,13 @@ struct SolverOptions {
   // Step budget of one MOL run (all segments); 0 = 20 (ssp, split, local) or 100 (erk, imex,
   // mri, bdf) times the CFL step count T / (rod.cfl dx / c_max), at least 5000 (docs/mol.md).
   long mol_max_steps = 0;
-  MolSsp mol_ssp = MolSsp::ssprk104;          // SSP table of mol_integrator = ssp | split | local
+  // SSP table of mol_integrator = ssp | split | local; automatic ("auto"): ssprk33 for split (its
+  // step is limited by mol_split_cfl while cells flow, so SSPRK(10,4)'s larger step is of no use
+  // there), ssprk104 for ssp and local.
+  MolSsp mol_ssp = MolSsp::automatic;
+  // split: while cells flow, the step is at most mol_split_cfl dx / c_max (its relaxations must
+  // come often: docs/mol.md, "split on flowing material"); 0 = the SSP step C_ssp rod.cfl dx / c_max.
+  double mol_split_cfl = 0.1;
 };
 
 struct PointControl {

@@ -56,8 +56,14 @@ SspTable ssprk33() {
 }  // namespace
 
 const std::vector<std::string>& ssp_table_names() {
-  static const std::vector<std::string> n = names_of(mol_ssp_tables());
+  static const std::vector<std::string> n =
+      names_where(mol_ssp_tables(), [](const auto& e) { return e.id != MolSsp::automatic; });
   return n;
+}
+
+std::string resolve_ssp_table(const SolverOptions& solver) {
+  if (solver.mol_ssp != MolSsp::automatic) return name_of(solver.mol_ssp);
+  return solver.mol_integrator == MolIntegrator::split && solver.mol_split_cfl > 0.0 ? "ssprk33" : "ssprk104";
 }
 
 SspTable ssp_table(const std::string& name) {

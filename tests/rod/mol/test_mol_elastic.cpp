@@ -53,13 +53,8 @@ BOOST_AUTO_TEST_CASE(elastic_scene_has_no_constitutive_unknowns) {
   BOOST_TEST(e.balance_error < 0.03);
 }
 
-BOOST_AUTO_TEST_CASE(unknown_names_are_input_errors) {
-  // Names become enums once, through the registries (the case loader; rod/registry.hpp), so an
-  // unknown name is refused there and never reaches run_mol.
-  BOOST_CHECK_THROW(parse_name<MolIntegrator>("rk4"), InputError);
-  BOOST_CHECK_THROW(parse_name<MolScheme>("weno"), InputError);
-  BOOST_CHECK_THROW(parse_name<MolLimiter>("superbee2"), InputError);
-}
+// Unknown integrator, scheme and limiter names are refused at load: see tests/io/test_case.cpp,
+// rod_solver_options_are_checked_at_load.
 
 // A smooth pulse sigma(x, t) = g(t - (L - x)/c), g = S sin^2(pi t / tau) for t < tau, travelling
 // from the loaded end; L1 error of the cell values against exact cell averages at t = 0.6 L/c.
