@@ -1,6 +1,6 @@
 # smawave: stress waves in a shape-memory-alloy (NiTi) rod.
 # Layers are CMake library targets that link only to the layers below them:
-#   core -> material -> point -> scene -> reference -> rod -> config -> analysis -> io -> calibrate -> cli
+#   core -> sundials -> material -> point -> scene -> reference -> rod -> config -> analysis -> io -> calibrate -> cli
 cmake_minimum_required(VERSION 3.25)
 project(smawave VERSION 0.1.0 LANGUAGES CXX
         DESCRIPTION "Stress waves in a NiTi shape-memory-alloy rod")

@@ -1,9 +1,12 @@
 # smawave_layer(NAME SOURCES ... DEPENDS ... LIBS ...)
 # Defines the static library smawave_NAME. DEPENDS lists lower layers (by short name); linking
 # to a higher layer is impossible because its target does not exist yet when this one is defined.
-# Every layer is installed and exported as smawave::NAME (cmake/Install.cmake).
-# The order (CMakeLists.txt adds them so, lowest first):
-#   core -> sundials -> material -> point -> scene -> reference -> rod -> analysis -> io -> calibrate -> cli
+# Every layer is installed and exported as smawave::NAME (cmake/Install.cmake). The order
+# (CMakeLists.txt adds them so, lowest first; docs/architecture.md says what each may touch):
+#   core -> sundials -> material -> point -> scene -> reference -> rod -> config -> analysis -> io
+#   -> calibrate -> cli
+# config sits above rod because the case schema reads every family's registry, and those live
+# with what they make or run (point integrators in point, rod solvers and their variants in rod).
 # sundials (the RAII owners, flag checks and callback guard of every SUNDIALS user) depends on core
 # only; point, rod and calibrate reach SUNDIALS through it.
 set(SMAWAVE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)

@@ -34,7 +34,7 @@ namespace {
 using mpm::Particles;
 
 
-// The case load (src/io/case.cpp) checks every option of the MPM rod under its key and unit; what
+// The case load (src/config) checks every option of the MPM rod under its key and unit; what
 // is left here are the invariants the arithmetic below relies on, as programming-error checks (a
 // scene built in code that skipped the load).
 void require_checked(const Scene& s) {
