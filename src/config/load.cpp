@@ -10,6 +10,7 @@
 
 #include "smawave/config/toml.hpp"
 #include "smawave/core/error.hpp"
+#include "smawave/core/registry.hpp"
 #include "smawave/core/units.hpp"
 #include "smawave/point/integrator.hpp"
 #include "smawave/rod/run.hpp"
@@ -169,6 +170,14 @@ void validate_material_and_output(const Scene& s, const Origins& o, const Fail& 
            "the exact reference has no cells or particles to write; full fields are for solver.rod = mpm or mol");
 }
 
+// "arkode-dirk and arkode-erk": the point integrators that take a Butcher table.
+std::string with_tables() {
+  const auto names = names_where(point_integrators(), [](const auto& e) { return e.traits.tables != ButcherFamily::none; });
+  std::string out;
+  for (std::size_t i = 0; i < names.size(); ++i) out += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];
+  return out;
+}
+
 // Integrator choices against their registries' traits.
 void validate_integrators(const Scene& s, const Origins& o, const Fail& fail) {
   const auto& po = s.solver.point;
@@ -176,8 +185,7 @@ void validate_integrators(const Scene& s, const Origins& o, const Fail& fail) {
     const auto& pi = point_integrator_entry(s.solver.point_integrator);
     if (pi.traits.tables == ButcherFamily::none)
       o.fail("solver.butcher_table", po.butcher_table,
-             "only arkode-dirk and arkode-erk take a Butcher table (solver.point_integrator = " +
-                 std::string(pi.name) + ")");
+             "only " + with_tables() + " take a Butcher table (solver.point_integrator = " + std::string(pi.name) + ")");
     const bool dirk = pi.traits.tables == ButcherFamily::dirk;
     const auto& names = arkode_table_names(dirk);
     if (std::find(names.begin(), names.end(), po.butcher_table) == names.end()) {
