@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "schema.hpp"
+#include "smawave/config/toml.hpp"
 
 namespace smawave::config::detail {
 
@@ -26,10 +27,9 @@ std::string node_text(const toml::node& n) {
 }
 
 double as_number(const toml::node& n, bool& ok) {
-  if (auto i = n.as_integer()) { ok = true; return static_cast<double>(i->get()); }
-  if (auto f = n.as_floating_point()) { ok = true; return f->get(); }
-  ok = false;
-  return 0.0;
+  const auto v = toml_number(n);
+  ok = v.has_value();
+  return v.value_or(0.0);
 }
 
 std::size_t choose(const toml::node& n, const std::string& path, const std::vector<std::string>& allowed) {

@@ -242,7 +242,8 @@ void validate(const Scene& s, const Origins& o) {
   validate_path_and_solvers(s, o, fail);
 }
 
-LoadedCase load_table(toml::table root, Origins& origins, const std::vector<std::string>& overrides) {
+LoadedCase load_table(toml::table root, Origins& origins, const std::vector<std::string>& overrides,
+                      const SceneEdit& edit) {
   const std::string& file = origins.file;
   origins.root = &root;
   for (const auto& o : overrides) apply_override(root, o, origins);
@@ -292,6 +293,7 @@ LoadedCase load_table(toml::table root, Origins& origins, const std::vector<std:
   // solver.rtol also sets the point integrator's, unless point_rtol is given.
   if (!root.at_path("solver.point_rtol").node() && root.at_path("solver.rtol").node())
     s.solver.point.rtol = s.solver.rtol;
+  if (edit) edit(s);  // typed edits: after every override, before the checks and the resolved scene
   validate(s, origins);
 
   // The resolved scene: every schema key with its value.
@@ -312,18 +314,18 @@ LoadedCase load_table(toml::table root, Origins& origins, const std::vector<std:
 
 }  // namespace
 
-LoadedCase load_case(const std::string& path, const std::vector<std::string>& overrides) {
-  return load_case_text(read_case_text(path), path, overrides);
+LoadedCase load_case(const std::string& path, const std::vector<std::string>& overrides, const SceneEdit& edit) {
+  return load_case_text(read_case_text(path), path, overrides, edit);
 }
 
 LoadedCase load_case_text(const std::string& text, const std::string& name,
-                          const std::vector<std::string>& overrides) {
+                          const std::vector<std::string>& overrides, const SceneEdit& edit) {
   toml::table root = parse_toml(text, name);
   Origins origins;
   origins.file = name;
   std::istringstream lines(text);
   for (std::string line; std::getline(lines, line);) origins.lines.push_back(line);
-  return load_table(std::move(root), origins, overrides);
+  return load_table(std::move(root), origins, overrides, edit);
 }
 
 }  // namespace smawave::config

@@ -112,3 +112,14 @@ BOOST_AUTO_TEST_CASE(traits_say_what_the_integrators_are) {
              boost::test_tools::per_element());
   for (const auto& r : rod_solvers()) BOOST_TEST(r.has_fields == (r.id != RodSolver::reference), r.name);
 }
+
+// Typed edits (config::SceneEdit) come after the overrides and go through the same checks and
+// into the resolved scene.
+BOOST_AUTO_TEST_CASE(typed_edits_are_checked_and_resolved) {
+  const auto lc = config::load_case_text(kCase, "c.toml", {}, [](Scene& s) { s.solver.rod = RodSolver::mol; });
+  BOOST_TEST(config::key_value_text(lc.scene, "solver.rod") == "\"mol\"");
+  BOOST_TEST(lc.resolved_json.find("\"rod\" : \"mol\"") != std::string::npos, lc.resolved_json);
+  BOOST_CHECK_THROW(config::load_case_text(kCase, "c.toml", {"rod.cells=1"},
+                                           [](Scene& s) { s.solver.rod = RodSolver::mol; }),
+                    InputError);
+}

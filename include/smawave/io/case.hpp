@@ -13,4 +13,5 @@ using config::load_case;
 using config::load_case_text;
 using config::LoadedCase;
 using config::nearest;
+using config::SceneEdit;
 }  // namespace smawave::io
