@@ -10,10 +10,13 @@ namespace smawave::mol {
 long step_budget(const RodSystem& sys) {
   const long set = sys.scene().solver.mol_max_steps;
   if (set > 0) return set;
-  const double n = std::ceil(sys.scene().output.end_time / sys.stable_step());
-  // The fixed-step integrators take n / C_ssp steps unless the moduli grow; the error-controlled
-  // ones legitimately take 10-30 n at tight tolerances on a step load (docs/perf/mol.md).
+  double n = std::ceil(sys.scene().output.end_time / sys.stable_step());
+  // The fixed-step integrators take n / C_ssp steps unless the moduli grow (split up to
+  // n rod.cfl / mol_split_cfl while cells flow); the error-controlled ones legitimately take
+  // 10-30 n at tight tolerances on a step load (docs/perf/mol.md).
   const auto& integ = sys.scene().solver.mol_integrator;
+  const double split_cfl = sys.scene().solver.mol_split_cfl;
+  if (integ == "split" && split_cfl > 0.0 && split_cfl < sys.cfl()) n *= sys.cfl() / split_cfl;
   const double factor = integ == "ssp" || integ == "split" || integ == "local" ? 20.0 : 100.0;
   return std::max(5000L, static_cast<long>(factor * n));
 }

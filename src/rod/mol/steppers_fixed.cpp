@@ -33,7 +33,7 @@ class FixedStep final : public Base {
   FixedStep(RodSystem& sys, SUNContext ctx, N_Vector y0, Mode mode)
       : Base(sys, ctx, mode == Mode::ssp ? "ssp" : mode == Mode::split ? "split" : "local"),
         split_(mode == Mode::split), local_(mode == Mode::local && sys.layout().inelastic()),
-        table_(ssp_table(sys.scene().solver.mol_ssp)), ycur_(fast_vector(sys.layout().size(), ctx)),
+        table_(ssp_table(resolve_ssp_table(sys.scene().solver))), ycur_(fast_vector(sys.layout().size(), ctx)),
         yprev_(fast_vector(sys.layout().size(), ctx)) {
     const Scene& sc = sys.scene();
     // split with material.rate_source = "local" is refused at load (io::load_case).
@@ -189,6 +189,7 @@ class FixedStep final : public Base {
     s["rhs_explicit"] = double(v); s["rhs_implicit"] = 0; s["err_test_fails"] = 0;
     s["nonlin_iters"] = 0; s["lin_iters"] = 0; s["nonlin_conv_fails"] = 0; s["lin_conv_fails"] = 0;
     s["cfl_number"] = table_.table().ssp_coefficient * sys_.cfl();
+    if (split_) s["steps_split_limited"] = double(split_limited_);
     s["ssp_stages"] = table_.table().stages;
     s["last_step_s"] = h_last_;
     if (point_ && relax_cells_ > 0) {
@@ -203,9 +204,18 @@ class FixedStep final : public Base {
   }
 
  private:
-  double step_size() const {
+  // The SSP step C_ssp rod.cfl dx / c_max; split's at most solver.mol_split_cfl dx / c_max while
+  // the last relaxation found flowing cells (its splitting error grows with the time between two
+  // relaxations, not with the stiffness: docs/mol.md, "split on flowing material").
+  double step_size() {
     const double c = sys_.current_max_speed(ycur_.data());
-    return table_.table().ssp_coefficient * sys_.cfl() * sys_.dx() / c;
+    const double h = table_.table().ssp_coefficient * sys_.cfl() * sys_.dx() / c;
+    const double split_cfl = sys_.scene().solver.mol_split_cfl;
+    if (!(split_ && flowing_ && split_cfl > 0.0)) return h;
+    const double hs = split_cfl * sys_.dx() / c;
+    if (hs >= h) return h;
+    ++split_limited_;
+    return hs;
   }
   void wave_step(double h) {
     void* m = mem_.get();
@@ -229,9 +239,11 @@ class FixedStep final : public Base {
     if (!lay.inelastic()) return;  // an elastic scene has no relaxation and no D, H slots
     double* y = ycur_.data();
     double dis = 0.0, hyp = 0.0;
+    flowing_ = false;
     for (int i = 0; i < lay.cells; ++i) {
       State1D st = sys_.cell_state(y, i);
       if (model.elastic(st, 0.0)) continue;
+      flowing_ = true;
       const State1D s0 = st;
       point_->advance(st, 0.0, dt);
       sys_.set_cell_state(y, i, st);
@@ -262,6 +274,8 @@ class FixedStep final : public Base {
   }
 
   bool split_, local_;
+  bool flowing_ = false;    // split: the last relaxation found a flowing cell
+  long split_limited_ = 0;  // split: steps limited by solver.mol_split_cfl
   double h_now_ = 0.0;
   std::vector<State1D> s0_;
   std::vector<double> eps0_;
