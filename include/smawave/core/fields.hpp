@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "smawave/core/sampling.hpp"
+
 namespace smawave {
 
 struct FieldInfo {
@@ -59,14 +61,9 @@ class FieldSchedule {
   bool every_step() const noexcept { return !(dt_ > 0.0); }
   // Times after 0 at which snapshots are due (interval > 0): k * interval, k = 1.., up to T.
   std::vector<double> times() const {
-    std::vector<double> v;
-    if (every_step()) return v;
-    for (long k = 1;; ++k) {
-      const double t = static_cast<double>(k) * dt_;
-      if (t > T_ * (1.0 + 1e-12)) break;
-      v.push_back(std::min(t, T_));
-    }
-    return v;
+    if (every_step()) return {};
+    const std::vector<double> all = uniform_times(dt_, T_);  // the sampling rule (core/sampling.hpp)
+    return std::vector<double>(all.begin() + 1, all.end());  // all[0] = 0
   }
   // At the end of a step at time t: is a snapshot due? (every step, or t reached the next time)
   bool due(double t) noexcept {

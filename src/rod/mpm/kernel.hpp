@@ -136,111 +136,32 @@ class Kernel {
   // strain rate in the chosen measure.
   template <class Law>
   StepReport step(double t, double dt, const EndLoad& load, Law&& law) {
-    const std::size_t n = P_.size();
-    // Every particle centre must lie in [0, max_end): a particle beyond the fixed end or far beyond
-    // the loaded end (or a non-finite position) means the run has gone unstable.
-    if (!(x_min_ >= 0.0 && x_max_ < max_end_ && end_position() >= 0.0 && end_position() < max_end_))
-      throw SolverError("mpm", "step", 0, "PARTICLE_OUT_OF_RANGE", t,
-                        "a particle left [0, " + std::to_string(max_end_) +
-                            "] m (min x " + std::to_string(x_min_) + ", max x " +
-                            std::to_string(x_max_) + "): the run is unstable");
+    require_in_range(t);
     const std::size_t nn = active_nodes();
     if (nn + 2 > G_.size()) G_.resize(nn + nn / 8 + 8);
     std::fill_n(G_.m.begin(), nn, 0.0);
     std::fill_n(G_.p.begin(), nn, 0.0);
     std::fill_n(G_.f.begin(), nn, 0.0);
     const bool usf = order_ == Update::usf;
-
-    // P2G: weights at the positions of the start of the step; mass, momentum (and, except
-    // for USF, the internal force with the stress of the start of the step).
-    double* gm = G_.m.data();
-    double* gp = G_.p.data();
-    double* gf = G_.f.data();
-    for (std::size_t p = 0; p < n; ++p) {
-      double* w = &w_[p * K];
-      double* g = &g_[p * K];
-      int i0 = Shape::eval(P_.x[p], P_.l[p], G_.inv_h, w, g);
-      double mass_extra = 0.0;
-      if constexpr (requires { Shape::fold_wall(w, g, &mass_extra); }) {
-        if (i0 < 0) [[unlikely]]
-          i0 = Shape::fold_wall(w, g, &mass_extra);
-      }
-      i0_[p] = i0;
-      const double mp = P_.m[p], mv = mp * P_.v[p], vs = -(P_.V[p] * P_.sigma[p] + P_.q[p]);
-      for (int k = 0; k < K; ++k) {
-        gm[i0 + k] += mp * w[k];
-        gp[i0 + k] += mv * w[k];
-        if (!usf) gf[i0 + k] += vs * g[k];
-      }
-      if (mass_extra != 0.0) gm[i0 + 1] += mp * mass_extra;
-    }
-    const double m_tiny = 1e-12 * P_.m[0];
-    for (std::size_t i = 0; i < nn; ++i) G_.v[i] = gm[i] > m_tiny ? gp[i] / gm[i] : 0.0;
-    G_.v[0] = 0.0;
-    if (load.velocity) constrain_end(G_.v.data(), load.v_start, nullptr);
-
+    particles_to_grid(nn, usf, load);
     if (usf) {
       update_stress<false>(G_.v.data(), dt, law);
-      for (std::size_t p = 0; p < n; ++p) {
-        const double vs = -(P_.V[p] * P_.sigma[p] + P_.q[p]);
-        const double* g = &g_[p * K];
-        const int i0 = i0_[p];
-        for (int k = 0; k < K; ++k) gf[i0 + k] += vs * g[k];
-      }
+      add_internal_force();
     }
-
-    // External force of a traction end.
     StepReport rep;
-    ext_lo_ = ext_hi_ = 0;
-    if (!load.velocity) add_traction(load.force);
-
-    // Grid update.
-    double* gv = G_.v.data();
-    double* gvL = G_.vL.data();
-    for (std::size_t i = 0; i < nn; ++i)
-      gvL[i] = gm[i] > m_tiny ? gv[i] + dt * gf[i] / gm[i] : 0.0;
-    gvL[0] = 0.0;
-    if (load.velocity) {
-      constrain_end(gvL, load.v_end, &rep.work);
-    } else {
-      for (std::size_t i = ext_lo_; i < ext_hi_; ++i)
-        rep.work += dt * ext_[i - ext_lo_] * 0.5 * (gv[i] + gvL[i]);
-    }
-
+    grid_update(nn, dt, load, rep);
     // G2P: FLIP velocity, positions with the grid velocity; for MUSL the updated momenta are
     // re-mapped with the same weights in the same pass.
     const bool musl = order_ == Update::musl;
     // The updated momenta are re-mapped for MUSL's strain rate and, with tracked domains, for
     // the corner velocities of every update order.
     const bool remap = musl || Shape::domains;
-    if (remap) std::fill_n(gp, nn, 0.0);
-    double vmax = 0.0, xmin = P_.x[0], xmax = 0.0;
-    const double pic = pic_;
-    for (std::size_t p = 0; p < n; ++p) {
-      const double* w = &w_[p * K];
-      const int i0 = i0_[p];
-      double dv = 0.0, vx = 0.0;
-      for (int k = 0; k < K; ++k) {
-        dv += w[k] * (gvL[i0 + k] - gv[i0 + k]);
-        vx += w[k] * gvL[i0 + k];
-      }
-      const double vp = pic > 0.0 ? (1.0 - pic) * (P_.v[p] + dv) + pic * vx : P_.v[p] + dv;
-      P_.v[p] = vp;
-      const double xp = P_.x[p] + dt * vx;
-      P_.x[p] = xp;
-      if (remap) {
-        const double mv = P_.m[p] * vp;
-        for (int k = 0; k < K; ++k) gp[i0 + k] += mv * w[k];
-      }
-      vmax = std::max(vmax, std::abs(vp));
-      xmin = std::min(xmin, xp);
-      xmax = std::max(xmax, xp + P_.l[p]);
-    }
-    rep.v_max = vmax;
-    x_min_ = xmin;
-    x_max_ = xmax;
-
+    grid_to_particles(nn, dt, remap, rep);
+    double* gv = G_.v.data();
     if (remap) {
+      const double* gm = G_.m.data();
+      const double* gp = G_.p.data();
+      const double m_tiny = 1e-12 * P_.m[0];
       for (std::size_t i = 0; i < nn; ++i) gv[i] = gm[i] > m_tiny ? gp[i] / gm[i] : 0.0;
       gv[0] = 0.0;
       if (load.velocity) constrain_end(gv, load.v_end, nullptr);
@@ -250,7 +171,7 @@ class Kernel {
     // squared, force ~ its overlap) v^L is large, and the end corner would take its share of it.
     // For MUSL the corners move in the stress pass (the same velocities, one pass fewer).
     if (order_ == Update::usl) {
-      update_stress<false>(gvL, dt, law);
+      update_stress<false>(G_.vL.data(), dt, law);
     } else if (musl) {
       update_stress<Shape::domains>(gv, dt, law);
     }
@@ -282,6 +203,114 @@ class Kernel {
   const std::vector<double>& rates() const noexcept { return rate_; }
 
  private:
+  // Every particle centre must lie in [0, max_end): a particle beyond the fixed end or far beyond
+  // the loaded end (or a non-finite position) means the run has gone unstable.
+  void require_in_range(double t) const {
+    if (!(x_min_ >= 0.0 && x_max_ < max_end_ && end_position() >= 0.0 && end_position() < max_end_))
+      throw SolverError("mpm", "step", 0, "PARTICLE_OUT_OF_RANGE", t,
+                        "a particle left [0, " + std::to_string(max_end_) +
+                            "] m (min x " + std::to_string(x_min_) + ", max x " +
+                            std::to_string(x_max_) + "): the run is unstable");
+  }
+
+  // P2G: weights at the positions of the start of the step; mass, momentum (and, except
+  // for USF, the internal force with the stress of the start of the step); the grid velocity.
+  void particles_to_grid(std::size_t nn, bool usf, const EndLoad& load) {
+    const std::size_t n = P_.size();
+    double* gm = G_.m.data();
+    double* gp = G_.p.data();
+    double* gf = G_.f.data();
+    for (std::size_t p = 0; p < n; ++p) {
+      double* w = &w_[p * K];
+      double* g = &g_[p * K];
+      int i0 = Shape::eval(P_.x[p], P_.l[p], G_.inv_h, w, g);
+      double mass_extra = 0.0;
+      if constexpr (requires { Shape::fold_wall(w, g, &mass_extra); }) {
+        if (i0 < 0) [[unlikely]]
+          i0 = Shape::fold_wall(w, g, &mass_extra);
+      }
+      i0_[p] = i0;
+      const double mp = P_.m[p], mv = mp * P_.v[p], vs = -(P_.V[p] * P_.sigma[p] + P_.q[p]);
+      for (int k = 0; k < K; ++k) {
+        gm[i0 + k] += mp * w[k];
+        gp[i0 + k] += mv * w[k];
+        if (!usf) gf[i0 + k] += vs * g[k];
+      }
+      if (mass_extra != 0.0) gm[i0 + 1] += mp * mass_extra;
+    }
+    const double m_tiny = 1e-12 * P_.m[0];
+    for (std::size_t i = 0; i < nn; ++i) G_.v[i] = gm[i] > m_tiny ? gp[i] / gm[i] : 0.0;
+    G_.v[0] = 0.0;
+    if (load.velocity) constrain_end(G_.v.data(), load.v_start, nullptr);
+  }
+
+  // USF: the internal force with the stress just updated.
+  void add_internal_force() {
+    const std::size_t n = P_.size();
+    double* gf = G_.f.data();
+    for (std::size_t p = 0; p < n; ++p) {
+      const double vs = -(P_.V[p] * P_.sigma[p] + P_.q[p]);
+      const double* g = &g_[p * K];
+      const int i0 = i0_[p];
+      for (int k = 0; k < K; ++k) gf[i0 + k] += vs * g[k];
+    }
+  }
+
+  // The external force of a traction end, the updated grid velocity v^L and the work of the end.
+  void grid_update(std::size_t nn, double dt, const EndLoad& load, StepReport& rep) {
+    ext_lo_ = ext_hi_ = 0;
+    if (!load.velocity) add_traction(load.force);
+    const double* gm = G_.m.data();
+    const double* gf = G_.f.data();
+    double* gv = G_.v.data();
+    double* gvL = G_.vL.data();
+    const double m_tiny = 1e-12 * P_.m[0];
+    for (std::size_t i = 0; i < nn; ++i)
+      gvL[i] = gm[i] > m_tiny ? gv[i] + dt * gf[i] / gm[i] : 0.0;
+    gvL[0] = 0.0;
+    if (load.velocity) {
+      constrain_end(gvL, load.v_end, &rep.work);
+    } else {
+      for (std::size_t i = ext_lo_; i < ext_hi_; ++i)
+        rep.work += dt * ext_[i - ext_lo_] * 0.5 * (gv[i] + gvL[i]);
+    }
+  }
+
+  // G2P: the particles' velocities (FLIP, with a PIC fraction) and positions; with remap the
+  // updated momenta go back to the grid with the same weights.
+  void grid_to_particles(std::size_t nn, double dt, bool remap, StepReport& rep) {
+    const std::size_t n = P_.size();
+    double* gp = G_.p.data();
+    const double* gv = G_.v.data();
+    const double* gvL = G_.vL.data();
+    if (remap) std::fill_n(gp, nn, 0.0);
+    double vmax = 0.0, xmin = P_.x[0], xmax = 0.0;
+    const double pic = pic_;
+    for (std::size_t p = 0; p < n; ++p) {
+      const double* w = &w_[p * K];
+      const int i0 = i0_[p];
+      double dv = 0.0, vx = 0.0;
+      for (int k = 0; k < K; ++k) {
+        dv += w[k] * (gvL[i0 + k] - gv[i0 + k]);
+        vx += w[k] * gvL[i0 + k];
+      }
+      const double vp = pic > 0.0 ? (1.0 - pic) * (P_.v[p] + dv) + pic * vx : P_.v[p] + dv;
+      P_.v[p] = vp;
+      const double xp = P_.x[p] + dt * vx;
+      P_.x[p] = xp;
+      if (remap) {
+        const double mv = P_.m[p] * vp;
+        for (int k = 0; k < K; ++k) gp[i0 + k] += mv * w[k];
+      }
+      vmax = std::max(vmax, std::abs(vp));
+      xmin = std::min(xmin, xp);
+      xmax = std::max(xmax, xp + P_.l[p]);
+    }
+    rep.v_max = vmax;
+    x_min_ = xmin;
+    x_max_ = xmax;
+  }
+
   // Strain rate sum_i g_ip v_i from the grid velocities gv, then the constitutive update, the
   // artificial viscosity and the particle's volume and half-length.
   // With Corners (tracked domains, MUSL: gv is also the corners' velocity), each particle's

@@ -23,6 +23,7 @@
 #include "smawave/core/clock.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/core/progress.hpp"
+#include "smawave/core/sampling.hpp"
 #include "smawave/core/units.hpp"
 #include "smawave/material/model.hpp"
 #include "smawave/point/integrator.hpp"
@@ -199,17 +200,6 @@ class Recorder {
   std::vector<EnergyRecord> energy_;
 };
 
-// Times of the x-t snapshots after t = 0: multiples of xt_dt up to the end time.
-std::vector<double> xt_times(double T, double xt_dt) {
-  std::vector<double> v;
-  for (int k = 1;; ++k) {
-    const double t = k * xt_dt;
-    if (t > T * (1.0 + 1e-9)) break;
-    v.push_back(std::min(t, T));
-  }
-  return v;
-}
-
 // Event times: outputs and the history's kinks, which the steps land on exactly.
 std::vector<double> event_times(const Scene& s, const std::vector<double>& xt) {
   const double T = s.output.end_time;
@@ -227,201 +217,260 @@ std::vector<double> event_times(const Scene& s, const std::vector<double>& xt) {
   return out;
 }
 
-template <class Shape, class Law>
-RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_stiff,
-              const std::function<double()>& stored, const std::function<double()>& E_current,
-              RodResult res, FieldSink* field_sink) {
-  const double L = s.rod.length, rho = s.rod.density, A = s.rod.area;
-  const mpm::Update order = s.solver.mpm_update == "usl"   ? mpm::Update::usl
-                            : s.solver.mpm_update == "usf" ? mpm::Update::usf
-                                                           : mpm::Update::musl;
-  const mpm::TractionMode tmode = s.solver.mpm_traction == "layers"    ? mpm::TractionMode::layers
-                                  : s.solver.mpm_traction == "surface" ? mpm::TractionMode::surface
-                                                                       : mpm::TractionMode::boundary_node;
-  const double layer_X0 = L - s.solver.mpm_traction_layers * G.h;
-  mpm::Kernel<Shape> kernel(P, G, order, tmode, layer_X0, s.solver.mpm_strain == "reference");
-  kernel.set_pic_fraction(s.solver.mpm_pic);
-  const double cL = s.solver.mpm_viscosity_linear, cQ = s.solver.mpm_viscosity_quadratic,
-               cE = s.solver.mpm_viscosity_extrema;
-  kernel.set_viscosity(cL, cQ, units::bar_speed(E_stiff, rho), cE);
-
+// Time step: CFL on the stiffest modulus (and the particle speed).
+// With an artificial viscosity the limit shrinks to h / (C (sqrt(1 + a^2) + a)), a = c_L
+// (+ c_E, which some particles carry, + the quadratic term, bounded here by c_Q times the
+// largest strain-rate scale seen).
+struct StepRule {
+  double h, rho, cL, cQ, cE, cfl;
+  bool smooth;              // Shape::smooth
   double rate_scale = 0.0;  // 1/s, largest |dv/dx| of the last step (quadratic viscosity)
-  const double T = s.output.end_time;
-  const double xt_dt = s.output.xt_interval > 0.0 ? s.output.xt_interval : T / 300.0;
-  const std::vector<double> xts = xt_times(T, xt_dt);
-  const std::vector<double> events = event_times(s, xts);
-  std::size_t next_xt = 0;
-  std::vector<double> prof_t;
-  for (double t : s.output.profile_times)
-    if (t >= 0.0 && t <= T * (1.0 + 1e-12)) prof_t.push_back(std::min(t, T));
-  std::sort(prof_t.begin(), prof_t.end());
-
-  // Time step: CFL on the stiffest modulus (and the particle speed).
-  // With an artificial viscosity the limit shrinks to h / (C (sqrt(1 + a^2) + a)), a = c_L
-  // (+ c_E, which some particles carry, + the quadratic term, bounded here by c_Q times the
-  // largest strain-rate scale seen).
-  auto limit = [&](double E, double vmax, double extra) {
-    const double a = cL + extra + cQ * G.h * rate_scale / units::bar_speed(E, rho);
-    return G.h / (units::bar_speed(E, rho) * (std::sqrt(1.0 + a * a) + a) + vmax);
-  };
-  auto stable_dt = [&](double E, double vmax) { return limit(E, vmax, cE); };
+  double limit(double E, double vmax, double extra) const {
+    const double a = cL + extra + cQ * h * rate_scale / units::bar_speed(E, rho);
+    return h / (units::bar_speed(E, rho) * (std::sqrt(1.0 + a * a) + a) + vmax);
+  }
+  double stable(double E, double vmax) const { return limit(E, vmax, cE); }
   // The automatic step: rod.cfl times the limit with c_L, but never above 0.9 of the limit with
   // c_L + c_E. For smooth shapes the CFL margin covers c_E (docs/mpm.md, "Time step": at the
   // default rod.cfl = 0.5 the step is the one without c_E, and Fig. 10 and the suite give the
   // same numbers); linear hats went unstable that way and keep rod.cfl times the full limit.
-  auto auto_dt = [&](double E, double vmax) {
-    if constexpr (!Shape::smooth) return s.rod.cfl * stable_dt(E, vmax);
-    return std::min(s.rod.cfl * limit(E, vmax, 0.0), 0.9 * stable_dt(E, vmax));
-  };
-  const double dt_stable0 = stable_dt(E_stiff, 0.0);
-  const double dt_user = s.solver.dt;
-  if (dt_user > 0.0 && dt_user > dt_stable0 * (1.0 + 1e-9) && !s.solver.force_dt)
-    throw InputError(s.source, "solver.dt_us", std::to_string(units::s_to_ms(dt_user) * 1e3),
-                     "above the stable step h / C = " +
-                         std::to_string(units::s_to_ms(dt_stable0) * 1e3) +
-                         " us (set solver.force_dt to study it)");
-  const double dt_nominal = dt_user > 0.0 ? dt_user : auto_dt(E_stiff, 0.0);
-  const long steps_est = static_cast<long>(std::ceil(T / dt_nominal)) + 1;
-  const long gauge_every = std::max(1L, steps_est / 20000);
-  const double step_budget =
-      s.limits.budget_factor * static_cast<double>(steps_est + static_cast<long>(events.size()));
-
-  Recorder rec(s, P);
-  // Full fields (output.fields): at the end of the first step that reaches each snapshot time,
-  // or of every step (output.field_interval_ms = 0); the steps are those of a run without them.
-  FieldSchedule field_due(s.output.field_interval, T);
-  rod::FieldBuffers fields(field_sink, "mpm", "particle", P.size(), true,
-                           field_due.every_step() ? static_cast<std::size_t>(steps_est) + events.size()
-                                                  : field_due.times().size() + 1);
-  auto snapshot = [&](double ts) {
-    const std::vector<double>& rate = kernel.rates();
-    for (std::size_t p = 0; p < P.size(); ++p) {
-      const double eps_dot = p < rate.size() ? rate[p] : 0.0;
-      if constexpr (requires { law.state; })
-        fields.set(p, P.sigma[p], P.v[p], P.eps[p], law.state[p], &law.model, eps_dot);
-      else
-        fields.set(p, P.sigma[p], P.v[p], P.eps[p], State1D{}, nullptr, eps_dot);
-    }
-    fields.emit(ts, P.x);
-  };
-  double W = 0.0;
-  auto energy = [&](double t) {
-    EnergyRecord e;
-    e.t = t;
-    e.external_work = W;
-    double K = 0.0;
-    for (std::size_t p = 0; p < P.size(); ++p) K += 0.5 * P.m[p] * P.v[p] * P.v[p];
-    e.kinetic = K;
-    e.stored = stored();
-    if constexpr (requires { law.dissipated; }) {
-      e.dissipated = law.dissipated;
-      e.hypoelastic = law.hypoelastic;
-    }
-    e.dissipated += kernel.viscous_work();  // the artificial viscosity's share
-    const double scale = std::max(std::abs(W), 1e-300);
-    e.balance_error = (W - e.kinetic - e.stored - e.dissipated - e.hypoelastic) / scale;
-    rec.energy_.push_back(e);
-  };
-
-  const RunClock clock;
-  double t = 0.0, vmax = 0.0, dt_min = 1e300, dt_max = 0.0;
-  long steps = 0;
-  std::size_t next_prof = 0, next_ev = 0;
-  rec.gauge(0.0);
-  rec.xt(0.0);
-  if (fields.active()) snapshot(0.0);
-  while (next_prof < prof_t.size() && prof_t[next_prof] <= 0.0) {
-    rec.profile(0.0);
-    energy(0.0);
-    ++next_prof;
+  double automatic(double E, double vmax) const {
+    if (!smooth) return cfl * stable(E, vmax);
+    return std::min(cfl * limit(E, vmax, 0.0), 0.9 * stable(E, vmax));
   }
-  const History& hist = s.loading.history;
-  const bool vel = s.loading.kind == LoadKind::velocity;
-  while (next_ev < events.size()) {
-    const double t_ev = events[next_ev];
-    const double dt_stab = stable_dt(E_current(), vmax);
-    double dt = dt_user > 0.0 ? dt_user : auto_dt(E_current(), vmax);
-    if (dt > dt_stab * (1.0 + 1e-9) && !s.solver.force_dt)
-      throw SolverError("mpm", "cfl", 0, "STEP_ABOVE_STABLE_LIMIT", t,
+};
+
+mpm::Update update_order(const std::string& name) {
+  return name == "usl" ? mpm::Update::usl : name == "usf" ? mpm::Update::usf : mpm::Update::musl;
+}
+mpm::TractionMode traction_mode(const std::string& name) {
+  return name == "layers"    ? mpm::TractionMode::layers
+         : name == "surface" ? mpm::TractionMode::surface
+                             : mpm::TractionMode::boundary_node;
+}
+
+// One MPM run of a scene with one constitutive law: the time loop over the event times (outputs
+// and kinks of the history), the outputs (Recorder, full fields, energies) and the statistics.
+template <class Shape, class Law>
+class MpmRun {
+ public:
+  MpmRun(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_stiff,
+         const std::function<double()>& stored, const std::function<double()>& E_current, FieldSink* field_sink)
+      : s_(s), P_(P), G_(G), law_(law), stored_(stored), E_current_(E_current),
+        kernel_(P, G, update_order(s.solver.mpm_update), traction_mode(s.solver.mpm_traction),
+                s.rod.length - s.solver.mpm_traction_layers * G.h, s.solver.mpm_strain == "reference"),
+        rule_{G.h, s.rod.density, s.solver.mpm_viscosity_linear, s.solver.mpm_viscosity_quadratic,
+              s.solver.mpm_viscosity_extrema, s.rod.cfl, Shape::smooth},
+        T_(s.output.end_time),
+        xts_(after_zero(uniform_times(xt_interval(s.output.xt_interval, T_), T_))),
+        events_(event_times(s, xts_)),
+        dt_stable0_(rule_.stable(E_stiff, 0.0)),
+        dt_user_(checked_user_dt(s, dt_stable0_)),
+        dt_nominal_(dt_user_ > 0.0 ? dt_user_ : rule_.automatic(E_stiff, 0.0)),
+        steps_est_(static_cast<long>(std::ceil(T_ / dt_nominal_)) + 1),
+        rec_(s, P),
+        field_due_(s.output.field_interval, T_),
+        fields_(field_sink, "mpm", "particle", P.size(), true,
+                field_due_.every_step() ? static_cast<std::size_t>(steps_est_) + events_.size()
+                                        : field_due_.times().size() + 1) {
+    kernel_.set_pic_fraction(s.solver.mpm_pic);
+    kernel_.set_viscosity(rule_.cL, rule_.cQ, units::bar_speed(E_stiff, s.rod.density), rule_.cE);
+    for (double t : s.output.profile_times)
+      if (t >= 0.0 && t <= T_ * (1.0 + 1e-12)) prof_t_.push_back(std::min(t, T_));
+    std::sort(prof_t_.begin(), prof_t_.end());
+  }
+
+  RodResult run(RodResult res) {
+    const RunClock clock;
+    start();
+    const long gauge_every = std::max(1L, steps_est_ / 20000);
+    const double step_budget =
+        s_.limits.budget_factor * static_cast<double>(steps_est_ + static_cast<long>(events_.size()));
+    while (next_ev_ < events_.size()) {
+      const bool hit = step_once(step_budget);
+      if (hit) {
+        on_event();
+      } else if (steps_ % gauge_every == 0) {
+        rec_.gauge(t_);
+      }
+    }
+    // Non-finite values anywhere in the final state are a solver failure, never output.
+    for (std::size_t p = 0; p < P_.size(); ++p)
+      if (!std::isfinite(P_.sigma[p]) || !std::isfinite(P_.v[p]))
+        throw SolverError("mpm", "step", 0, "NON_FINITE", t_, "a particle's state is not finite");
+    if (rec_.energy_.empty() || rec_.energy_.back().t < T_) energy(T_);
+    fields_.end();
+    const double cpu = clock.write(res.stats);  // cpu_s (thread CPU) and wall_s
+    res.profiles = std::move(rec_.profiles_);
+    res.gauges = std::move(rec_.gauges_);
+    res.xt = std::move(rec_.xt_);
+    res.energy = std::move(rec_.energy_);
+    write_stats(res.stats, cpu);
+    return res;
+  }
+
+ private:
+  static std::vector<double> after_zero(std::vector<double> v) { return {v.begin() + 1, v.end()}; }
+  // solver.dt_us above the stable step of the material is refused (before any output starts):
+  // the limit depends on the moduli, the density and the viscosities, so the load cannot check it.
+  static double checked_user_dt(const Scene& s, double dt_stable0) {
+    const double dt_user = s.solver.dt;
+    if (dt_user > 0.0 && dt_user > dt_stable0 * (1.0 + 1e-9) && !s.solver.force_dt)
+      throw InputError(s.source, "solver.dt_us", std::to_string(units::s_to_ms(dt_user) * 1e3),
+                       "above the stable step h / C = " + std::to_string(units::s_to_ms(dt_stable0) * 1e3) +
+                           " us (set solver.force_dt to study it)");
+    return dt_user;
+  }
+
+  // The outputs at t = 0.
+  void start() {
+    rec_.gauge(0.0);
+    rec_.xt(0.0);
+    if (fields_.active()) snapshot(0.0);
+    while (next_prof_ < prof_t_.size() && prof_t_[next_prof_] <= 0.0) {
+      rec_.profile(0.0);
+      energy(0.0);
+      ++next_prof_;
+    }
+  }
+
+  // One step, up to the next event time; true when it lands on it.
+  bool step_once(double step_budget) {
+    const double t_ev = events_[next_ev_];
+    const double dt_stab = rule_.stable(E_current_(), vmax_);
+    double dt = dt_user_ > 0.0 ? dt_user_ : rule_.automatic(E_current_(), vmax_);
+    if (dt > dt_stab * (1.0 + 1e-9) && !s_.solver.force_dt)
+      throw SolverError("mpm", "cfl", 0, "STEP_ABOVE_STABLE_LIMIT", t_,
                         "solver.dt_us exceeds h / (C + |v|max) during the run");
     bool hit = false;
-    if (t + dt >= t_ev - 1e-9 * dt) {
-      dt = t_ev - t;
+    if (t_ + dt >= t_ev - 1e-9 * dt) {
+      dt = t_ev - t_;
       hit = true;
     }
+    const History& hist = s_.loading.history;
     mpm::EndLoad load;
-    load.velocity = vel;
-    if (vel) {
-      load.v_start = hist.value(t);
-      load.v_end = hist.value(t + dt);
+    load.velocity = s_.loading.kind == LoadKind::velocity;
+    if (load.velocity) {
+      load.v_start = hist.value(t_);
+      load.v_end = hist.value(t_ + dt);
     } else {
-      load.force = hist.value(t + 0.5 * dt) * A;
+      load.force = hist.value(t_ + 0.5 * dt) * s_.rod.area;
     }
-    const mpm::StepReport r = kernel.step(t, dt, load, law);
-    W += r.work;
-    vmax = r.v_max;
-    if (cQ > 0.0) {
-      rate_scale = 0.0;
-      for (double e : kernel.rates()) rate_scale = std::max(rate_scale, std::abs(e));
+    const mpm::StepReport r = kernel_.step(t_, dt, load, law_);
+    W_ += r.work;
+    vmax_ = r.v_max;
+    if (rule_.cQ > 0.0) {
+      rule_.rate_scale = 0.0;
+      for (double e : kernel_.rates()) rule_.rate_scale = std::max(rule_.rate_scale, std::abs(e));
     }
-    t = hit ? t_ev : t + dt;
-    ++steps;
+    t_ = hit ? t_ev : t_ + dt;
+    ++steps_;
     // The step budget (limits.budget_factor times the estimate): a step that shrank without end
     // is a failure with its statistics, never a run that does not stop.
-    if (static_cast<double>(steps) > step_budget)
-      throw SolverError("mpm", "step", 0, "STEP_BUDGET", t,
+    if (static_cast<double>(steps_) > step_budget)
+      throw SolverError("mpm", "step", 0, "STEP_BUDGET", t_,
                         fmt::format("{} steps (estimate {}, limits.budget_factor = {:g}); dt min {:.3g} s, last {:.3g} s",
-                                    steps, steps_est, s.limits.budget_factor, dt_min, dt));
-    dt_min = std::min(dt_min, dt);
-    dt_max = std::max(dt_max, dt);
-    if ((steps & 63) == 0) progress::report("mpm", t, T, steps, dt);
-    if (!std::isfinite(vmax) || !std::isfinite(P.sigma.back()) || !std::isfinite(P.x.back()))
-      throw SolverError("mpm", "step", 0, "NON_FINITE", t, "a particle's velocity or stress is not finite");
-    if (P.x.front() < 0.0)
-      throw SolverError("mpm", "step", 0, "PARTICLE_LEFT_ROD", t, "a particle crossed the fixed end");
-    if (fields.active() && field_due.due(t)) snapshot(t);
-    if (hit) {
-      ++next_ev;
-      rec.gauge(t);
-      while (next_xt < xts.size() && xts[next_xt] <= t * (1.0 + 1e-12)) {
-        if (next_xt + 1 == xts.size() || xts[next_xt + 1] > t * (1.0 + 1e-12)) rec.xt(t);
-        ++next_xt;
-      }
-      while (next_prof < prof_t.size() && prof_t[next_prof] <= t * (1.0 + 1e-12)) {
-        rec.profile(prof_t[next_prof]);
-        energy(prof_t[next_prof]);
-        ++next_prof;
-      }
-    } else if (steps % gauge_every == 0) {
-      rec.gauge(t);
+                                    steps_, steps_est_, s_.limits.budget_factor, dt_min_, dt));
+    dt_min_ = std::min(dt_min_, dt);
+    dt_max_ = std::max(dt_max_, dt);
+    if ((steps_ & 63) == 0) progress::report("mpm", t_, T_, steps_, dt);
+    if (!std::isfinite(vmax_) || !std::isfinite(P_.sigma.back()) || !std::isfinite(P_.x.back()))
+      throw SolverError("mpm", "step", 0, "NON_FINITE", t_, "a particle's velocity or stress is not finite");
+    if (P_.x.front() < 0.0)
+      throw SolverError("mpm", "step", 0, "PARTICLE_LEFT_ROD", t_, "a particle crossed the fixed end");
+    if (fields_.active() && field_due_.due(t_)) snapshot(t_);
+    return hit;
+  }
+
+  // At an event time: the gauges, the x-t row (once for the x-t times reached), the profiles.
+  void on_event() {
+    ++next_ev_;
+    rec_.gauge(t_);
+    while (next_xt_ < xts_.size() && xts_[next_xt_] <= t_ * (1.0 + 1e-12)) {
+      if (next_xt_ + 1 == xts_.size() || xts_[next_xt_ + 1] > t_ * (1.0 + 1e-12)) rec_.xt(t_);
+      ++next_xt_;
+    }
+    while (next_prof_ < prof_t_.size() && prof_t_[next_prof_] <= t_ * (1.0 + 1e-12)) {
+      rec_.profile(prof_t_[next_prof_]);
+      energy(prof_t_[next_prof_]);
+      ++next_prof_;
     }
   }
-  // Non-finite values anywhere in the final state are a solver failure, never output.
-  for (std::size_t p = 0; p < P.size(); ++p)
-    if (!std::isfinite(P.sigma[p]) || !std::isfinite(P.v[p]))
-      throw SolverError("mpm", "step", 0, "NON_FINITE", t, "a particle's state is not finite");
-  if (rec.energy_.empty() || rec.energy_.back().t < T) energy(T);
-  fields.end();
-  const double cpu = clock.write(res.stats);  // cpu_s (thread CPU) and wall_s
 
-  res.profiles = std::move(rec.profiles_);
-  res.gauges = std::move(rec.gauges_);
-  res.xt = std::move(rec.xt_);
-  res.energy = std::move(rec.energy_);
-  const double np = static_cast<double>(P.size());
-  res.stats["steps"] = static_cast<double>(steps);
-  res.stats["dt_s"] = dt_nominal;
-  res.stats["dt_min_s"] = dt_min;
-  res.stats["dt_max_s"] = dt_max;
-  res.stats["dt_stable_s"] = dt_stable0;
-  res.stats["particles"] = np;
-  res.stats["cells"] = s.rod.cells;
-  res.stats["particle_updates"] = np * static_cast<double>(steps);
-  res.stats["particle_updates_per_s"] = cpu > 0.0 ? np * static_cast<double>(steps) / cpu : 0.0;
-  res.stats["grid_nodes"] = static_cast<double>(G.size());
-  res.stats["end_position_m"] = kernel.end_position();
-  res.stats["viscous_dissipated_J_per_m2"] = kernel.viscous_work();
-  return res;
+  void snapshot(double ts) {
+    const std::vector<double>& rate = kernel_.rates();
+    for (std::size_t p = 0; p < P_.size(); ++p) {
+      const double eps_dot = p < rate.size() ? rate[p] : 0.0;
+      if constexpr (requires { law_.state; })
+        fields_.set(p, P_.sigma[p], P_.v[p], P_.eps[p], law_.state[p], &law_.model, eps_dot);
+      else
+        fields_.set(p, P_.sigma[p], P_.v[p], P_.eps[p], State1D{}, nullptr, eps_dot);
+    }
+    fields_.emit(ts, P_.x);
+  }
+
+  void energy(double t) {
+    EnergyRecord e;
+    e.t = t;
+    e.external_work = W_;
+    double K = 0.0;
+    for (std::size_t p = 0; p < P_.size(); ++p) K += 0.5 * P_.m[p] * P_.v[p] * P_.v[p];
+    e.kinetic = K;
+    e.stored = stored_();
+    if constexpr (requires { law_.dissipated; }) {
+      e.dissipated = law_.dissipated;
+      e.hypoelastic = law_.hypoelastic;
+    }
+    e.dissipated += kernel_.viscous_work();  // the artificial viscosity's share
+    const double scale = std::max(std::abs(W_), 1e-300);
+    e.balance_error = (W_ - e.kinetic - e.stored - e.dissipated - e.hypoelastic) / scale;
+    rec_.energy_.push_back(e);
+  }
+
+  void write_stats(std::map<std::string, double>& st, double cpu) const {
+    const double np = static_cast<double>(P_.size());
+    st["steps"] = static_cast<double>(steps_);
+    st["dt_s"] = dt_nominal_;
+    st["dt_min_s"] = dt_min_;
+    st["dt_max_s"] = dt_max_;
+    st["dt_stable_s"] = dt_stable0_;
+    st["particles"] = np;
+    st["cells"] = s_.rod.cells;
+    st["particle_updates"] = np * static_cast<double>(steps_);
+    st["particle_updates_per_s"] = cpu > 0.0 ? np * static_cast<double>(steps_) / cpu : 0.0;
+    st["grid_nodes"] = static_cast<double>(G_.size());
+    st["end_position_m"] = kernel_.end_position();
+    st["viscous_dissipated_J_per_m2"] = kernel_.viscous_work();
+  }
+
+  const Scene& s_;
+  Particles& P_;
+  mpm::Grid& G_;
+  Law& law_;
+  const std::function<double()>& stored_;
+  const std::function<double()>& E_current_;
+  mpm::Kernel<Shape> kernel_;
+  StepRule rule_;
+  const double T_;
+  const std::vector<double> xts_;     // x-t times after 0 (core/sampling.hpp)
+  const std::vector<double> events_;  // step targets: outputs and kinks of the history
+  const double dt_stable0_, dt_user_, dt_nominal_;
+  const long steps_est_;
+  Recorder rec_;
+  FieldSchedule field_due_;
+  rod::FieldBuffers fields_;
+  std::vector<double> prof_t_;
+  double t_ = 0.0, vmax_ = 0.0, dt_min_ = 1e300, dt_max_ = 0.0, W_ = 0.0;
+  long steps_ = 0;
+  std::size_t next_xt_ = 0, next_prof_ = 0, next_ev_ = 0;
+};
+
+template <class Shape, class Law>
+RodResult run(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_stiff,
+              const std::function<double()>& stored, const std::function<double()>& E_current,
+              RodResult res, FieldSink* field_sink) {
+  MpmRun<Shape, Law> r(s, P, G, law, E_stiff, stored, E_current, field_sink);
+  return r.run(std::move(res));
 }
 
 template <class Shape>
