@@ -86,6 +86,30 @@ struct Saturating {
   double slope(double s) const { return k > 0.0 ? 1.5 * K * std::exp(-k * s) : 1.5 * K; }
 };
 
+// The plastic branch from the last vertex (the yield point), parametrised by eps_p, up to the
+// caps on stress and strain.
+void append_plastic(Curve& c, const MaterialParams& p, const Thresholds& th, double E_after, int samples,
+                    double sigma_cap, double eps_cap) {
+  const Saturating bk{p.k3, p.k4};
+  const double eps_y = c.eps.back();
+  // Sample until the slower of the two saturations (R: rate m, b: rate k4) is complete.
+  double rate = 0.0;
+  for (double r : {p.m, p.k4})
+    if (r > 0.0) rate = rate > 0.0 ? std::min(rate, r) : r;
+  const double ep_max = rate > 0.0 ? 14.0 / rate : 0.2;
+  for (int i = 1; i <= samples; ++i) {
+    // Denser near yield where the tangent changes fastest.
+    const double u = static_cast<double>(i) / samples;
+    const double ep = ep_max * u * u;
+    const double R = p.R1 * -std::expm1(-p.m * ep);
+    const double s = th.sigma_y + R + bk.value(ep);
+    const double e = eps_y + ep + (s - th.sigma_y) / E_after;
+    if (!(s > c.sigma.back()) || !(e > c.eps.back())) break;  // saturated to rounding
+    c.append(e, s, Stage::plastic);
+    if (c.sigma.back() >= sigma_cap || c.eps.back() >= eps_cap) return;
+  }
+}
+
 }  // namespace
 
 Curve rate_independent_backbone(const MaterialParams& p, const Physics& phys,
@@ -153,25 +177,7 @@ Curve rate_independent_backbone(const MaterialParams& p, const Physics& phys,
   }
   elastic_to(E_after, th.sigma_y, elastic_after);
   if (done()) return c;
-  // Plastic branch, parametrised by eps_p.
-  const Saturating bk{p.k3, p.k4};
-  const double eps_y = c.eps.back();
-  // Sample until the slower of the two saturations (R: rate m, b: rate k4) is complete.
-  double rate = 0.0;
-  for (double r : {p.m, p.k4})
-    if (r > 0.0) rate = rate > 0.0 ? std::min(rate, r) : r;
-  const double ep_max = rate > 0.0 ? 14.0 / rate : 0.2;
-  for (int i = 1; i <= samples; ++i) {
-    // Denser near yield where the tangent changes fastest.
-    const double u = static_cast<double>(i) / samples;
-    const double ep = ep_max * u * u;
-    const double R = p.R1 * -std::expm1(-p.m * ep);
-    const double s = th.sigma_y + R + bk.value(ep);
-    const double e = eps_y + ep + (s - th.sigma_y) / E_after;
-    if (!(s > c.sigma.back()) || !(e > c.eps.back())) break;  // saturated to rounding
-    c.append(e, s, Stage::plastic);
-    if (done()) return c;
-  }
+  append_plastic(c, p, th, E_after, samples, sigma_cap, eps_cap);
   return c;
 }
 

@@ -70,6 +70,12 @@ class Tracker {
   // `after`) by the solution's fronts born at (t, x).
   void splice(int first, int last, int after, const RiemannSolution& sol, double t, double x,
               Origin origin);
+  // The wave each new front belongs to (see splice).
+  std::vector<int> wave_identities(const std::vector<Front>& fr, const std::vector<int>& removed, Origin origin,
+                                   double t, double x);
+  // Inserts the new fronts after `left`; returns the last one inserted (or `left`).
+  int insert_fronts(const std::vector<Front>& fr, const std::vector<int>& wave, const RiemannSolution& sol,
+                    int left, double t, double x);
   int new_wave(const std::vector<Front>& fr, std::size_t a, std::size_t b, Origin o, double t,
                double x);
   void check(const Front& f, double t, double x);
@@ -152,24 +158,11 @@ void Tracker::schedule_ends(double t) {
                  Ev::loaded_end, tail_, none, gen_[tail_], 0});
 }
 
-void Tracker::splice(int first, int last, int after, const RiemannSolution& sol, double t,
-                     double x, Origin origin) {
-  // Drop fronts of vanishing strength (rounding of the middle state).
-  const double tiny = 1e-13 * std::max(c_.eps.back(), 1e-12);
-  std::vector<Front> fr;
-  for (const auto& f : sol.fronts)
-    if (std::abs(f.right.eps - f.left.eps) > tiny) fr.push_back(f);
-  std::vector<int> removed;
-  if (first != none)
-    for (int id = first;; id = next_[id]) {
-      removed.push_back(id);
-      if (id == last) break;
-    }
-  const int before = first != none ? prev_[first] : after;
-  const int beyond = last != none ? next_[last] : (after == none ? head_ : next_[after]);
-  // Wave identity of the new fronts: a wave crossing waves of the other family keeps its
-  // identity; in an overtaking, an outgoing group continues the incoming wave of the same kind
-  // (the overtaking one first), else a new wave is born.
+// Wave identity of the new fronts: a wave crossing waves of the other family keeps its
+// identity; in an overtaking, an outgoing group continues the incoming wave of the same kind
+// (the overtaking one first), else a new wave is born.
+std::vector<int> Tracker::wave_identities(const std::vector<Front>& fr, const std::vector<int>& removed,
+                                          Origin origin, double t, double x) {
   std::vector<int> wave(fr.size(), -1);
   const auto groups = group_fronts(fr);
   for (int fam : {-1, +1}) {
@@ -194,16 +187,11 @@ void Tracker::splice(int first, int last, int after, const RiemannSolution& sol,
       a = b;
     }
   }
-  // Kill the old fronts.
-  for (int id : removed) {
-    auto& tf = r_.fronts[static_cast<std::size_t>(id)];
-    tf.x1 = x;
-    tf.t1 = t;
-    r_.waves[static_cast<std::size_t>(tf.wave)].alive -= 1;
-    --alive_count_;
-  }
-  // Insert the new ones between `before` and `beyond`.
-  int left = before;
+  return wave;
+}
+
+int Tracker::insert_fronts(const std::vector<Front>& fr, const std::vector<int>& wave, const RiemannSolution& sol,
+                           int left, double t, double x) {
   for (std::size_t k = 0; k < fr.size(); ++k) {
     TrackedFront tf;
     tf.front = fr[k];
@@ -233,6 +221,35 @@ void Tracker::splice(int first, int last, int after, const RiemannSolution& sol,
     ++alive_count_;
     check(fr[k], t, x);
   }
+  return left;
+}
+
+void Tracker::splice(int first, int last, int after, const RiemannSolution& sol, double t,
+                     double x, Origin origin) {
+  // Drop fronts of vanishing strength (rounding of the middle state).
+  const double tiny = 1e-13 * std::max(c_.eps.back(), 1e-12);
+  std::vector<Front> fr;
+  for (const auto& f : sol.fronts)
+    if (std::abs(f.right.eps - f.left.eps) > tiny) fr.push_back(f);
+  std::vector<int> removed;
+  if (first != none)
+    for (int id = first;; id = next_[id]) {
+      removed.push_back(id);
+      if (id == last) break;
+    }
+  const int before = first != none ? prev_[first] : after;
+  const int beyond = last != none ? next_[last] : (after == none ? head_ : next_[after]);
+  const std::vector<int> wave = wave_identities(fr, removed, origin, t, x);
+  // Kill the old fronts.
+  for (int id : removed) {
+    auto& tf = r_.fronts[static_cast<std::size_t>(id)];
+    tf.x1 = x;
+    tf.t1 = t;
+    r_.waves[static_cast<std::size_t>(tf.wave)].alive -= 1;
+    --alive_count_;
+  }
+  // Insert the new ones between `before` and `beyond`.
+  const int left = insert_fronts(fr, wave, sol, before, t, x);
   if (left == none) head_ = beyond; else next_[left] = beyond;
   if (beyond == none) tail_ = left; else prev_[beyond] = left;
   // The states outside the range become the solution's outer states (boundary states).

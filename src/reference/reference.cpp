@@ -130,95 +130,90 @@ RodResult run_reference(const Scene& sc) {
   return r;
 }
 
-RodResult run_reference(const Scene& sc, const ref::Curve& dense) {
-  const RunClock clock;
-  const auto& h = sc.loading.history;
-  const double sgn = loading_sign(sc);
-  const bool traction = sc.loading.kind == LoadKind::traction;
-  const double rho = sc.rod.density, L = sc.rod.length;
-  const double load_max = h.max_abs();
-  if (traction && !(dense.sigma.back() > load_max))
-    throw InputError(sc.source, traction_key(sc), fmt::format("{:g}", units::Pa_to_MPa(sgn * load_max)),
-                     fmt::format("the load exceeds the largest stress of the {} backbone ({:g} MPa): no "
-                                 "monotone-loading state carries it",
-                                 sc.solver.backbone, units::Pa_to_MPa(sgn * dense.sigma.back())));
-  const ref::Curve poly = ref::make_polygon(dense, sc.solver.reference_segments);
+namespace {
 
-  ref::TrackingProblem tp;
-  tp.length = L;
-  tp.density = rho;
-  tp.traction = traction;
-  history_steps(h, sgn, tp.step_times, tp.step_values);
-  tp.end_time = sc.output.end_time;
-  tp.keep_history = false;  // run_reference needs the waves and snapshots, not dead fronts
+// The reference's output times: the profiles, the gauges (T k / 1000, k = 0..1000) and the x-t
+// rows (T k / (n - 1): n = 201, or floor(T / xt_interval) + 1 rows, at least 2). Not the rod
+// solvers' rule (core/sampling.hpp): on it the x-t rows would be 301 (k T / 300) and the gauge
+// times k (T / 1000), which changes the reference's outputs (docs/architecture.md).
+struct SampleTimes {
+  std::vector<double> gauge, xt, all;  // all: every time above, sorted and unique
+};
+SampleTimes sample_times(const Scene& sc) {
   const double T = sc.output.end_time;
-  // Sample times: profiles, gauges (every T/1000), x-t field (~200 rows or xt_interval).
-  std::vector<double> gauge_t, xt_t;
-  for (int k = 0; k <= 1000; ++k) gauge_t.push_back(T * k / 1000.0);
+  SampleTimes st;
+  for (int k = 0; k <= 1000; ++k) st.gauge.push_back(T * k / 1000.0);
   const int nxt = sc.output.xt_interval > 0.0
                       ? std::max(2, static_cast<int>(std::floor(T / sc.output.xt_interval)) + 1)
                       : 201;
-  for (int k = 0; k < nxt; ++k) xt_t.push_back(T * k / (nxt - 1));
-  tp.sample_times = sc.output.profile_times;
-  tp.sample_times.insert(tp.sample_times.end(), gauge_t.begin(), gauge_t.end());
-  tp.sample_times.insert(tp.sample_times.end(), xt_t.begin(), xt_t.end());
-  std::sort(tp.sample_times.begin(), tp.sample_times.end());
-  tp.sample_times.erase(std::unique(tp.sample_times.begin(), tp.sample_times.end()),
-                        tp.sample_times.end());
+  for (int k = 0; k < nxt; ++k) st.xt.push_back(T * k / (nxt - 1));
+  st.all = sc.output.profile_times;
+  st.all.insert(st.all.end(), st.gauge.begin(), st.gauge.end());
+  st.all.insert(st.all.end(), st.xt.begin(), st.xt.end());
+  std::sort(st.all.begin(), st.all.end());
+  st.all.erase(std::unique(st.all.begin(), st.all.end()), st.all.end());
+  return st;
+}
 
-  const ref::TrackingResult tr = ref::track_fronts(poly, tp);
-  auto snap = [&](double t) -> const ref::Snapshot& {
-    const auto it = std::lower_bound(tp.sample_times.begin(), tp.sample_times.end(), t);
-    return tr.snapshots[static_cast<std::size_t>(it - tp.sample_times.begin())];
-  };
-  auto stress = [&](const ref::State& s) { return sgn * poly.sigma_at(s.eps); };
+// The tracked solution in the scene's direction (sign sgn) at the sample times.
+struct Solution {
+  const ref::TrackingResult& tr;
+  const std::vector<double>& times;  // the sample times of tr.snapshots
+  const ref::Curve& poly;
+  double sgn;
+  const ref::Snapshot& at(double t) const {
+    const auto it = std::lower_bound(times.begin(), times.end(), t);
+    return tr.snapshots[static_cast<std::size_t>(it - times.begin())];
+  }
+  double stress(const ref::State& s) const { return sgn * poly.sigma_at(s.eps); }
+};
 
-  RodResult out;
-  out.solver = "reference";
-  out.method = "front-tracking/" + sc.solver.backbone + "/" +
-               std::to_string(poly.size() - 1) + "-segments";
+// Profiles, gauges and the x-t field, sampled from the snapshots.
+void sample_outputs(const Scene& sc, const Solution& sol, const SampleTimes& st, RodResult& out) {
+  const double L = sc.rod.length, T = sc.output.end_time;
   const int npts = sc.output.profile_points > 0 ? sc.output.profile_points : std::max(sc.rod.cells, 200);
   std::vector<double> grid(static_cast<std::size_t>(npts));
   for (int i = 0; i < npts; ++i) grid[static_cast<std::size_t>(i)] = L * i / (npts - 1);
   for (double t : sc.output.profile_times) {
     if (t < 0.0 || t > T) continue;
-    const auto& s = snap(t);
+    const auto& s = sol.at(t);
     Profile p;
     p.t = t;
     p.x = grid;
     for (double x : grid) {
-      const auto st = s.at(x);
-      p.stress.push_back(stress(st));
-      p.velocity.push_back(sgn * st.v);
-      p.strain.push_back(sgn * st.eps);
+      const auto state = s.at(x);
+      p.stress.push_back(sol.stress(state));
+      p.velocity.push_back(sol.sgn * state.v);
+      p.strain.push_back(sol.sgn * state.eps);
     }
     out.profiles.push_back(std::move(p));
   }
   for (double xg : sc.output.gauges) {
     GaugeSeries g;
     g.x = xg;
-    for (double t : gauge_t) {
-      const auto st = snap(t).at(xg);
+    for (double t : st.gauge) {
+      const auto state = sol.at(t).at(xg);
       g.t.push_back(t);
-      g.stress.push_back(stress(st));
-      g.velocity.push_back(sgn * st.v);
+      g.stress.push_back(sol.stress(state));
+      g.velocity.push_back(sol.sgn * state.v);
     }
     out.gauges.push_back(std::move(g));
   }
   const int ncol = sc.output.xt_columns > 0 ? sc.output.xt_columns : 200;  // output.xt_columns
   for (int i = 0; i < ncol; ++i) out.xt.x.push_back(L * i / (ncol - 1.0));
-  out.xt.t = xt_t;
-  for (double t : xt_t) {
-    const auto& s = snap(t);
-    for (double x : out.xt.x) out.xt.stress.push_back(stress(s.at(x)));
+  out.xt.t = st.xt;
+  for (double t : st.xt) {
+    const auto& s = sol.at(t);
+    for (double x : out.xt.x) out.xt.stress.push_back(sol.stress(s.at(x)));
   }
+}
 
-  // Wave table: every wave born at an end of the rod or at a load step; waves born in
-  // interactions only if they carry at least 1% of the load (the rest counted in stats).
-  const double sig_scale = traction ? load_max : poly.sigma.back();
+// Wave table: every wave born at an end of the rod or at a load step; waves born in
+// interactions only if they carry at least 1% of the load. Returns the number left out.
+int wave_table(const Solution& sol, double sig_scale, RodResult& out) {
   int minor = 0;
-  for (const auto& w : tr.waves) {
-    const double sa = stress(w.ahead), sb = stress(w.behind);
+  for (const auto& w : sol.tr.waves) {
+    const double sa = sol.stress(w.ahead), sb = sol.stress(w.behind);
     if (w.origin == ref::WaveRecord::Origin::interaction && std::abs(sb - sa) < 0.01 * sig_scale) {
       ++minor;
       continue;
@@ -237,47 +232,37 @@ RodResult run_reference(const Scene& sc, const ref::Curve& dense) {
     wv.samples = w.fronts;
     out.waves.push_back(wv);
   }
+  return minor;
+}
 
-  // Reflection at the fixed end (first arrival), eqs. (72b) and (74) with A_x -> infinity.
-  if (tr.first_reflection.present) {
-    const auto& fr = tr.first_reflection;
-    Reflection r;
-    r.present = true;
-    r.t = fr.t;
-    r.incident = stress(fr.incident);
-    r.reflected_increment = stress(fr.wall) - r.incident;
-    const double C1 = ref::tangent_speed(poly.tangent(poly.segment(0.5 * fr.incident.eps)), rho);
-    double C2 = C1;
-    for (int wi : fr.waves) {
-      const auto& w = tr.waves[static_cast<std::size_t>(wi)];
-      if (w.stage == Stage::transformation) { C2 = w.speed_mean; break; }
-      C2 = std::min(C2, w.speed_trailing);
-    }
-    r.eq72b = r.incident;
-    r.eq74 = C2 / C1 * r.incident;
-    out.reflection = r;
-    out.stats["reflection_C1_m_per_s"] = C1;
-    out.stats["reflection_C2_m_per_s"] = C2;
+// Reflection at the fixed end (first arrival), eqs. (72b) and (74) with A_x -> infinity.
+void first_reflection(const Solution& sol, double rho, RodResult& out) {
+  if (!sol.tr.first_reflection.present) return;
+  const auto& fr = sol.tr.first_reflection;
+  const ref::Curve& poly = sol.poly;
+  Reflection r;
+  r.present = true;
+  r.t = fr.t;
+  r.incident = sol.stress(fr.incident);
+  r.reflected_increment = sol.stress(fr.wall) - r.incident;
+  const double C1 = ref::tangent_speed(poly.tangent(poly.segment(0.5 * fr.incident.eps)), rho);
+  double C2 = C1;
+  for (int wi : fr.waves) {
+    const auto& w = sol.tr.waves[static_cast<std::size_t>(wi)];
+    if (w.stage == Stage::transformation) { C2 = w.speed_mean; break; }
+    C2 = std::min(C2, w.speed_trailing);
   }
+  r.eq72b = r.incident;
+  r.eq74 = C2 / C1 * r.incident;
+  out.reflection = r;
+  out.stats["reflection_C1_m_per_s"] = C1;
+  out.stats["reflection_C2_m_per_s"] = C2;
+}
 
-  out.stats["events"] = static_cast<double>(tr.events);
-  out.stats["collisions"] = static_cast<double>(tr.collisions);
-  out.stats["boundary_hits"] = static_cast<double>(tr.boundary_hits);
-  out.stats["fronts_total"] = static_cast<double>(tr.fronts_born);
-  out.stats["fronts_max_alive"] = static_cast<double>(tr.max_alive);
-  out.stats["waves_total"] = static_cast<double>(tr.waves.size());
-  out.stats["waves_minor"] = minor;
-  out.stats["polygon_segments"] = static_cast<double>(poly.size() - 1);
-  out.stats["backbone_max_stress_MPa"] = units::Pa_to_MPa(dense.sigma.back());
-  out.stats["unloading_violations"] = static_cast<double>(tr.violations.size());
-  clock.write(out.stats);  // cpu_s (thread CPU) and wall_s
-
-  out.notes.push_back("reference: entropy solution of the p-system on the " + sc.solver.backbone +
-                      " backbone of monotone loading (front tracking on " +
-                      std::to_string(poly.size() - 1) + " segments)");
+// Unloading outside an elastic stage (the first one, and the first one of at least 0.1% of the
+// load: weak waves reflected in overtakings are of that kind), and a state past the backbone.
+void validity_notes(const ref::TrackingResult& tr, double sig_scale, RodResult& out) {
   if (!tr.violations.empty()) {
-    // Unloading outside an elastic stage: the first one, and the first one of at least 0.1% of
-    // the load (weak waves reflected in overtakings are of that kind).
     const auto first = tr.violations.front();
     double worst = 0.0;
     const ref::Violation* significant = nullptr;
@@ -306,6 +291,60 @@ RodResult run_reference(const Scene& sc, const ref::Curve& dense) {
                         std::to_string(tr.out_of_range->x) +
                         " m (the end segment is extended linearly)");
   }
+}
+
+}  // namespace
+
+RodResult run_reference(const Scene& sc, const ref::Curve& dense) {
+  const RunClock clock;
+  const auto& h = sc.loading.history;
+  const double sgn = loading_sign(sc);
+  const bool traction = sc.loading.kind == LoadKind::traction;
+  const double load_max = h.max_abs();
+  if (traction && !(dense.sigma.back() > load_max))
+    throw InputError(sc.source, traction_key(sc), fmt::format("{:g}", units::Pa_to_MPa(sgn * load_max)),
+                     fmt::format("the load exceeds the largest stress of the {} backbone ({:g} MPa): no "
+                                 "monotone-loading state carries it",
+                                 sc.solver.backbone, units::Pa_to_MPa(sgn * dense.sigma.back())));
+  const ref::Curve poly = ref::make_polygon(dense, sc.solver.reference_segments);
+
+  ref::TrackingProblem tp;
+  tp.length = sc.rod.length;
+  tp.density = sc.rod.density;
+  tp.traction = traction;
+  history_steps(h, sgn, tp.step_times, tp.step_values);
+  tp.end_time = sc.output.end_time;
+  tp.keep_history = false;  // run_reference needs the waves and snapshots, not dead fronts
+  const SampleTimes st = sample_times(sc);
+  tp.sample_times = st.all;
+
+  const ref::TrackingResult tr = ref::track_fronts(poly, tp);
+  const Solution sol{tr, tp.sample_times, poly, sgn};
+  RodResult out;
+  out.solver = "reference";
+  out.method = "front-tracking/" + sc.solver.backbone + "/" +
+               std::to_string(poly.size() - 1) + "-segments";
+  sample_outputs(sc, sol, st, out);
+  const double sig_scale = traction ? load_max : poly.sigma.back();
+  const int minor = wave_table(sol, sig_scale, out);
+  first_reflection(sol, sc.rod.density, out);
+
+  out.stats["events"] = static_cast<double>(tr.events);
+  out.stats["collisions"] = static_cast<double>(tr.collisions);
+  out.stats["boundary_hits"] = static_cast<double>(tr.boundary_hits);
+  out.stats["fronts_total"] = static_cast<double>(tr.fronts_born);
+  out.stats["fronts_max_alive"] = static_cast<double>(tr.max_alive);
+  out.stats["waves_total"] = static_cast<double>(tr.waves.size());
+  out.stats["waves_minor"] = minor;
+  out.stats["polygon_segments"] = static_cast<double>(poly.size() - 1);
+  out.stats["backbone_max_stress_MPa"] = units::Pa_to_MPa(dense.sigma.back());
+  out.stats["unloading_violations"] = static_cast<double>(tr.violations.size());
+  clock.write(out.stats);  // cpu_s (thread CPU) and wall_s
+
+  out.notes.push_back("reference: entropy solution of the p-system on the " + sc.solver.backbone +
+                      " backbone of monotone loading (front tracking on " +
+                      std::to_string(poly.size() - 1) + " segments)");
+  validity_notes(tr, sig_scale, out);
   return out;
 }
 
