@@ -155,21 +155,22 @@ std::string fmt_value(double v) { return fmt::format("{:.6g}", v); }
 
 }  // namespace
 
-Fit calibrate(const CaseSource& src, const std::vector<std::string>& specs, const std::vector<Target>& targets,
-              const CalibrationOptions& o) {
+namespace {
+
+using GslVector = std::unique_ptr<gsl_vector, void (*)(gsl_vector*)>;
+using GslMatrix = std::unique_ptr<gsl_matrix, void (*)(gsl_matrix*)>;
+
+void check_options(const std::vector<Target>& targets, const CalibrationOptions& o) {
   if (targets.empty()) throw InputError("--target", "--target", "", "give at least one target QUANTITY=VALUE[+-SIGMA]");
   if (!o.check.empty() && o.check != "mpm" && o.check != "mol")
     throw InputError("--check", "--check", o.check, "expected mpm or mol");
   if (o.method != "lm" && o.method != "lmaccel")
     throw InputError("--method", "--method", o.method, "expected lm or lmaccel");
-  const io::LoadedCase lc0 = src.load();
-  Problem pr;
-  pr.src = &src;
-  pr.params = parse_parameters(specs, lc0);
-  pr.targets = targets;
-  pr.qo.point_strains = o.point_strains;
-  pr.qo.waves = false;
-  pr.qo.trim = true;
+}
+
+// What the model has to compute for the targets (point strains, waves, the untrimmed run for a
+// reflection); a target given twice is refused.
+void quantity_options(const std::vector<Target>& targets, QuantityOptions& qo) {
   for (const auto& t : targets) {
     if (t.quantity.rfind("point_stress@", 0) == 0) {
       double e = 0.0;
@@ -178,21 +179,21 @@ Fit calibrate(const CaseSource& src, const std::vector<std::string>& specs, cons
       } catch (const std::exception&) {
         throw InputError("--target", t.quantity, fmt_value(t.value), "expected point_stress@STRAIN with a number");
       }
-      if (std::find(pr.qo.point_strains.begin(), pr.qo.point_strains.end(), e) == pr.qo.point_strains.end())
-        pr.qo.point_strains.push_back(e);
+      if (std::find(qo.point_strains.begin(), qo.point_strains.end(), e) == qo.point_strains.end())
+        qo.point_strains.push_back(e);
     } else {
-      pr.qo.waves = true;
+      qo.waves = true;
     }
-    if (needs_reflection(t.quantity)) pr.qo.trim = false;
+    if (needs_reflection(t.quantity)) qo.trim = false;
   }
   for (std::size_t i = 0; i < targets.size(); ++i)
     for (std::size_t k = 0; k < i; ++k)
       if (targets[i].quantity == targets[k].quantity)
         throw InputError("--target", targets[i].quantity, fmt_value(targets[i].value), "given twice");
-  // Every target must be a quantity the scene produces at its own values.
-  std::vector<double> p0;
-  for (const auto& p : pr.params) p0.push_back(p.value);
-  const Quantities q0 = pr.model(p0);
+}
+
+// Every target must be a quantity the scene produces at its own values (q0).
+void require_produced(const std::vector<Target>& targets, const Quantities& q0) {
   for (const auto& t : targets)
     if (!find(q0, t.quantity)) {
       std::string have;
@@ -200,8 +201,12 @@ Fit calibrate(const CaseSource& src, const std::vector<std::string>& specs, cons
       throw InputError("--target", t.quantity, fmt_value(t.value),
                        "the scene does not produce this quantity at its values; it produces: " + have);
     }
+}
 
-  const std::size_t n = targets.size(), m = pr.params.size();
+// GSL's trust-region least squares from the scene's values; returns the position (unbounded
+// parameters u) at the end, with fit.chi2_initial, iterations and stop_reason set.
+GslVector solve(Problem& pr, const CalibrationOptions& o, Fit& fit) {
+  const std::size_t n = pr.targets.size(), m = pr.params.size();
   gsl_multifit_nlinear_fdf fdf;
   fdf.f = f_cb;
   fdf.df = df_cb;
@@ -217,13 +222,12 @@ Fit calibrate(const CaseSource& src, const std::vector<std::string>& specs, cons
   std::unique_ptr<gsl_multifit_nlinear_workspace, void (*)(gsl_multifit_nlinear_workspace*)> w(
       gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &fp, n, m), gsl_multifit_nlinear_free);
   if (!w) throw SolverError("gsl", "gsl_multifit_nlinear_alloc", GSL_ENOMEM, "GSL_ENOMEM", 0.0);
-  std::unique_ptr<gsl_vector, void (*)(gsl_vector*)> u0(gsl_vector_alloc(m), gsl_vector_free);
+  GslVector u0(gsl_vector_alloc(m), gsl_vector_free);
   for (std::size_t j = 0; j < m; ++j) gsl_vector_set(u0.get(), j, pr.u_of(j));
   int status = gsl_multifit_nlinear_init(u0.get(), &fdf, w.get());
   if (pr.error) std::rethrow_exception(pr.error);
   if (status != GSL_SUCCESS)
     throw SolverError("gsl", "gsl_multifit_nlinear_init", status, gsl_strerror(status), 0.0);
-  Fit fit;
   {
     const gsl_vector* r = gsl_multifit_nlinear_residual(w.get());
     gsl_blas_ddot(r, r, &fit.chi2_initial);
@@ -237,13 +241,17 @@ Fit calibrate(const CaseSource& src, const std::vector<std::string>& specs, cons
   else if (status == GSL_EMAXITER) fit.stop_reason = fmt::format("iteration limit ({})", o.max_iterations);
   else if (status == GSL_ENOPROG) fit.stop_reason = "no further decrease possible (GSL_ENOPROG): the optimum found";
   else throw SolverError("gsl", "gsl_multifit_nlinear_driver", status, gsl_strerror(status), 0.0);
+  GslVector u(gsl_vector_alloc(m), gsl_vector_free);
+  gsl_vector_memcpy(u.get(), gsl_multifit_nlinear_position(w.get()));
+  return u;
+}
 
-  const gsl_vector* u = gsl_multifit_nlinear_position(w.get());
-  const std::vector<double> pv = pr.p_of(u);
-  // Residuals and Jacobian at the optimum (the workspace's J may be from the last trial).
-  std::unique_ptr<gsl_vector, void (*)(gsl_vector*)> r(gsl_vector_alloc(n), gsl_vector_free);
-  std::unique_ptr<gsl_matrix, void (*)(gsl_matrix*)> J(gsl_matrix_alloc(n, m), gsl_matrix_free),
-      cov(gsl_matrix_alloc(m, m), gsl_matrix_free);
+// At the optimum u: chi2, the parameters with their standard errors (from the covariance of
+// the Jacobian there; the workspace's J may be from the last trial) and their correlations.
+void at_optimum(Problem& pr, const gsl_vector* u, const std::vector<double>& pv, Fit& fit) {
+  const std::size_t n = pr.targets.size(), m = pr.params.size();
+  GslVector r(gsl_vector_alloc(n), gsl_vector_free);
+  GslMatrix J(gsl_matrix_alloc(n, m), gsl_matrix_free), cov(gsl_matrix_alloc(m, m), gsl_matrix_free);
   const bool ok = pr.residuals(u, r.get());
   if (pr.error) std::rethrow_exception(pr.error);
   if (!ok) throw SolverError("gsl", "gsl_multifit_nlinear_driver", GSL_EFAILED, "GSL_EFAILED", 0.0,
@@ -254,7 +262,6 @@ Fit calibrate(const CaseSource& src, const std::vector<std::string>& specs, cons
   gsl_blas_ddot(r.get(), r.get(), &fit.chi2);
   fit.evaluations = pr.evaluations;
   fit.rejected = pr.rejected;
-
   for (std::size_t j = 0; j < m; ++j) {
     FitParameter f;
     f.p = pr.params[j];
@@ -271,7 +278,12 @@ Fit calibrate(const CaseSource& src, const std::vector<std::string>& specs, cons
       const double a = gsl_matrix_get(cov.get(), i, i), b = gsl_matrix_get(cov.get(), j, j);
       if (a > 0.0 && b > 0.0) fit.correlation[i][j] = gsl_matrix_get(cov.get(), i, j) / std::sqrt(a * b);
     }
-  const Quantities qf = pr.model(pv);
+}
+
+// The residual table (initial q0, fitted qf) and the verdict.
+void residuals_and_verdict(const std::vector<Target>& targets, const Quantities& q0, const Quantities& qf,
+                           const CalibrationOptions& o, Fit& fit) {
+  const std::size_t n = targets.size(), m = fit.params.size();
   fit.met = true;
   const ResidualRow* worst = nullptr;
   for (std::size_t i = 0; i < n; ++i) {
@@ -293,33 +305,62 @@ Fit calibrate(const CaseSource& src, const std::vector<std::string>& specs, cons
   if (fit.met) {
     fit.verdict = fmt::format("fitted: every target within {} sigma (chi2 = {:.4g} over {} targets, {} parameters){}",
                               o.met_sigmas, fit.chi2, n, m, bounds);
-  } else {
-    std::string left;
-    for (const auto& row : fit.residuals)
-      if (!row.met)
-        left += fmt::format("{}{} = {} {} against {} +- {} ({:+.3g} sigma)", left.empty() ? "" : "; ", row.target.quantity,
-                            fmt_value(row.fitted), row.unit, fmt_value(row.target.value), fmt_value(row.target.sigma),
-                            row.normalised);
-    std::string keys;
-    for (const auto& f : fit.params) keys += (keys.empty() ? "" : ", ") + f.p.key;
-    fit.verdict = fmt::format("the targets cannot be met by {}: at the optimum chi2 = {:.4g}, the largest residual "
-                              "{} ({:+.3g} sigma); left: {}{}",
-                              keys, fit.chi2, worst->target.quantity, worst->normalised, left, bounds);
+    return;
   }
+  std::string left;
+  for (const auto& row : fit.residuals)
+    if (!row.met)
+      left += fmt::format("{}{} = {} {} against {} +- {} ({:+.3g} sigma)", left.empty() ? "" : "; ", row.target.quantity,
+                          fmt_value(row.fitted), row.unit, fmt_value(row.target.value), fmt_value(row.target.sigma),
+                          row.normalised);
+  std::string keys;
+  for (const auto& f : fit.params) keys += (keys.empty() ? "" : ", ") + f.p.key;
+  fit.verdict = fmt::format("the targets cannot be met by {}: at the optimum chi2 = {:.4g}, the largest residual "
+                            "{} ({:+.3g} sigma); left: {}{}",
+                            keys, fit.chi2, worst->target.quantity, worst->normalised, left, bounds);
+}
+
+// The final check: a full rod run at the fitted values, its measured quantities beside the model's.
+void rod_check(const CalibrationOptions& o, Fit& fit) {
+  Scene s = fit.fitted.scene;
+  s.solver.rod = o.check;
+  const Quantities qr = rod_quantities(s, io::run(s));
+  fit.check_solver = o.check;
+  for (const auto& row : fit.residuals) {
+    CheckRow c{row.target.quantity, row.unit, row.target.value, row.fitted, std::nullopt};
+    if (const Quantity* x = find(qr, row.target.quantity)) c.rod = x->value;
+    fit.check.push_back(c);
+  }
+}
+
+}  // namespace
+
+Fit calibrate(const CaseSource& src, const std::vector<std::string>& specs, const std::vector<Target>& targets,
+              const CalibrationOptions& o) {
+  check_options(targets, o);
+  const io::LoadedCase lc0 = src.load();
+  Problem pr;
+  pr.src = &src;
+  pr.params = parse_parameters(specs, lc0);
+  pr.targets = targets;
+  pr.qo.point_strains = o.point_strains;
+  pr.qo.waves = false;
+  pr.qo.trim = true;
+  quantity_options(targets, pr.qo);
+  std::vector<double> p0;
+  for (const auto& p : pr.params) p0.push_back(p.value);
+  const Quantities q0 = pr.model(p0);
+  require_produced(targets, q0);
+
+  Fit fit;
+  const GslVector u = solve(pr, o, fit);
+  const std::vector<double> pv = pr.p_of(u.get());
+  at_optimum(pr, u.get(), pv, fit);
+  const Quantities qf = pr.model(pv);
+  residuals_and_verdict(targets, q0, qf, o, fit);
   for (const auto& f : fit.params) fit.fitted_overrides.push_back(override_of(f.p.key, f.fitted));
   fit.fitted = src.load(fit.fitted_overrides);
-  if (!o.check.empty()) {
-    // The final check: a full rod run at the fitted values, its measured quantities beside the model's.
-    Scene s = fit.fitted.scene;
-    s.solver.rod = o.check;
-    const Quantities qr = rod_quantities(s, io::run(s));
-    fit.check_solver = o.check;
-    for (const auto& row : fit.residuals) {
-      CheckRow c{row.target.quantity, row.unit, row.target.value, row.fitted, std::nullopt};
-      if (const Quantity* x = find(qr, row.target.quantity)) c.rod = x->value;
-      fit.check.push_back(c);
-    }
-  }
+  if (!o.check.empty()) rod_check(o, fit);
   return fit;
 }
 

@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <exception>
+#include <memory>
 #include <string>
 #include <utility>
 
@@ -192,195 +193,259 @@ std::vector<std::string> cvodes_keys() {
   return out;
 }
 
+namespace {
+
+// One path's CVODES integration with its sensitivities (see point_sensitivity). The members are
+// created in the order the integration needs them and destroyed in the reverse order.
+class SensitivityRun {
+ public:
+  SensitivityRun(const Scene& s, const std::vector<std::string>& keys, double rate, double eps_max, int samples)
+      : s_(s), keys_(keys), eps_max_(eps_max), samples_(samples) {
+    if (!(eps_max != 0.0) || !(rate != 0.0) || samples < 2)
+      throw InputError(s.source, "point", "", "a sensitivity path needs a nonzero strain, a nonzero rate and 2 samples");
+    u_.base = s.material;
+    u_.phys = s.physics;
+    u_.eps_dot = std::abs(rate) * (eps_max < 0.0 ? -1.0 : 1.0);
+    for (const auto& k : keys) {
+      const MaterialKey* mk = material_key(k);
+      if (!mk && !unseen(k))
+        throw InputError("--params", k, "", "CVODES sensitivities cover the material keys the point ODE reads and the rod, "
+                                            "loading and output keys it does not; not this one");
+      out_.seen.push_back(mk != nullptr);
+      column_.push_back(mk ? static_cast<int>(u_.map.size()) : -1);
+      if (mk) {
+        u_.map.push_back(mk);
+        u_.p.push_back(s.material.*(mk->field));
+      }
+    }
+    ns_ = static_cast<int>(u_.map.size());
+    pbar_.resize(u_.p.size());
+    // pbar sets the difference quotients' parameter step, pbar sqrt(rtol): 1e-3 |p| keeps it well
+    // inside the strain window before saturation where n = |eps_tr| / eps_m has its kink (with |p|
+    // the eps_m quotient straddled the kink over the last 4e-5 of strain and was 12% off there).
+    for (std::size_t j = 0; j < u_.p.size(); ++j)
+      pbar_[j] = 1e-3 * (u_.p[j] != 0.0 ? std::abs(u_.p[j]) : u_.map[j]->to_si);
+    t_end_ = std::abs(eps_max / u_.eps_dot);
+  }
+
+  PointSensitivity run() {
+    setup();
+    void* m = cv_.get();
+    out_.dsigma.assign(keys_.size(), std::vector<double>(static_cast<std::size_t>(samples_), 0.0));
+    for (int i = 0; i < samples_; ++i) {
+      const double e = eps_max_ * i / (samples_ - 1);
+      const double tout = e / u_.eps_dot;
+      while (i > 0 && t_ < tout) {
+        const int flag = CVode(m, tout, y_.get(), &t_, CV_NORMAL);
+        check(flag, "CVode");
+        if (flag != CV_ROOT_RETURN) break;
+        int found[kEvents] = {0, 0, 0};
+        check(CVodeGetRootInfo(m, found), "CVodeGetRootInfo");
+        reintegrate_to_root();
+        on_roots(found);
+        keep_output();
+      }
+      if (ns_ > 0 && i > 0) check(CVodeGetSens(m, &t_, yS_->get()), "CVodeGetSens");
+      keep_output();
+      out_.eps.push_back(e);
+      out_.sigma.push_back(N_VGetArrayPointer(y_.get())[0]);
+      for (std::size_t k = 0; k < keys_.size(); ++k)
+        if (column_[k] >= 0)
+          out_.dsigma[k][static_cast<std::size_t>(i)] =
+              (*yS_)[column_[k]][0] * u_.map[static_cast<std::size_t>(column_[k])]->to_si;
+    }
+    long nst = 0, nfe = 0;
+    CVodeGetNumSteps(m, &nst);
+    CVodeGetNumRhsEvals(m, &nfe);
+    out_.steps = nst;
+    out_.rhs_evals = nfe;
+    return std::move(out_);
+  }
+
+ private:
+  void check(int flag, const char* fn) {
+    u_.guard.rethrow_if_any();
+    sundials::check(flag, sundials::Family::cvode, "cvodes", fn, t_);
+  }
+
+  // CVODES (BDF, dense direct solver, rootfinding on the stage boundaries, staggered
+  // sensitivities) and the copy of the last output.
+  void setup() {
+    ctx_ = sundials::make_context();
+    y_ = NVector(N_VNew_Serial(6, ctx_.get()));
+    atol_ = NVector(N_VNew_Serial(6, ctx_.get()));
+    if (!y_.get() || !atol_.get()) throw SolverError("cvodes", "N_VNew_Serial", -1, "SUN_ERR_MEM", 0.0);
+    N_VConst(0.0, y_.get());
+    for (int i = 0; i < 6; ++i) N_VGetArrayPointer(atol_.get())[i] = s_.solver.point.atol[static_cast<std::size_t>(i)];
+    yS_ = std::make_unique<VectorArray>(ns_, y_.get());
+    for (int j = 0; j < ns_; ++j) N_VConst(0.0, yS_->get()[j]);
+    A_ = Matrix(SUNDenseMatrix(6, 6, ctx_.get()));
+    LS_ = LinSol(SUNLinSol_Dense(y_.get(), A_.get(), ctx_.get()));
+    cv_ = CvMem(CVodeCreate(CV_BDF, ctx_.get()));
+    if (!A_.get() || !LS_.get() || !cv_.get()) throw SolverError("cvodes", "CVodeCreate", -1, "CV_MEM_NULL", 0.0);
+    void* m = cv_.get();
+    check(CVodeInit(m, rhs, 0.0, y_.get()), "CVodeInit");
+    check(CVodeSetUserData(m, &u_), "CVodeSetUserData");
+    check(CVodeSVtolerances(m, s_.solver.point.rtol, atol_.get()), "CVodeSVtolerances");
+    check(CVodeSetLinearSolver(m, LS_.get(), A_.get()), "CVodeSetLinearSolver");
+    check(CVodeSetJacFn(m, jac), "CVodeSetJacFn");
+    check(CVodeSetMaxNumSteps(m, 200000), "CVodeSetMaxNumSteps");
+    check(CVodeSetErrFile(m, nullptr), "CVodeSetErrFile");  // the SolverError reports instead
+    u_.done = {!s_.physics.transformation, !s_.physics.transformation, !s_.physics.plasticity};
+    check(CVodeRootInit(m, kEvents, roots), "CVodeRootInit");
+    check(CVodeSetRootDirection(m, dirs_), "CVodeSetRootDirection");
+    // Output every sample: no step longer than a sample interval (the onsets are located by roots).
+    check(CVodeSetMaxStep(m, std::abs(eps_max_ / u_.eps_dot) / (samples_ - 1)), "CVodeSetMaxStep");
+    if (ns_ > 0) {
+      check(CVodeSensInit1(m, ns_, CV_STAGGERED, nullptr, yS_->get()), "CVodeSensInit1");
+      check(CVodeSetSensParams(m, u_.p.data(), pbar_.data(), nullptr), "CVodeSetSensParams");
+      check(CVodeSetSensDQMethod(m, CV_CENTERED, 0.0), "CVodeSetSensDQMethod");
+      check(CVodeSensEEtolerances(m), "CVodeSensEEtolerances");
+      check(CVodeSetSensErrCon(m, SUNTRUE), "CVodeSetSensErrCon");
+    }
+    // The last output (state and sensitivities), where an event's re-integration starts.
+    y_prev_ = NVector(N_VClone(y_.get()));
+    if (!y_prev_.get()) throw SolverError("cvodes", "N_VClone", -1, "SUN_ERR_MEM", 0.0);
+    yS_prev_ = std::make_unique<VectorArray>(ns_, y_.get());
+    N_VScale(1.0, y_.get(), y_prev_.get());
+    for (int j = 0; j < ns_; ++j) N_VConst(0.0, yS_prev_->get()[j]);
+  }
+
+  // The step that found the root crossed it, and past the root the right-hand side has a kink:
+  // its interpolant is not accurate at the root. Integrate again from the last output with the
+  // root as stop time, so that no step crosses it.
+  void reintegrate_to_root() {
+    void* m = cv_.get();
+    const double t_root = t_;
+    N_VScale(1.0, y_prev_.get(), y_.get());
+    for (int j = 0; j < ns_; ++j) N_VScale(1.0, yS_prev_->get()[j], yS_->get()[j]);
+    t_ = t_prev_;
+    check(CVodeReInit(m, t_, y_.get()), "CVodeReInit");
+    if (ns_ > 0) check(CVodeSensReInit(m, CV_STAGGERED, yS_->get()), "CVodeSensReInit");
+    check(CVodeRootInit(m, 0, nullptr), "CVodeRootInit");
+    check(CVodeSetStopTime(m, t_root), "CVodeSetStopTime");
+    while (t_ < t_root) check(CVode(m, t_root, y_.get(), &t_, CV_NORMAL), "CVode");
+    check(CVodeSetStopTime(m, 2.0 * t_end_), "CVodeSetStopTime");
+    check(CVodeRootInit(m, kEvents, roots), "CVodeRootInit");
+    check(CVodeSetRootDirection(m, dirs_), "CVodeSetRootDirection");
+  }
+
+  // At the root: each event found (its position and its derivatives), the saturation's jump of
+  // the sensitivities, and the restart.
+  void on_roots(const int* found) {
+    void* m = cv_.get();
+    double* yv = N_VGetArrayPointer(y_.get());
+    if (ns_ > 0) check(CVodeGetSens(m, &t_, yS_->get()), "CVodeGetSens");
+    const State1D here = State1D::unpack(yv);
+    State1D fm;
+    u_.rates(here, fm);  // the rates before the event (before saturation: the flowing ones)
+    for (int k = 0; k < kEvents; ++k) {
+      if (!found[k] || u_.done[static_cast<std::size_t>(k)]) continue;
+      u_.done[static_cast<std::size_t>(k)] = true;
+      std::vector<double> dtau;
+      out_.events.push_back(event_at(k, here, fm, dtau));
+      if (k == 1) saturate(here, fm, dtau, yv);
+    }
+    if (!(found[1] && u_.saturated)) {
+      check(CVodeReInit(m, t_, y_.get()), "CVodeReInit");  // restart at the root: the stop time ended the step
+      if (ns_ > 0) check(CVodeSensReInit(m, CV_STAGGERED, yS_->get()), "CVodeSensReInit");
+    }
+  }
+
+  // Event k at the current root. d tau / dp = -(dg/dp at fixed t) / (dg/dt), both by centred
+  // differences of g along (s, e_p) and along f; the boundary's strain and stress move by
+  // eps_dot d tau/dp and s_sigma + f_sigma d tau/dp. dtau receives d tau / dp per parameter.
+  PointSensitivity::Event event_at(int k, const State1D& here, const State1D& fm, std::vector<double>& dtau) {
+    const MaterialParams mp = u_.params();
+    const double dt = 1e-7 * std::abs(eps_max_ / u_.eps_dot);
+    auto along = [&](const State1D& dir_y, double step, const MaterialParams& a, const MaterialParams& b) {
+      State1D yp = here, ym = here;
+      const auto d = dir_y.pack();
+      auto hp = yp.pack(), hm = ym.pack();
+      for (int c = 0; c < 6; ++c) {
+        hp[static_cast<std::size_t>(c)] += step * d[static_cast<std::size_t>(c)];
+        hm[static_cast<std::size_t>(c)] -= step * d[static_cast<std::size_t>(c)];
+      }
+      return (event_g(k, State1D::unpack(hp.data()), a, u_.phys, u_.eps_dot) -
+              event_g(k, State1D::unpack(hm.data()), b, u_.phys, u_.eps_dot)) / (2.0 * step);
+    };
+    const double gdot = along(fm, dt, mp, mp);
+    PointSensitivity::Event ev;
+    ev.kind = kEventName[k];
+    ev.eps = u_.eps_dot * t_;
+    ev.sigma = here.stress;
+    ev.deps.assign(keys_.size(), 0.0);
+    ev.dsigma.assign(keys_.size(), 0.0);
+    dtau.assign(static_cast<std::size_t>(ns_), 0.0);
+    for (int j = 0; j < ns_ && gdot > 0.0; ++j) {
+      const double dp = 1e-6 * pbar_[static_cast<std::size_t>(j)];
+      MaterialParams a = mp, b = mp;
+      a.*(u_.map[static_cast<std::size_t>(j)]->field) += dp;
+      b.*(u_.map[static_cast<std::size_t>(j)]->field) -= dp;
+      const double gp = along(State1D::unpack((*yS_)[j]), dp, a, b);
+      dtau[static_cast<std::size_t>(j)] = -gp / gdot;
+    }
+    for (std::size_t q = 0; q < keys_.size(); ++q)
+      if (column_[q] >= 0) {
+        const auto j = static_cast<std::size_t>(column_[q]);
+        ev.deps[q] = u_.eps_dot * dtau[j] * u_.map[j]->to_si;
+        ev.dsigma[q] = ((*yS_)[column_[q]][0] + fm.stress * dtau[j]) * u_.map[j]->to_si;
+      }
+    return ev;
+  }
+
+  // Saturation: the right-hand side jumps (the flow stops), so do the sensitivities:
+  // s+ = s- + (f- - f+) d tau/dp; eps_tr snapped onto +-eps_m; restart.
+  void saturate(const State1D& here, const State1D& fm, const std::vector<double>& dtau, double* yv) {
+    void* m = cv_.get();
+    const MaterialParams mp = u_.params();
+    const double sgn = yv[1] < 0.0 ? -1.0 : 1.0;
+    State1D after = here, fp;
+    after.eps_tr = sgn * mp.eps_m;
+    u_.saturated = true;
+    u_.rates(after, fp);
+    const auto a = fm.pack(), b = fp.pack();
+    for (int j = 0; j < ns_; ++j)
+      for (int c = 0; c < 6; ++c)
+        (*yS_)[j][c] += (a[static_cast<std::size_t>(c)] - b[static_cast<std::size_t>(c)]) * dtau[static_cast<std::size_t>(j)];
+    yv[1] = after.eps_tr;
+    check(CVodeReInit(m, t_, y_.get()), "CVodeReInit");
+    if (ns_ > 0) check(CVodeSensReInit(m, CV_STAGGERED, yS_->get()), "CVodeSensReInit");
+  }
+
+  // The current state and sensitivities become the last output.
+  void keep_output() {
+    N_VScale(1.0, y_.get(), y_prev_.get());
+    for (int j = 0; j < ns_; ++j) N_VScale(1.0, yS_->get()[j], yS_prev_->get()[j]);
+    t_prev_ = t_;
+  }
+
+  const Scene& s_;
+  const std::vector<std::string>& keys_;
+  const double eps_max_;
+  const int samples_;
+  UserData u_;
+  PointSensitivity out_;
+  std::vector<int> column_;  // key index -> sensitivity index (-1: not seen)
+  int ns_ = 0;
+  std::vector<double> pbar_;
+  double t_end_ = 0.0, t_ = 0.0, t_prev_ = 0.0;
+  int dirs_[kEvents] = {1, 1, 1};  // NOLINT: CVODES keeps a copy
+  Context ctx_;
+  NVector y_, atol_;
+  std::unique_ptr<VectorArray> yS_;
+  Matrix A_;
+  LinSol LS_;
+  CvMem cv_;
+  NVector y_prev_;
+  std::unique_ptr<VectorArray> yS_prev_;
+};
+
+}  // namespace
+
 PointSensitivity point_sensitivity(const Scene& s, const std::vector<std::string>& keys, double rate,
                                    double eps_max, int samples) {
-  if (!(eps_max != 0.0) || !(rate != 0.0) || samples < 2)
-    throw InputError(s.source, "point", "", "a sensitivity path needs a nonzero strain, a nonzero rate and 2 samples");
-  UserData u;
-  u.base = s.material;
-  u.phys = s.physics;
-  u.eps_dot = std::abs(rate) * (eps_max < 0.0 ? -1.0 : 1.0);
-  PointSensitivity out;
-  std::vector<int> column;  // key index -> sensitivity index (-1: not seen)
-  for (const auto& k : keys) {
-    const MaterialKey* mk = material_key(k);
-    if (!mk && !unseen(k))
-      throw InputError("--params", k, "", "CVODES sensitivities cover the material keys the point ODE reads and the rod, "
-                                          "loading and output keys it does not; not this one");
-    out.seen.push_back(mk != nullptr);
-    column.push_back(mk ? static_cast<int>(u.map.size()) : -1);
-    if (mk) {
-      u.map.push_back(mk);
-      u.p.push_back(s.material.*(mk->field));
-    }
-  }
-  const int ns = static_cast<int>(u.map.size());
-  std::vector<double> pbar(u.p.size());
-  // pbar sets the difference quotients' parameter step, pbar sqrt(rtol): 1e-3 |p| keeps it well
-  // inside the strain window before saturation where n = |eps_tr| / eps_m has its kink (with |p|
-  // the eps_m quotient straddled the kink over the last 4e-5 of strain and was 12% off there).
-  for (std::size_t j = 0; j < u.p.size(); ++j) pbar[j] = 1e-3 * (u.p[j] != 0.0 ? std::abs(u.p[j]) : u.map[j]->to_si);
-
-  Context ctx = sundials::make_context();
-  NVector y(N_VNew_Serial(6, ctx.get())), atol(N_VNew_Serial(6, ctx.get()));
-  if (!y.get() || !atol.get()) throw SolverError("cvodes", "N_VNew_Serial", -1, "SUN_ERR_MEM", 0.0);
-  N_VConst(0.0, y.get());
-  for (int i = 0; i < 6; ++i) N_VGetArrayPointer(atol.get())[i] = s.solver.point.atol[static_cast<std::size_t>(i)];
-  VectorArray yS(ns, y.get());
-  for (int j = 0; j < ns; ++j) N_VConst(0.0, yS.get()[j]);
-  Matrix A(SUNDenseMatrix(6, 6, ctx.get()));
-  LinSol LS(SUNLinSol_Dense(y.get(), A.get(), ctx.get()));
-  CvMem cv(CVodeCreate(CV_BDF, ctx.get()));
-  if (!A.get() || !LS.get() || !cv.get()) throw SolverError("cvodes", "CVodeCreate", -1, "CV_MEM_NULL", 0.0);
-  void* m = cv.get();
-  double t = 0.0;
-  auto check = [&](int flag, const char* fn) {
-    u.guard.rethrow_if_any();
-    sundials::check(flag, sundials::Family::cvode, "cvodes", fn, t);
-  };
-  check(CVodeInit(m, rhs, 0.0, y.get()), "CVodeInit");
-  check(CVodeSetUserData(m, &u), "CVodeSetUserData");
-  check(CVodeSVtolerances(m, s.solver.point.rtol, atol.get()), "CVodeSVtolerances");
-  check(CVodeSetLinearSolver(m, LS.get(), A.get()), "CVodeSetLinearSolver");
-  check(CVodeSetJacFn(m, jac), "CVodeSetJacFn");
-  check(CVodeSetMaxNumSteps(m, 200000), "CVodeSetMaxNumSteps");
-  check(CVodeSetErrFile(m, nullptr), "CVodeSetErrFile");  // the SolverError reports instead
-  u.done = {!s.physics.transformation, !s.physics.transformation, !s.physics.plasticity};
-  check(CVodeRootInit(m, kEvents, roots), "CVodeRootInit");
-  int dirs[kEvents] = {1, 1, 1};  // NOLINT: CVODES keeps a copy
-  check(CVodeSetRootDirection(m, dirs), "CVodeSetRootDirection");
-  // Output every sample: no step longer than a sample interval (the onsets are located by roots).
-  check(CVodeSetMaxStep(m, std::abs(eps_max / u.eps_dot) / (samples - 1)), "CVodeSetMaxStep");
-  if (ns > 0) {
-    check(CVodeSensInit1(m, ns, CV_STAGGERED, nullptr, yS.get()), "CVodeSensInit1");
-    check(CVodeSetSensParams(m, u.p.data(), pbar.data(), nullptr), "CVodeSetSensParams");
-    check(CVodeSetSensDQMethod(m, CV_CENTERED, 0.0), "CVodeSetSensDQMethod");
-    check(CVodeSensEEtolerances(m), "CVodeSensEEtolerances");
-    check(CVodeSetSensErrCon(m, SUNTRUE), "CVodeSetSensErrCon");
-  }
-
-  // The last output (state and sensitivities), where an event's re-integration starts.
-  NVector y_prev(N_VClone(y.get()));
-  if (!y_prev.get()) throw SolverError("cvodes", "N_VClone", -1, "SUN_ERR_MEM", 0.0);
-  VectorArray yS_prev(ns, y.get());
-  N_VScale(1.0, y.get(), y_prev.get());
-  for (int j = 0; j < ns; ++j) N_VConst(0.0, yS_prev.get()[j]);
-  double t_prev = 0.0;
-  const double t_end = std::abs(eps_max / u.eps_dot);
-  out.dsigma.assign(keys.size(), std::vector<double>(static_cast<std::size_t>(samples), 0.0));
-  for (int i = 0; i < samples; ++i) {
-    const double e = eps_max * i / (samples - 1);
-    const double tout = e / u.eps_dot;
-    while (i > 0 && t < tout) {
-      const int flag = CVode(m, tout, y.get(), &t, CV_NORMAL);
-      check(flag, "CVode");
-      if (flag != CV_ROOT_RETURN) break;
-      int found[kEvents] = {0, 0, 0};
-      check(CVodeGetRootInfo(m, found), "CVodeGetRootInfo");
-      // The step that found the root crossed it, and past the root the right-hand side has a
-      // kink: its interpolant is not accurate at the root. Integrate again from the last output
-      // with the root as stop time, so that no step crosses it.
-      {
-        const double t_root = t;
-        N_VScale(1.0, y_prev.get(), y.get());
-        for (int j = 0; j < ns; ++j) N_VScale(1.0, yS_prev.get()[j], yS.get()[j]);
-        t = t_prev;
-        check(CVodeReInit(m, t, y.get()), "CVodeReInit");
-        if (ns > 0) check(CVodeSensReInit(m, CV_STAGGERED, yS.get()), "CVodeSensReInit");
-        check(CVodeRootInit(m, 0, nullptr), "CVodeRootInit");
-        check(CVodeSetStopTime(m, t_root), "CVodeSetStopTime");
-        while (t < t_root) check(CVode(m, t_root, y.get(), &t, CV_NORMAL), "CVode");
-        check(CVodeSetStopTime(m, 2.0 * t_end), "CVodeSetStopTime");
-        check(CVodeRootInit(m, kEvents, roots), "CVodeRootInit");
-        check(CVodeSetRootDirection(m, dirs), "CVodeSetRootDirection");
-      }
-      double* yv = N_VGetArrayPointer(y.get());
-      if (ns > 0) check(CVodeGetSens(m, &t, yS.get()), "CVodeGetSens");
-      const State1D here = State1D::unpack(yv);
-      State1D fm;
-      u.rates(here, fm);  // the rates before the event (before saturation: the flowing ones)
-      for (int k = 0; k < kEvents; ++k) {
-        if (!found[k] || u.done[static_cast<std::size_t>(k)]) continue;
-        u.done[static_cast<std::size_t>(k)] = true;
-        // d tau / dp = -(dg/dp at fixed t) / (dg/dt), both by centred differences of g along
-        // (s, e_p) and along f; the boundary's strain and stress move by eps_dot d tau/dp and
-        // s_sigma + f_sigma d tau/dp.
-        const MaterialParams mp = u.params();
-        const double dt = 1e-7 * std::abs(eps_max / u.eps_dot);
-        auto along = [&](const State1D& dir_y, double step, const MaterialParams& a, const MaterialParams& b) {
-          State1D yp = here, ym = here;
-          const auto d = dir_y.pack();
-          auto hp = yp.pack(), hm = ym.pack();
-          for (int c = 0; c < 6; ++c) {
-            hp[static_cast<std::size_t>(c)] += step * d[static_cast<std::size_t>(c)];
-            hm[static_cast<std::size_t>(c)] -= step * d[static_cast<std::size_t>(c)];
-          }
-          return (event_g(k, State1D::unpack(hp.data()), a, u.phys, u.eps_dot) -
-                  event_g(k, State1D::unpack(hm.data()), b, u.phys, u.eps_dot)) / (2.0 * step);
-        };
-        const double gdot = along(fm, dt, mp, mp);
-        PointSensitivity::Event ev;
-        ev.kind = kEventName[k];
-        ev.eps = u.eps_dot * t;
-        ev.sigma = here.stress;
-        ev.deps.assign(keys.size(), 0.0);
-        ev.dsigma.assign(keys.size(), 0.0);
-        std::vector<double> dtau(static_cast<std::size_t>(ns), 0.0);
-        for (int j = 0; j < ns && gdot > 0.0; ++j) {
-          const double dp = 1e-6 * pbar[static_cast<std::size_t>(j)];
-          MaterialParams a = mp, b = mp;
-          a.*(u.map[static_cast<std::size_t>(j)]->field) += dp;
-          b.*(u.map[static_cast<std::size_t>(j)]->field) -= dp;
-          const double gp = along(State1D::unpack(yS[j]), dp, a, b);
-          dtau[static_cast<std::size_t>(j)] = -gp / gdot;
-        }
-        for (std::size_t q = 0; q < keys.size(); ++q)
-          if (column[q] >= 0) {
-            const auto j = static_cast<std::size_t>(column[q]);
-            ev.deps[q] = u.eps_dot * dtau[j] * u.map[j]->to_si;
-            ev.dsigma[q] = (yS[column[q]][0] + fm.stress * dtau[j]) * u.map[j]->to_si;
-          }
-        out.events.push_back(ev);
-        if (k == 1) {
-          // Saturation: the right-hand side jumps (the flow stops), so do the sensitivities:
-          // s+ = s- + (f- - f+) d tau/dp; eps_tr snapped onto +-eps_m; restart.
-          const double sgn = yv[1] < 0.0 ? -1.0 : 1.0;
-          State1D after = here, fp;
-          after.eps_tr = sgn * mp.eps_m;
-          u.saturated = true;
-          u.rates(after, fp);
-          const auto a = fm.pack(), b = fp.pack();
-          for (int j = 0; j < ns; ++j)
-            for (int c = 0; c < 6; ++c)
-              yS[j][c] += (a[static_cast<std::size_t>(c)] - b[static_cast<std::size_t>(c)]) * dtau[static_cast<std::size_t>(j)];
-          yv[1] = after.eps_tr;
-          check(CVodeReInit(m, t, y.get()), "CVodeReInit");
-          if (ns > 0) check(CVodeSensReInit(m, CV_STAGGERED, yS.get()), "CVodeSensReInit");
-        }
-      }
-      if (!(found[1] && u.saturated)) {
-        check(CVodeReInit(m, t, y.get()), "CVodeReInit");  // restart at the root: the stop time ended the step
-        if (ns > 0) check(CVodeSensReInit(m, CV_STAGGERED, yS.get()), "CVodeSensReInit");
-      }
-      N_VScale(1.0, y.get(), y_prev.get());
-      for (int j = 0; j < ns; ++j) N_VScale(1.0, yS.get()[j], yS_prev.get()[j]);
-      t_prev = t;
-    }
-    if (ns > 0 && i > 0) check(CVodeGetSens(m, &t, yS.get()), "CVodeGetSens");
-    N_VScale(1.0, y.get(), y_prev.get());
-    for (int j = 0; j < ns; ++j) N_VScale(1.0, yS.get()[j], yS_prev.get()[j]);
-    t_prev = t;
-    out.eps.push_back(e);
-    out.sigma.push_back(N_VGetArrayPointer(y.get())[0]);
-    for (std::size_t k = 0; k < keys.size(); ++k)
-      if (column[k] >= 0) out.dsigma[k][static_cast<std::size_t>(i)] = yS[column[k]][0] * u.map[static_cast<std::size_t>(column[k])]->to_si;
-  }
-  long nst = 0, nfe = 0;
-  CVodeGetNumSteps(m, &nst);
-  CVodeGetNumRhsEvals(m, &nfe);
-  out.steps = nst;
-  out.rhs_evals = nfe;
-  return out;
+  return SensitivityRun(s, keys, rate, eps_max, samples).run();
 }
 
 }  // namespace smawave::calibrate

@@ -123,6 +123,114 @@ reference::Curve perturbed(const reference::Curve& dense, const PointSensitivity
 
 }  // namespace
 
+namespace {
+
+// One side of a central difference: p (1 +- h), or +-h for a zero value; a side the schema refuses
+// or a solver cannot do is left out (a note; the derivative is then one-sided).
+template <class Eval>
+Side side(const CaseSource& src, SensitivityTable& t, const Parameter& p, double sign, Eval&& eval) {
+  Side sd;
+  sd.h = sign * t.rel_step * (p.value != 0.0 ? std::abs(p.value) : 1.0);
+  try {
+    const io::LoadedCase lc = src.load({override_of(p.key, p.value + sd.h)});
+    sd.q = eval(lc.scene, sd.h);
+    sd.ok = true;
+  } catch (const InputError& e) {
+    t.notes.push_back(fmt::format("{} = {}: {} (one-sided difference)", p.key, p.value + sd.h, e.reason()));
+  } catch (const SolverError& e) {
+    t.notes.push_back(fmt::format("{} = {}: {} (one-sided difference)", p.key, p.value + sd.h, e.what()));
+  }
+  return sd;
+}
+
+// The point stresses' CVODES derivatives for parameter k, from the point paths.
+void point_rows(const Parameter& p, std::size_t k, const std::vector<double>& strains,
+                const std::vector<PointSensitivity>& point_paths, SensitivityTable& t) {
+  for (double e : strains)
+    for (const auto& path : point_paths) {
+      if (!(e * path.eps.back() > 0.0)) continue;
+      SensitivityRow r;
+      r.quantity = detail::strain_name(e);
+      r.unit = "MPa";
+      r.parameter = p.key;
+      r.parameter_unit = p.unit;
+      r.method = "cvodes";
+      r.value = interp(path.eps, path.sigma, e) * 1e-6;
+      r.derivative = interp(path.eps, path.dsigma[k], e) * 1e-6;
+      r.elasticity = r.value != 0.0 ? p.value / r.value * r.derivative : 0.0;
+      t.rows.push_back(r);
+    }
+}
+
+// (a) CVODES: the backbone's and the point paths' forward sensitivities.
+void cvodes_rows(const CaseSource& src, const Scene& s0, const std::vector<double>& strains, SensitivityTable& t) {
+  std::vector<std::string> cv_keys;
+  for (const auto& p : t.params)
+    if (cvodes_supports(p.key)) cv_keys.push_back(p.key);
+    else t.notes.push_back(p.key + ": not a key CVODES differentiates (the point path's own rate or a solver option); differences only");
+  if (cv_keys.empty()) return;
+  const reference::Curve dense = reference_backbone(s0);
+  QuantityOptions qo;
+  const Quantities base = reference_quantities(s0, qo, &dense);
+  const auto ps = point_sensitivity(s0, cv_keys, s0.material.nominal_strain_rate, dense.eps.back(),
+                                    std::max(4000, static_cast<int>(dense.size())));
+  // Point path at [point] strain_rate: one path per sign of the strains.
+  std::vector<PointSensitivity> point_paths;
+  for (double sign : {1.0, -1.0}) {
+    double emax = 0.0;
+    for (double e : strains) emax = std::max(emax, sign * e);
+    if (emax > 0.0)
+      point_paths.push_back(point_sensitivity(s0, cv_keys, s0.point.strain_rate, sign * emax,
+                                              std::max(2000, static_cast<int>(emax / 2e-5))));
+  }
+  for (std::size_t k = 0; k < cv_keys.size(); ++k) {
+    const Parameter& p = *std::find_if(t.params.begin(), t.params.end(), [&](const Parameter& x) { return x.key == cv_keys[k]; });
+    auto eval = [&](const Scene& s, double h) {
+      if (!ps.seen[k]) return reference_quantities(s, qo, &dense);
+      const reference::Curve c = perturbed(dense, ps, k, h, t.notes);
+      return reference_quantities(s, qo, &c);
+    };
+    const Side plus = side(src, t, p, 1.0, eval), minus = side(src, t, p, -1.0, eval);
+    add_rows(t, p, "cvodes", base, plus, minus);
+    point_rows(p, k, strains, point_paths, t);
+  }
+  t.notes.push_back(fmt::format("cvodes: backbone path {} steps, {} right-hand sides (with the sensitivities' "
+                                "difference quotients)", ps.steps, ps.rhs_evals));
+}
+
+// (b) Differences of full runs: the rod (unless "none"), the backbone, the point path.
+void difference_rows(const CaseSource& src, const Scene& s0, const std::vector<double>& strains,
+                     const std::string& rod, SensitivityTable& t) {
+  auto with_rod = [&](const Scene& s) {
+    Scene r = s;
+    r.solver.rod = rod;
+    return r;
+  };
+  Quantities base_rod, base_bb, base_pt;
+  if (rod != "none") base_rod = rod_quantities(with_rod(s0), io::run(with_rod(s0)));
+  detail::add_char_speeds(reference_backbone(s0), s0.rod.density, base_bb);
+  detail::add_point_stresses(s0, strains, base_pt);
+  for (const auto& p : t.params) {
+    auto eval_rod = [&](const Scene& s, double) { return rod_quantities(with_rod(s), io::run(with_rod(s))); };
+    auto eval_bb = [&](const Scene& s, double) {
+      Quantities q;
+      detail::add_char_speeds(reference_backbone(s), s.rod.density, q);
+      return q;
+    };
+    auto eval_pt = [&](const Scene& s, double) {
+      Quantities q;
+      detail::add_point_stresses(s, strains, q);
+      return q;
+    };
+    if (rod != "none")
+      add_rows(t, p, "differences:" + rod, base_rod, side(src, t, p, 1.0, eval_rod), side(src, t, p, -1.0, eval_rod));
+    add_rows(t, p, "differences:backbone", base_bb, side(src, t, p, 1.0, eval_bb), side(src, t, p, -1.0, eval_bb));
+    add_rows(t, p, "differences:point", base_pt, side(src, t, p, 1.0, eval_pt), side(src, t, p, -1.0, eval_pt));
+  }
+}
+
+}  // namespace
+
 SensitivityTable sensitivity(const CaseSource& src, const std::vector<std::string>& specs, const SensitivityOptions& o) {
   const io::LoadedCase lc0 = src.load();
   const Scene& s0 = lc0.scene;
@@ -135,102 +243,8 @@ SensitivityTable sensitivity(const CaseSource& src, const std::vector<std::strin
   std::string rod = o.rod.empty() ? s0.solver.rod : o.rod;
   if (rod != "mpm" && rod != "mol" && rod != "reference" && rod != "none")
     throw InputError("--rod", "--rod", rod, "expected mpm, mol, reference or none");
-
-  // Steps: p (1 +- h), or +-h for a zero value; a side the schema refuses or a solver cannot do is
-  // left out (a note; the derivative is then one-sided).
-  auto side = [&](const Parameter& p, double sign, auto&& eval) {
-    Side sd;
-    sd.h = sign * t.rel_step * (p.value != 0.0 ? std::abs(p.value) : 1.0);
-    try {
-      const io::LoadedCase lc = src.load({override_of(p.key, p.value + sd.h)});
-      sd.q = eval(lc.scene, sd.h);
-      sd.ok = true;
-    } catch (const InputError& e) {
-      t.notes.push_back(fmt::format("{} = {}: {} (one-sided difference)", p.key, p.value + sd.h, e.reason()));
-    } catch (const SolverError& e) {
-      t.notes.push_back(fmt::format("{} = {}: {} (one-sided difference)", p.key, p.value + sd.h, e.what()));
-    }
-    return sd;
-  };
-
-  // (a) CVODES.
-  std::vector<std::string> cv_keys;
-  for (const auto& p : t.params)
-    if (cvodes_supports(p.key)) cv_keys.push_back(p.key);
-    else t.notes.push_back(p.key + ": not a key CVODES differentiates (the point path's own rate or a solver option); differences only");
-  if (!cv_keys.empty()) {
-    const reference::Curve dense = reference_backbone(s0);
-    QuantityOptions qo;
-    const Quantities base = reference_quantities(s0, qo, &dense);
-    const auto ps = point_sensitivity(s0, cv_keys, s0.material.nominal_strain_rate, dense.eps.back(),
-                                      std::max(4000, static_cast<int>(dense.size())));
-    // Point path at [point] strain_rate: one path per sign of the strains.
-    std::vector<PointSensitivity> point_paths;
-    for (double sign : {1.0, -1.0}) {
-      double emax = 0.0;
-      for (double e : strains) emax = std::max(emax, sign * e);
-      if (emax > 0.0)
-        point_paths.push_back(point_sensitivity(s0, cv_keys, s0.point.strain_rate, sign * emax,
-                                                std::max(2000, static_cast<int>(emax / 2e-5))));
-    }
-    for (std::size_t k = 0; k < cv_keys.size(); ++k) {
-      const Parameter& p = *std::find_if(t.params.begin(), t.params.end(), [&](const Parameter& x) { return x.key == cv_keys[k]; });
-      auto eval = [&](const Scene& s, double h) {
-        if (!ps.seen[k]) return reference_quantities(s, qo, &dense);
-        const reference::Curve c = perturbed(dense, ps, k, h, t.notes);
-        return reference_quantities(s, qo, &c);
-      };
-      const Side plus = side(p, 1.0, eval), minus = side(p, -1.0, eval);
-      add_rows(t, p, "cvodes", base, plus, minus);
-      for (double e : strains)
-        for (const auto& path : point_paths) {
-          if (!(e * path.eps.back() > 0.0)) continue;
-          SensitivityRow r;
-          r.quantity = detail::strain_name(e);
-          r.unit = "MPa";
-          r.parameter = p.key;
-          r.parameter_unit = p.unit;
-          r.method = "cvodes";
-          r.value = interp(path.eps, path.sigma, e) * 1e-6;
-          r.derivative = interp(path.eps, path.dsigma[k], e) * 1e-6;
-          r.elasticity = r.value != 0.0 ? p.value / r.value * r.derivative : 0.0;
-          t.rows.push_back(r);
-        }
-    }
-    t.notes.push_back(fmt::format("cvodes: backbone path {} steps, {} right-hand sides (with the sensitivities' "
-                                  "difference quotients)", ps.steps, ps.rhs_evals));
-  }
-
-  // (b) Differences of full runs.
-  {
-    QuantityOptions none;
-    none.waves = false;
-    auto with_rod = [&](const Scene& s) {
-      Scene r = s;
-      r.solver.rod = rod;
-      return r;
-    };
-    Quantities base_rod, base_bb, base_pt;
-    if (rod != "none") base_rod = rod_quantities(with_rod(s0), io::run(with_rod(s0)));
-    detail::add_char_speeds(reference_backbone(s0), s0.rod.density, base_bb);
-    detail::add_point_stresses(s0, strains, base_pt);
-    for (const auto& p : t.params) {
-      auto eval_rod = [&](const Scene& s, double) { return rod_quantities(with_rod(s), io::run(with_rod(s))); };
-      auto eval_bb = [&](const Scene& s, double) {
-        Quantities q;
-        detail::add_char_speeds(reference_backbone(s), s.rod.density, q);
-        return q;
-      };
-      auto eval_pt = [&](const Scene& s, double) {
-        Quantities q;
-        detail::add_point_stresses(s, strains, q);
-        return q;
-      };
-      if (rod != "none") add_rows(t, p, "differences:" + rod, base_rod, side(p, 1.0, eval_rod), side(p, -1.0, eval_rod));
-      add_rows(t, p, "differences:backbone", base_bb, side(p, 1.0, eval_bb), side(p, -1.0, eval_bb));
-      add_rows(t, p, "differences:point", base_pt, side(p, 1.0, eval_pt), side(p, -1.0, eval_pt));
-    }
-  }
+  cvodes_rows(src, s0, strains, t);
+  difference_rows(src, s0, strains, rod, t);
   return t;
 }
 
