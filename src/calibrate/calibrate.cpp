@@ -31,6 +31,7 @@
 #include "smawave/core/text.hpp"
 #include "smawave/io/output.hpp"
 #include "smawave/io/workflows.hpp"
+#include "smawave/sundials/callback.hpp"
 
 namespace smawave::calibrate {
 
@@ -44,7 +45,7 @@ struct Problem {
   std::vector<Parameter> params;
   std::vector<Target> targets;
   QuantityOptions qo;
-  std::exception_ptr error;  // an unexpected exception inside a GSL callback
+  sundials::CallbackGuard guard;  // an unexpected exception inside a GSL callback (rethrown after GSL returns)
   int evaluations = 0, rejected = 0;
 
   double to_p(std::size_t j, double u) const {
@@ -106,18 +107,15 @@ struct Problem {
 
 int f_cb(const gsl_vector* u, void* data, gsl_vector* r) {
   auto* pr = static_cast<Problem*>(data);
-  try {
+  return pr->guard([&] {
     pr->residuals(u, r);
     return GSL_SUCCESS;
-  } catch (...) {
-    pr->error = std::current_exception();
-    return GSL_EBADFUNC;
-  }
+  }, GSL_EBADFUNC);
 }
 
 int df_cb(const gsl_vector* u, void* data, gsl_matrix* J) {
   auto* pr = static_cast<Problem*>(data);
-  try {
+  return pr->guard([&] {
     const std::size_t n = J->size1, m = J->size2;
     std::unique_ptr<gsl_vector, void (*)(gsl_vector*)> up(gsl_vector_alloc(m), gsl_vector_free),
         rp(gsl_vector_alloc(n), gsl_vector_free), rm(gsl_vector_alloc(n), gsl_vector_free),
@@ -141,10 +139,7 @@ int df_cb(const gsl_vector* u, void* data, gsl_matrix* J) {
         gsl_matrix_set(J, i, j, okp || okm ? (gsl_vector_get(rp.get(), i) - gsl_vector_get(rm.get(), i)) / h : 0.0);
     }
     return GSL_SUCCESS;
-  } catch (...) {
-    pr->error = std::current_exception();
-    return GSL_EBADFUNC;
-  }
+  }, GSL_EBADFUNC);
 }
 
 bool needs_reflection(const std::string& q) {
@@ -225,7 +220,7 @@ GslVector solve(Problem& pr, const CalibrationOptions& o, Fit& fit) {
   GslVector u0(gsl_vector_alloc(m), gsl_vector_free);
   for (std::size_t j = 0; j < m; ++j) gsl_vector_set(u0.get(), j, pr.u_of(j));
   int status = gsl_multifit_nlinear_init(u0.get(), &fdf, w.get());
-  if (pr.error) std::rethrow_exception(pr.error);
+  pr.guard.rethrow_if_any();
   if (status != GSL_SUCCESS)
     throw SolverError("gsl", "gsl_multifit_nlinear_init", status, gsl_strerror(status), 0.0);
   {
@@ -235,7 +230,7 @@ GslVector solve(Problem& pr, const CalibrationOptions& o, Fit& fit) {
   int info = 0;
   status = gsl_multifit_nlinear_driver(static_cast<std::size_t>(o.max_iterations), 1e-10, 1e-12, 1e-14, nullptr,
                                        nullptr, &info, w.get());
-  if (pr.error) std::rethrow_exception(pr.error);
+  pr.guard.rethrow_if_any();
   fit.iterations = static_cast<int>(gsl_multifit_nlinear_niter(w.get()));
   if (status == GSL_SUCCESS) fit.stop_reason = info == 1 ? "small step (xtol)" : info == 2 ? "small gradient (gtol)" : "converged";
   else if (status == GSL_EMAXITER) fit.stop_reason = fmt::format("iteration limit ({})", o.max_iterations);
@@ -253,11 +248,11 @@ void at_optimum(Problem& pr, const gsl_vector* u, const std::vector<double>& pv,
   GslVector r(gsl_vector_alloc(n), gsl_vector_free);
   GslMatrix J(gsl_matrix_alloc(n, m), gsl_matrix_free), cov(gsl_matrix_alloc(m, m), gsl_matrix_free);
   const bool ok = pr.residuals(u, r.get());
-  if (pr.error) std::rethrow_exception(pr.error);
+  pr.guard.rethrow_if_any();
   if (!ok) throw SolverError("gsl", "gsl_multifit_nlinear_driver", GSL_EFAILED, "GSL_EFAILED", 0.0,
                              "the fit ended at a point the scene cannot be evaluated at");
   df_cb(u, &pr, J.get());
-  if (pr.error) std::rethrow_exception(pr.error);
+  pr.guard.rethrow_if_any();
   gsl_multifit_nlinear_covar(J.get(), 1e-10, cov.get());
   gsl_blas_ddot(r.get(), r.get(), &fit.chi2);
   fit.evaluations = pr.evaluations;
