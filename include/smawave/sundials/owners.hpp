@@ -5,6 +5,9 @@
 // with the handle's own destroy function (core/handle.hpp). Used by the point integrators
 // (src/point), the MOL rod (src/rod/mol) and the CVODES sensitivities (src/calibrate).
 //
+// SUNDIALS declares a C++ namespace ::sundials of its own (sundials_context.hpp): inside namespace
+// smawave, sundials:: names this layer; elsewhere write smawave::sundials.
+//
 // Contract: an owner is empty (get() == nullptr, false in a test) until a handle is given; a
 // factory below that returns an owner never returns an empty one (it throws SolverError).
 #include <nvector/nvector_serial.h>
