@@ -1,18 +1,18 @@
 #include "smawave/core/progress.hpp"
 
 #include <atomic>
-#include <chrono>
 #include <cstdio>
 #include <mutex>
+
+#include "smawave/core/clock.hpp"
 
 namespace smawave::progress {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 std::atomic<bool> g_on{false};
 std::mutex g_mutex;
-Clock::time_point g_start, g_shown;
+double g_start = 0.0, g_shown = 0.0;  // wall_seconds()
 bool g_visible = false;
 
 }  // namespace
@@ -20,7 +20,7 @@ bool g_visible = false;
 void enable(bool on) noexcept {
   std::lock_guard<std::mutex> lock(g_mutex);
   g_on = on;
-  g_start = g_shown = Clock::now();
+  g_start = g_shown = wall_seconds();
   g_visible = false;
 }
 
@@ -29,9 +29,9 @@ bool enabled() noexcept { return g_on.load(std::memory_order_relaxed); }
 void report(const char* solver, double t, double t_end, long steps, double step) noexcept {
   if (!g_on.load(std::memory_order_relaxed)) return;
   std::lock_guard<std::mutex> lock(g_mutex);
-  const auto now = Clock::now();
-  const double wall = std::chrono::duration<double>(now - g_start).count();
-  if (wall < 1.0 || now - g_shown < std::chrono::milliseconds(500)) return;
+  const double now = wall_seconds();
+  const double wall = now - g_start;
+  if (wall < 1.0 || now - g_shown < 0.5) return;
   g_shown = now;
   const double frac = t_end > 0.0 ? t / t_end : 0.0;
   char eta[32] = "?";
