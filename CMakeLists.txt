@@ -1,6 +1,6 @@
 # smawave: stress waves in a shape-memory-alloy (NiTi) rod.
 # Layers are CMake library targets that link only to the layers below them:
-#   core -> material -> point -> scene -> reference -> rod -> analysis -> io -> calibrate -> cli
+#   core -> material -> point -> scene -> reference -> rod -> analysis -> io -> workflows -> calibrate -> cli
 cmake_minimum_required(VERSION 3.25)
 project(smawave VERSION 0.1.0 LANGUAGES CXX
         DESCRIPTION "Stress waves in a NiTi shape-memory-alloy rod")
@@ -30,6 +30,7 @@ add_subdirectory(src/reference)
 add_subdirectory(src/rod)
 add_subdirectory(src/analysis)
 add_subdirectory(src/io)
+add_subdirectory(src/workflows)
 add_subdirectory(src/calibrate)
 add_subdirectory(src/cli)
 add_subdirectory(python)

@@ -1,7 +1,7 @@
 # cmake --install BUILD --prefix P: the smawave executable, the headers, the layer libraries,
 # the cases, the plotting scripts and the validation suite, with a CMake package:
 #   find_package(smawave CONFIG REQUIRED)
-#   target_link_libraries(app PRIVATE smawave::io)   # or any lower layer: smawave::point, ...
+#   target_link_libraries(app PRIVATE smawave::workflows)   # or any lower layer: smawave::io, ...
 # smawave::smawave is the executable. The data (cases/, scripts/, validation/) go to
 # P/share/smawave, where an installed smawave finds them (io::source_dir()).
 include(CMakePackageConfigHelpers)

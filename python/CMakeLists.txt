@@ -25,7 +25,7 @@ set(SMAWAVE_PYTHON_INSTALL_DIR lib/python${Python3_VERSION_MAJOR}.${Python3_VERS
     "Where the Python package is installed, relative to the prefix")
 
 pybind11_add_module(smawave_python MODULE NO_EXTRAS module.cpp)  # NO_EXTRAS: no LTO pass at link
-target_link_libraries(smawave_python PRIVATE smawave_io)
+target_link_libraries(smawave_python PRIVATE smawave_workflows)
 target_compile_options(smawave_python PRIVATE ${SMAWAVE_WARNINGS})
 set(SMAWAVE_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/smawave)
 set_target_properties(smawave_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${SMAWAVE_PYTHON_DIR})

@@ -1,4 +1,5 @@
-// smawave._core: the Python binding of smawave's typed workflows (include/smawave/io/workflows.hpp).
+// smawave._core: the Python binding of smawave's typed workflows (include/smawave/workflows/run.hpp,
+// workflows/validate.hpp).
 // The package smawave (python/smawave/__init__.py) wraps it; users call smawave.load_case, run,
 // point, validate. Arrays are numpy float64 in the units of the CSV columns (ms, m, MPa, m/s),
 // with the same finite check and the same round-off cleaning as the files (io::finite,
@@ -15,7 +16,9 @@
 #include "smawave/core/units.hpp"
 #include "smawave/io/case.hpp"
 #include "smawave/io/output.hpp"
-#include "smawave/io/workflows.hpp"
+#include "smawave/io/run_files.hpp"
+#include "smawave/workflows/run.hpp"
+#include "smawave/workflows/validate.hpp"
 
 namespace py = pybind11;
 using namespace smawave;
@@ -43,11 +46,11 @@ py::dict case_dict(const io::LoadedCase& lc) {
 }
 
 // summary.json's content (waves, reflection, energy, stats, notes, reference) as Python objects.
-py::object summary(const RodResult& r, const Scene& s) {
-  return py::module_::import("json").attr("loads")(io::summary_json(r, s).dump());
+py::object summary(const RodResult& r, const analysis::Measurements& m, const Scene& s) {
+  return py::module_::import("json").attr("loads")(io::summary_json(r, m, s).dump());
 }
 
-py::dict run_dict(const RodResult& r, const Scene& s) {
+py::dict run_dict(const RodResult& r, const analysis::Measurements& m, const Scene& s) {
   constexpr double ms = 1e3, MPa = 1e-6;
   py::dict d;
   d["solver"] = r.solver;
@@ -83,12 +86,12 @@ py::dict run_dict(const RodResult& r, const Scene& s) {
   py::array_t<double> field = array(r.xt.stress, "x-t stress", MPa, io::kTinyMPa);
   xt["stress_MPa"] = field.reshape({static_cast<py::ssize_t>(r.xt.t.size()), static_cast<py::ssize_t>(r.xt.x.size())});
   d["xt"] = xt;
-  d["summary"] = summary(r, s);
+  d["summary"] = summary(r, m, s);
   d["sundials_stats"] = r.sundials_stats_table;
   return d;
 }
 
-py::dict point_dict(const io::PointOutput& p) {
+py::dict point_dict(const workflows::PointOutput& p) {
   constexpr double ms = 1e3, MPa = 1e-6;
   auto column = [&](auto get, const char* what, double scale, double tiny) {
     std::vector<double> v;
@@ -116,7 +119,7 @@ py::dict point_dict(const io::PointOutput& p) {
 py::object opt(const std::optional<double>& v) { return v ? py::object(py::float_(*v + 0.0)) : py::object(py::none()); }
 
 // One row of errors.csv, its columns by name (empty cells are None).
-py::dict error_row(const io::ErrorRow& r) {
+py::dict error_row(const workflows::ErrorRow& r) {
   py::dict d;
   d["scene"] = r.scene;
   d["quantity"] = r.quantity;
@@ -180,39 +183,39 @@ PYBIND11_MODULE(_core, m) {
             throw InputError(lc.scene.source, "output.fields", lc.scene.output.fields,
                              "smawave.run returns the fields as arrays and writes no file; fields.h5 is "
                              "written by the command `smawave run`");
-          RodResult r;
+          workflows::RunOutput r;
           {
             py::gil_scoped_release nogil;
-            r = io::run(lc.scene);
+            r = workflows::run(lc.scene);
           }
-          py::dict d = run_dict(r, lc.scene);
+          py::dict d = run_dict(r.result, r.measured, lc.scene);
           d["case"] = case_dict(lc);
           return d;
         }, py::arg("path"), py::arg("overrides"));
   m.def("point", [](const std::string& path, const std::vector<std::string>& overrides) {
           const auto lc = load(path, overrides);
-          io::PointOutput p;
+          workflows::PointOutput p;
           {
             py::gil_scoped_release nogil;
-            p = io::point(lc.scene);
+            p = workflows::point(lc.scene);
           }
           py::dict d = point_dict(p);
           d["case"] = case_dict(lc);
           return d;
         }, py::arg("path"), py::arg("overrides"));
   m.def("validate", [](const std::string& suite_path, int jobs, bool full, const std::vector<std::string>& overrides) {
-          const io::Suite suite = io::load_suite(suite_path.empty() ? (io::source_dir() / "validation" / "suite.toml").string()
+          const workflows::Suite suite = workflows::load_suite(suite_path.empty() ? (io::source_dir() / "validation" / "suite.toml").string()
                                                                     : suite_path);
-          io::ValidateOptions vo;
+          workflows::ValidateOptions vo;
           vo.full = full;
           vo.jobs = jobs;
           vo.sets = overrides;
           vo.term = nullptr;
           vo.plots = false;
-          io::ValidationReport rep;
+          workflows::ValidationReport rep;
           {
             py::gil_scoped_release nogil;
-            rep = io::validate(suite, vo);
+            rep = workflows::validate(suite, vo);
           }
           py::dict d;
           py::list rows, job_list;
@@ -225,7 +228,7 @@ PYBIND11_MODULE(_core, m) {
             o["message"] = j.message;
             o["wall_s"] = j.wall_s;
             o["reference"] = j.reference;
-            o["result"] = j.status == "ok" ? py::object(run_dict(j.result, j.resolved)) : py::object(py::none());
+            o["result"] = j.status == "ok" ? py::object(run_dict(j.result, j.measured, j.resolved)) : py::object(py::none());
             job_list.append(o);
           }
           d["suite"] = suite.path;

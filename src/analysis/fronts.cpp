@@ -193,45 +193,48 @@ LineFit robust_fit(const std::vector<double>& t, const std::vector<double>& x) {
 
 }  // namespace
 
-std::vector<Wave> measure_waves(const XTField& xt, const Scene& scene, const FrontOptions& opt) {
-  std::vector<Wave> waves;
-  const std::size_t nt = xt.t.size(), nx = xt.x.size();
-  if (nt < 2 || nx < 3) return waves;
-  double peak = 0;
-  for (double v : xt.stress) peak = std::max(peak, std::abs(v));
-  if (peak <= 0) return waves;
-  const double cmax = 1.5 * units::bar_speed(std::max(scene.material.E_A, scene.material.E_M), scene.rod.density);
-  const double level_tol = std::max(6.0 * opt.plateau_rel_tol, 0.08) * peak;
+namespace {
 
-  // Every snapshot smoothed once: the front finder and the fixed-level refit read the same rows.
-  std::vector<std::vector<double>> rows(nt);
-  for (std::size_t it = 0; it < nt; ++it) rows[it] = smoothed_row(xt, it, opt.smooth_frac);
+// What the linking of fronts into tracks needs of the scene and the field.
+struct LinkScale {
+  double cmax, level_tol, length;
+};
 
+// The best open track for front f at snapshot time t (levels match and the position is reachable
+// from the last sample), or -1.
+int best_track(const std::vector<Track>& tracks, const std::vector<bool>& used, const FrontSample& f, double t,
+               const LinkScale& sc) {
+  int best = -1;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < tracks.size(); ++k) {
+    const Track& tr = tracks[k];
+    if (!tr.open || used[k]) continue;
+    const double dt = t - tr.t.back();
+    if (dt <= 0) continue;
+    double pred = tr.x.back();
+    if (tr.x.size() >= 2) {
+      const double v = (tr.x.back() - tr.x.front()) / (tr.t.back() - tr.t.front());
+      pred += v * dt;
+    }
+    const double dx = std::abs(f.x - pred);
+    if (dx > sc.cmax * dt + 0.02 * sc.length) continue;
+    const double dlev = std::abs(f.ahead - tr.ahead) + std::abs(f.behind - tr.behind);
+    if (dlev > 2 * sc.level_tol) continue;
+    const double cost = dx / (sc.cmax * dt + 1e-12) + dlev / sc.level_tol;
+    if (cost < best_cost) { best_cost = cost; best = static_cast<int>(k); }
+  }
+  return best;
+}
+
+// The fronts of every (smoothed) snapshot linked into tracks.
+std::vector<Track> link_tracks(const XTField& xt, const std::vector<std::vector<double>>& rows, double peak,
+                               const LinkScale& sc, const FrontOptions& opt) {
   std::vector<Track> tracks;
-  for (std::size_t it = 0; it < nt; ++it) {
+  for (std::size_t it = 0; it < rows.size(); ++it) {
     const auto fronts = fronts_of_smoothed(xt.x, rows[it], peak, opt);
     std::vector<bool> used(tracks.size(), false);
     for (const auto& f : fronts) {
-      // Best open track: levels match and the position is reachable from the last sample.
-      int best = -1;
-      double best_cost = std::numeric_limits<double>::infinity();
-      for (std::size_t k = 0; k < tracks.size(); ++k) {
-        Track& tr = tracks[k];
-        if (!tr.open || used[k]) continue;
-        const double dt = xt.t[it] - tr.t.back();
-        if (dt <= 0) continue;
-        double pred = tr.x.back();
-        if (tr.x.size() >= 2) {
-          const double v = (tr.x.back() - tr.x.front()) / (tr.t.back() - tr.t.front());
-          pred += v * dt;
-        }
-        const double dx = std::abs(f.x - pred);
-        if (dx > cmax * dt + 0.02 * scene.rod.length) continue;
-        const double dlev = std::abs(f.ahead - tr.ahead) + std::abs(f.behind - tr.behind);
-        if (dlev > 2 * level_tol) continue;
-        const double cost = dx / (cmax * dt + 1e-12) + dlev / level_tol;
-        if (cost < best_cost) { best_cost = cost; best = static_cast<int>(k); }
-      }
+      const int best = best_track(tracks, used, f, xt.t[it], sc);
       if (best >= 0) {
         Track& tr = tracks[static_cast<std::size_t>(best)];
         used[static_cast<std::size_t>(best)] = true;
@@ -259,9 +262,12 @@ std::vector<Wave> measure_waves(const XTField& xt, const Scene& scene, const Fro
     for (auto& tr : tracks)
       if (tr.open && it > tr.last + 2) tr.open = false;
   }
+  return tracks;
+}
 
-  // A front that the linking lost for a moment (ringing near the wall, a plateau briefly too
-  // short) comes back as a new track on the same line: join such pieces.
+// A front that the linking lost for a moment (ringing near the wall, a plateau briefly too
+// short) comes back as a new track on the same line: join such pieces.
+void join_pieces(std::vector<Track>& tracks, const XTField& xt, const LinkScale& sc) {
   std::sort(tracks.begin(), tracks.end(), [](const Track& a, const Track& b) { return a.t.front() < b.t.front(); });
   for (std::size_t a = 0; a < tracks.size(); ++a) {
     if (tracks[a].t.size() < 2) continue;
@@ -271,8 +277,8 @@ std::vector<Wave> measure_waves(const XTField& xt, const Scene& scene, const Fro
       if (B.t.empty() || B.t.front() < A.t.back() - 3 * (xt.t[1] - xt.t[0])) continue;
       const LineFit fa = fit_line(A.t, A.x);
       const double pred = fa.c0 + fa.c1 * B.t.front();
-      if (std::abs(pred - B.x.front()) > 0.03 * scene.rod.length) continue;
-      if (std::abs(A.ahead - B.ahead) + std::abs(A.behind - B.behind) > 2 * level_tol) continue;
+      if (std::abs(pred - B.x.front()) > 0.03 * sc.length) continue;
+      if (std::abs(A.ahead - B.ahead) + std::abs(A.behind - B.behind) > 2 * sc.level_tol) continue;
       if (B.x.size() >= 2) {
         const LineFit fb = fit_line(B.t, B.x);
         if (fb.c1 * fa.c1 < 0) continue;
@@ -289,75 +295,135 @@ std::vector<Wave> measure_waves(const XTField& xt, const Scene& scene, const Fro
       B.x.clear();
     }
   }
+}
 
-  const double t_end = xt.t.back();
-  for (const auto& tr : tracks) {
-    if (static_cast<int>(tr.t.size()) < opt.min_samples) continue;
-    const LineFit fit = robust_fit(tr.t, tr.x);
-    Wave w;
-    w.speed = std::abs(fit.c1);
-    w.speed_stderr = fit.c1_stderr;
-    const bool reflected = fit.c1 > 0;
-    // The stress ahead is the side the wave runs into.
-    // Levels of the mature front: the mean over the second half of its life (a front that was
-    // just born, a reflection still forming at the wall, has not reached its plateaus yet).
-    auto late_mean = [](const std::vector<double>& v) {
-      const std::size_t from = v.size() / 2;
-      double sum = 0;
-      for (std::size_t i = from; i < v.size(); ++i) sum += v[i];
-      return sum / static_cast<double>(v.size() - from);
-    };
-    const double ahead = late_mean(tr.aheads), behind = late_mean(tr.behinds);
-    w.stress_ahead = reflected ? behind : ahead;
-    w.stress_behind = reflected ? ahead : behind;
-    // The fitted positions are then those of one fixed level, the mid level of the mature
-    // plateaus: the per-snapshot mid level moves whenever the plateau split near a smeared or
-    // ringing front changes, and a moving level is a moving position (a reflected MPM front
-    // measured 707.7 m/s where its 432 MPa level runs at 750 m/s, as MOL's does).
-    if (opt.fixed_level_refit) {
-      const double level = 0.5 * (ahead + behind);
-      std::vector<double> tt, xx;
-      std::size_t it = 0;
-      for (std::size_t k = 0; k < tr.t.size(); ++k) {
-        while (it < nt && xt.t[it] < tr.t[k]) ++it;
-        if (it >= nt) break;
-        const auto [xc, d] = nearest_crossing(xt.x, rows[it], level, tr.x[k]);
-        if (d < 0.03 * scene.rod.length) {
-          tt.push_back(tr.t[k]);
-          xx.push_back(xc);
-        }
-      }
-      if (static_cast<int>(tt.size()) >= opt.min_samples && 2 * tt.size() >= tr.t.size()) {
-        const LineFit f2 = robust_fit(tt, xx);
-        if (f2.c1 * fit.c1 > 0) {
-          w.speed = std::abs(f2.c1);
-          w.speed_stderr = f2.c1_stderr;
-        }
-      }
+// Levels of the mature front: the mean over the second half of its life (a front that was just
+// born, a reflection still forming at the wall, has not reached its plateaus yet).
+double late_mean(const std::vector<double>& v) {
+  const std::size_t from = v.size() / 2;
+  double sum = 0;
+  for (std::size_t i = from; i < v.size(); ++i) sum += v[i];
+  return sum / static_cast<double>(v.size() - from);
+}
+
+// The fitted positions are then those of one fixed level, the mid level of the mature plateaus:
+// the per-snapshot mid level moves whenever the plateau split near a smeared or ringing front
+// changes, and a moving level is a moving position (a reflected MPM front measured 707.7 m/s
+// where its 432 MPa level runs at 750 m/s, as MOL's does).
+void refit_fixed_level(const Track& tr, const XTField& xt, const std::vector<std::vector<double>>& rows, double level,
+                       const LineFit& fit, double length, const FrontOptions& opt, Wave& w) {
+  const std::size_t nt = xt.t.size();
+  std::vector<double> tt, xx;
+  std::size_t it = 0;
+  for (std::size_t k = 0; k < tr.t.size(); ++k) {
+    while (it < nt && xt.t[it] < tr.t[k]) ++it;
+    if (it >= nt) break;
+    const auto [xc, d] = nearest_crossing(xt.x, rows[it], level, tr.x[k]);
+    if (d < 0.03 * length) {
+      tt.push_back(tr.t[k]);
+      xx.push_back(xc);
     }
-    // The kind is the stage of the material inside the front (its mid level): the elastic
-    // precursor overshoots sigma_s by the overstress, so its stress behind is not a safe guide.
-    std::string k = stage_of_level(0.5 * (w.stress_ahead + w.stress_behind), scene);
-    // A front that takes the material from an austenite plateau beyond the transformation finish
-    // in one jump is composite (a shock that bridges several stages of the backbone).
-    const std::string kind_ahead = stage_of_level(w.stress_ahead, scene);
-    const std::string kind_behind = stage_of_level(w.stress_behind, scene);
-    if (kind_ahead == "austenite_elastic" && std::abs(w.stress_ahead) > 0.05 * peak &&
-        (kind_behind == "martensite_elastic" || kind_behind == "plastic"))
-      k = "composite";
-    w.kind = reflected ? "reflected_" + k : k;
-    w.born_t = tr.t.front();
-    w.born_x = tr.x.front();
-    if (tr.last + 2 < nt && tr.t.back() < t_end) {
-      w.died_t = tr.t.back();
-      w.died_x = tr.x.back();
-    }
-    w.samples = static_cast<int>(tr.t.size());
-    waves.push_back(w);
   }
+  if (static_cast<int>(tt.size()) >= opt.min_samples && 2 * tt.size() >= tr.t.size()) {
+    const LineFit f2 = robust_fit(tt, xx);
+    if (f2.c1 * fit.c1 > 0) {
+      w.speed = std::abs(f2.c1);
+      w.speed_stderr = f2.c1_stderr;
+    }
+  }
+}
+
+// The kind is the stage of the material inside the front (its mid level): the elastic
+// precursor overshoots sigma_s by the overstress, so its stress behind is not a safe guide.
+// A front that takes the material from an austenite plateau beyond the transformation finish in
+// one jump is composite (a shock that bridges several stages of the backbone).
+std::string kind_of(const Wave& w, double peak, const Scene& scene) {
+  std::string k = stage_of_level(0.5 * (w.stress_ahead + w.stress_behind), scene);
+  const std::string kind_ahead = stage_of_level(w.stress_ahead, scene);
+  const std::string kind_behind = stage_of_level(w.stress_behind, scene);
+  if (kind_ahead == "austenite_elastic" && std::abs(w.stress_ahead) > 0.05 * peak &&
+      (kind_behind == "martensite_elastic" || kind_behind == "plastic"))
+    k = "composite";
+  return k;
+}
+
+// The wave of one track.
+Wave wave_of_track(const Track& tr, const XTField& xt, const std::vector<std::vector<double>>& rows, double peak,
+                   const Scene& scene, const FrontOptions& opt) {
+  const std::size_t nt = xt.t.size();
+  const LineFit fit = robust_fit(tr.t, tr.x);
+  Wave w;
+  w.speed = std::abs(fit.c1);
+  w.speed_stderr = fit.c1_stderr;
+  const bool reflected = fit.c1 > 0;
+  // The stress ahead is the side the wave runs into.
+  const double ahead = late_mean(tr.aheads), behind = late_mean(tr.behinds);
+  w.stress_ahead = reflected ? behind : ahead;
+  w.stress_behind = reflected ? ahead : behind;
+  if (opt.fixed_level_refit) refit_fixed_level(tr, xt, rows, 0.5 * (ahead + behind), fit, scene.rod.length, opt, w);
+  const std::string k = kind_of(w, peak, scene);
+  w.kind = reflected ? "reflected_" + k : k;
+  w.born_t = tr.t.front();
+  w.born_x = tr.x.front();
+  if (tr.last + 2 < nt && tr.t.back() < xt.t.back()) {
+    w.died_t = tr.t.back();
+    w.died_x = tr.x.back();
+  }
+  w.samples = static_cast<int>(tr.t.size());
+  return w;
+}
+
+}  // namespace
+
+std::vector<Wave> measure_waves(const XTField& xt, const Scene& scene, const FrontOptions& opt) {
+  std::vector<Wave> waves;
+  const std::size_t nt = xt.t.size(), nx = xt.x.size();
+  if (nt < 2 || nx < 3) return waves;
+  double peak = 0;
+  for (double v : xt.stress) peak = std::max(peak, std::abs(v));
+  if (peak <= 0) return waves;
+  LinkScale sc;
+  sc.cmax = 1.5 * units::bar_speed(std::max(scene.material.E_A, scene.material.E_M), scene.rod.density);
+  sc.level_tol = std::max(6.0 * opt.plateau_rel_tol, 0.08) * peak;
+  sc.length = scene.rod.length;
+
+  // Every snapshot smoothed once: the front finder and the fixed-level refit read the same rows.
+  std::vector<std::vector<double>> rows(nt);
+  for (std::size_t it = 0; it < nt; ++it) rows[it] = smoothed_row(xt, it, opt.smooth_frac);
+
+  std::vector<Track> tracks = link_tracks(xt, rows, peak, sc, opt);
+  join_pieces(tracks, xt, sc);
+  for (const auto& tr : tracks)
+    if (static_cast<int>(tr.t.size()) >= opt.min_samples) waves.push_back(wave_of_track(tr, xt, rows, peak, scene, opt));
   std::sort(waves.begin(), waves.end(), [](const Wave& a, const Wave& b) { return a.born_t < b.born_t; });
   return waves;
 }
+
+namespace {
+
+// The increment is the level of the plateau that touches the wall (its median over the smoothed
+// profile, so not the wall sample itself, the noisiest point of an MPM rod), read as late as
+// possible before the next incident wave can arrive, minus the incident stress. False when no
+// such plateau is there (yet).
+bool read_wall_plateau(const XTField& xt, const Scene& scene, bool wall_first, double t_hit, double t_next,
+                       Reflection& r) {
+  const std::size_t nt = xt.t.size();
+  const double t_read = t_next < xt.t.back() ? t_hit + 0.75 * (t_next - t_hit) : xt.t.back();
+  std::size_t it = 0;
+  while (it + 1 < nt && xt.t[it + 1] <= t_read) ++it;
+  double peak = 0;
+  for (double v : xt.stress) peak = std::max(peak, std::abs(v));
+  const FrontOptions opt;
+  if (!(wall_first && xt.t[it] > t_hit && peak > 0)) return false;
+  const auto pl = plateaus(xt.x, smoothed_row(xt, it, opt.smooth_frac), opt.plateau_rel_tol * peak,
+                           opt.min_plateau_frac * scene.rod.length);
+  if (pl.empty() || pl.front().i0 != 0 || std::abs(pl.front().level - r.incident) < opt.min_jump_rel * peak) return false;
+  r.reflected_increment = pl.front().level - r.incident;
+  r.t = xt.t[it];
+  return true;
+}
+
+}  // namespace
 
 Reflection measure_reflection(const XTField& xt, const std::vector<Wave>& waves, const Scene& scene) {
   Reflection r;
@@ -385,27 +451,7 @@ Reflection measure_reflection(const XTField& xt, const std::vector<Wave>& waves,
   }
   r.present = true;
   r.incident = first->stress_behind;
-  // The increment is the level of the plateau that touches the wall (its median over the
-  // smoothed profile, so not the wall sample itself, the noisiest point of an MPM rod), read as
-  // late as possible before the next incident wave can arrive, minus the incident stress.
-  bool read = false;
-  {
-    const double t_read = t_next < xt.t.back() ? t_hit + 0.75 * (t_next - t_hit) : xt.t.back();
-    std::size_t it = 0;
-    while (it + 1 < nt && xt.t[it + 1] <= t_read) ++it;
-    double peak = 0;
-    for (double v : xt.stress) peak = std::max(peak, std::abs(v));
-    const FrontOptions opt;
-    if (iw == 0 && xt.t[it] > t_hit && peak > 0) {
-      const auto pl = plateaus(xt.x, smoothed_row(xt, it, opt.smooth_frac), opt.plateau_rel_tol * peak,
-                               opt.min_plateau_frac * scene.rod.length);
-      if (!pl.empty() && pl.front().i0 == 0 && std::abs(pl.front().level - r.incident) >= opt.min_jump_rel * peak) {
-        r.reflected_increment = pl.front().level - r.incident;
-        r.t = xt.t[it];
-        read = true;
-      }
-    }
-  }
+  const bool read = read_wall_plateau(xt, scene, iw == 0, t_hit, t_next, r);
   // No plateau at the wall (yet): the jump across the first reflected front (its stress behind,
   // at the wall side, minus its stress ahead).
   const Wave* refl = nullptr;

@@ -3,6 +3,6 @@
 # case keys set through the case loader's --set mechanism.
 smawave_layer(calibrate
   SOURCES params.cpp quantities.cpp point_sens.cpp sensitivity.cpp calibrate.cpp
-  DEPENDS io
+  DEPENDS workflows
   LIBS GSL::gsl SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
        SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)

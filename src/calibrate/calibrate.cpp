@@ -30,7 +30,7 @@
 #include "smawave/core/error.hpp"
 #include "smawave/core/text.hpp"
 #include "smawave/io/output.hpp"
-#include "smawave/io/workflows.hpp"
+#include "smawave/workflows/run.hpp"
 
 namespace smawave::calibrate {
 
@@ -312,7 +312,7 @@ Fit calibrate(const CaseSource& src, const std::vector<std::string>& specs, cons
     // The final check: a full rod run at the fitted values, its measured quantities beside the model's.
     Scene s = fit.fitted.scene;
     s.solver.rod = o.check;
-    const Quantities qr = rod_quantities(s, io::run(s));
+    const Quantities qr = rod_quantities(s, workflows::run(s));
     fit.check_solver = o.check;
     for (const auto& row : fit.residuals) {
       CheckRow c{row.target.quantity, row.unit, row.target.value, row.fitted, std::nullopt};

@@ -139,10 +139,11 @@ Quantities reference_quantities(const Scene& s0, const QuantityOptions& o, const
     // The waves born at the loaded end or, reflected, at the fixed end (not those of interactions).
     std::vector<Wave> waves;
     const double L = s.rod.length;
-    for (const auto& w : r.waves)
+    for (const auto& w : r.exact_waves)
       if (std::abs(w.born_x - L) <= 1e-9 * L || std::abs(w.born_x) <= 1e-9 * L) waves.push_back(w);
     add_waves(waves, q);
-    if (r.reflection.present) q.push_back({"reflected_increment", "MPa", units::Pa_to_MPa(r.reflection.reflected_increment)});
+    if (r.exact_reflection.present)
+      q.push_back({"reflected_increment", "MPa", units::Pa_to_MPa(r.exact_reflection.reflected_increment)});
     add_exact_arrivals(s, waves, q);
     add_char_speeds(curve, s.rod.density, q);
   }
@@ -150,15 +151,17 @@ Quantities reference_quantities(const Scene& s0, const QuantityOptions& o, const
   return q;
 }
 
-Quantities rod_quantities(const Scene& s, const RodResult& r) {
+Quantities rod_quantities(const Scene& s, const workflows::RunOutput& run) {
+  const RodResult& r = run.result;
+  const analysis::Measurements& m = run.measured;
   Quantities q;
   std::vector<Wave> waves;
   const double L = s.rod.length;
-  for (const auto& w : r.waves)
+  for (const auto& w : m.waves)
     if (r.solver != "reference" || std::abs(w.born_x - L) <= 1e-9 * L || std::abs(w.born_x) <= 1e-9 * L)
       waves.push_back(w);
   add_waves(waves, q);
-  if (r.reflection.present) q.push_back({"reflected_increment", "MPa", units::Pa_to_MPa(r.reflection.reflected_increment)});
+  if (m.reflection.present) q.push_back({"reflected_increment", "MPa", units::Pa_to_MPa(m.reflection.reflected_increment)});
   if (r.solver == "reference") {
     add_exact_arrivals(s, waves, q);
     return q;

@@ -19,7 +19,7 @@
 #include "smawave/core/error.hpp"
 #include "smawave/core/text.hpp"
 #include "smawave/io/output.hpp"
-#include "smawave/io/workflows.hpp"
+#include "smawave/workflows/run.hpp"
 #include "smawave/reference/reference.hpp"
 
 namespace smawave::calibrate {
@@ -211,11 +211,11 @@ SensitivityTable sensitivity(const CaseSource& src, const std::vector<std::strin
       return r;
     };
     Quantities base_rod, base_bb, base_pt;
-    if (rod != "none") base_rod = rod_quantities(with_rod(s0), io::run(with_rod(s0)));
+    if (rod != "none") base_rod = rod_quantities(with_rod(s0), workflows::run(with_rod(s0)));
     detail::add_char_speeds(reference_backbone(s0), s0.rod.density, base_bb);
     detail::add_point_stresses(s0, strains, base_pt);
     for (const auto& p : t.params) {
-      auto eval_rod = [&](const Scene& s, double) { return rod_quantities(with_rod(s), io::run(with_rod(s))); };
+      auto eval_rod = [&](const Scene& s, double) { return rod_quantities(with_rod(s), workflows::run(with_rod(s))); };
       auto eval_bb = [&](const Scene& s, double) {
         Quantities q;
         detail::add_char_speeds(reference_backbone(s), s.rod.density, q);

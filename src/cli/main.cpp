@@ -29,10 +29,11 @@
 #include "smawave/core/error.hpp"
 #include "smawave/core/progress.hpp"
 #include "smawave/io/case.hpp"
-#include "smawave/io/commands.hpp"
+#include "smawave/io/run_files.hpp"
 #include "smawave/io/output.hpp"
-#include "smawave/io/study.hpp"
-#include "smawave/io/validate.hpp"
+#include "smawave/workflows/run.hpp"
+#include "smawave/workflows/study.hpp"
+#include "smawave/workflows/validate.hpp"
 #include "smawave/point/integrator.hpp"
 #include "smawave/rod/mol.hpp"
 
@@ -246,7 +247,7 @@ int main(int argc, char** argv) {
       io::OutputStage stage(out_dir(point, point_c, default_out("point", point_c.input)), point_c.force);
       std::vector<std::string> notes;
       progress::enable(!point_c.quiet && ::isatty(STDERR_FILENO) != 0);
-      const std::string stats = io::run_point(lc, stage, notes);
+      const std::string stats = workflows::run_point(lc, stage, notes);
       progress::done();
       if (!point_c.quiet) std::fputs(stats.c_str(), stdout);
       return finish(lc, stage, notes, point_c.strict_plots);
@@ -259,10 +260,11 @@ int main(int argc, char** argv) {
       io::OutputStage stage(out_dir(run, run_c, default_out("run", run_c.input) + "/" + lc.scene.solver.rod), run_c.force);
       std::vector<std::string> notes;
       progress::enable(!run_c.quiet && ::isatty(STDERR_FILENO) != 0);
-      const auto r = io::run_scene(lc, stage, notes);
+      const auto out = workflows::run_scene(lc, stage, notes);
       progress::done();
+      const RodResult& r = out.result;
       std::printf("%s: %s (%s)\n%s", lc.scene.name.c_str(), r.solver.c_str(), r.method.c_str(),
-                  io::wave_table_text(r).c_str());
+                  io::wave_table_text(out.measured).c_str());
       if (!run_c.quiet) std::fputs(io::run_statistics_text(r).c_str(), stdout);
       return finish(lc, stage, notes, run_c.strict_plots);
     }
@@ -270,15 +272,15 @@ int main(int argc, char** argv) {
       info.command = "validate";
       const std::string suite_file =
           val_c.input.empty() ? (io::source_dir() / "validation" / "suite.toml").string() : val_c.input;
-      const auto suite = io::load_suite(suite_file);
+      const auto suite = workflows::load_suite(suite_file);
       io::OutputStage stage(out_dir(validate, val_c, default_out("validate", suite_file)), val_c.force);
-      io::ValidateOptions vo;
+      workflows::ValidateOptions vo;
       vo.full = full;
       vo.jobs = jobs;
       vo.sets = val_c.sets;
       vo.progress = ::isatty(::fileno(stdout)) != 0;
       vo.info = info;
-      const auto rep = io::run_validation(suite, vo, stage);
+      const auto rep = workflows::run_validation(suite, vo, stage);
       std::size_t ran = 0;
       for (const auto& j : rep.jobs) ran += j.status == "ok";
       std::printf("%zu of %zu jobs ran; acceptance bands: %d checked, %d failed\n", ran, rep.jobs.size(),
@@ -354,7 +356,7 @@ int main(int argc, char** argv) {
       info.command = "study " + study_kind;
       const auto lc = io::load_case(study_c.input, study_c.sets);
       io::OutputStage stage(out_dir(study, study_c, default_out("study", study_c.input) + "/" + study_kind), study_c.force);
-      io::StudyOptions opt;
+      workflows::StudyOptions opt;
       opt.jobs = jobs;
       opt.full = full;
       opt.level = study_level;
@@ -363,7 +365,7 @@ int main(int argc, char** argv) {
       std::size_t n = 0, failed = 0, inaccurate = 0;
       std::size_t n_rows = 0;
       if (study_kind == "work-precision") {
-        const auto rows = io::study_work_precision(lc, opt, stage, notes);
+        const auto rows = workflows::study_work_precision(lc, opt, stage, notes);
         n_rows = rows.size();
         // A run that serves two sweeps (the base tolerance at the base resolution) is one run
         // and a row in each sweep: count runs as the progress bar does.
@@ -377,7 +379,7 @@ int main(int argc, char** argv) {
         n = runs.size();
         failed = failed_runs.size();
       } else {
-        const auto rows = io::study_stability(lc, opt, stage, notes);
+        const auto rows = workflows::study_stability(lc, opt, stage, notes);
         n = n_rows = rows.size();
         for (const auto& r : rows) {
           failed += r.outcome == "failed" ? 1 : 0;

@@ -1,5 +1,5 @@
 smawave_layer(io
-  SOURCES case.cpp budget.cpp output.cpp process.cpp workflows.cpp commands.cpp study.cpp validate.cpp fields_hdf5.cpp
+  SOURCES case.cpp budget.cpp output.cpp process.cpp run_files.cpp toml_read.cpp fields_hdf5.cpp
   DEPENDS analysis
   LIBS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Boost::headers CLI11::CLI11 Threads::Threads HDF5::HDF5)
 execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short HEAD

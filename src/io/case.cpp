@@ -17,6 +17,7 @@
 
 #include "smawave/core/error.hpp"
 #include "smawave/core/text.hpp"
+#include "smawave/io/toml_read.hpp"
 #include "smawave/core/units.hpp"
 #include "smawave/point/integrator.hpp"
 #include "smawave/rod/mol.hpp"
@@ -63,10 +64,9 @@ struct Ctx {
 using RefD = std::function<double&(Scene&)>;
 
 double as_number(const toml::node& n, bool& ok) {
-  if (auto i = n.as_integer()) { ok = true; return static_cast<double>(i->get()); }
-  if (auto f = n.as_floating_point()) { ok = true; return f->get(); }
-  ok = false;
-  return 0.0;
+  const auto v = toml_number(n);
+  ok = v.has_value();
+  return v.value_or(0.0);
 }
 
 }  // namespace
@@ -924,7 +924,8 @@ void validate(const Scene& s, const Origins& o) {
   }
 }
 
-LoadedCase load_table(toml::table root, Origins& origins, const std::vector<std::string>& overrides) {
+LoadedCase load_table(toml::table root, Origins& origins, const std::vector<std::string>& overrides,
+                      const SceneEdit& edit) {
   const std::string& file = origins.file;
   origins.root = &root;
   for (const auto& o : overrides) apply_override(root, o, origins);
@@ -974,6 +975,7 @@ LoadedCase load_table(toml::table root, Origins& origins, const std::vector<std:
   // solver.rtol also sets the point integrator's, unless point_rtol is given.
   if (!root.at_path("solver.point_rtol").node() && root.at_path("solver.rtol").node())
     s.solver.point.rtol = s.solver.rtol;
+  if (edit) edit(s);  // typed edits: after every override, before the checks and the resolved scene
   validate(s, origins);
 
   // The resolved scene: every schema key with its value.
@@ -994,32 +996,24 @@ LoadedCase load_table(toml::table root, Origins& origins, const std::vector<std:
 
 }  // namespace
 
-LoadedCase load_case(const std::string& path, const std::vector<std::string>& overrides) {
+LoadedCase load_case(const std::string& path, const std::vector<std::string>& overrides, const SceneEdit& edit) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw InputError(path, "", "", "is a folder, not a case file (give a .toml file, e.g. cases/fig10_three_wave.toml)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "", "cannot read the file (does it exist?)");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  if (in.bad()) throw InputError(path, "", "", "cannot read the file");
-  return load_case_text(buf.str(), path, overrides);
+  if (!std::ifstream(path, std::ios::binary)) throw InputError(path, "", "", "cannot read the file (does it exist?)");
+  const auto text = read_text_file(path);
+  if (!text) throw InputError(path, "", "", "cannot read the file");
+  return load_case_text(*text, path, overrides, edit);
 }
 
 LoadedCase load_case_text(const std::string& text, const std::string& name,
-                          const std::vector<std::string>& overrides) {
-  toml::table root;
-  try {
-    root = toml::parse(text, name);
-  } catch (const toml::parse_error& e) {
-    throw InputError(name, fmt::format("line {}, column {}", e.source().begin.line, e.source().begin.column),
-                     "", fmt::format("TOML syntax error: {}", e.description()));
-  }
+                          const std::vector<std::string>& overrides, const SceneEdit& edit) {
+  toml::table root = parse_toml(text, name);  // the one TOML reader (io/toml_read.hpp)
   Origins origins;
   origins.file = name;
   std::istringstream lines(text);
   for (std::string line; std::getline(lines, line);) origins.lines.push_back(line);
-  return load_table(std::move(root), origins, overrides);
+  return load_table(std::move(root), origins, overrides, edit);
 }
 
 }  // namespace smawave::io

@@ -301,13 +301,13 @@ void write_xt_csv(const fs::path& file, const RodResult& r) {
                          clean(units::Pa_to_MPa(finite(xt.at(it, ix), "x-t stress")), kTinyMPa));
 }
 
-json summary_json(const RodResult& r, const Scene& s) {
+json summary_json(const RodResult& r, const analysis::Measurements& m, const Scene& s) {
   json j;
   j["scene"] = s.name;
   j["solver"] = r.solver;
   j["method"] = r.method;
   json waves = json::array();
-  for (const auto& w : r.waves) {
+  for (const auto& w : m.waves) {
     json o{{"kind", w.kind},
            {"speed_m_per_s", finite(w.speed, "wave speed")},
            {"speed_stderr_m_per_s", w.speed_stderr},
@@ -325,12 +325,13 @@ json summary_json(const RodResult& r, const Scene& s) {
     waves.push_back(o);
   }
   j["waves"] = waves;
-  if (r.reflection.present)
-    j["reflection"] = {{"incident_MPa", units::Pa_to_MPa(r.reflection.incident)},
-                       {"reflected_increment_MPa", units::Pa_to_MPa(r.reflection.reflected_increment)},
-                       {"eq72b_MPa", units::Pa_to_MPa(r.reflection.eq72b)},
-                       {"eq74_MPa", units::Pa_to_MPa(r.reflection.eq74)},
-                       {"time_ms", units::s_to_ms(r.reflection.t)}};
+  const Reflection& rf = m.reflection;
+  if (rf.present)
+    j["reflection"] = {{"incident_MPa", units::Pa_to_MPa(rf.incident)},
+                       {"reflected_increment_MPa", units::Pa_to_MPa(rf.reflected_increment)},
+                       {"eq72b_MPa", units::Pa_to_MPa(rf.eq72b)},
+                       {"eq74_MPa", units::Pa_to_MPa(rf.eq74)},
+                       {"time_ms", units::s_to_ms(rf.t)}};
   else
     j["reflection"] = nullptr;
   json energy = json::array();
@@ -351,8 +352,8 @@ json summary_json(const RodResult& r, const Scene& s) {
   return j;
 }
 
-void write_summary_json(const fs::path& file, const RodResult& r, const Scene& s) {
-  write_json_file(file, summary_json(r, s));
+void write_summary_json(const fs::path& file, const RodResult& r, const analysis::Measurements& m, const Scene& s) {
+  write_json_file(file, summary_json(r, m, s));
 }
 
 namespace {

@@ -228,7 +228,7 @@ RodResult run_reference(const Scene& sc, const ref::Curve& dense) {
     wv.died_t = w.died_t;
     wv.died_x = w.died_x;
     wv.samples = w.fronts;
-    out.waves.push_back(wv);
+    out.exact_waves.push_back(wv);
   }
 
   // Reflection at the fixed end (first arrival), eqs. (72b) and (74) with A_x -> infinity.
@@ -248,7 +248,7 @@ RodResult run_reference(const Scene& sc, const ref::Curve& dense) {
     }
     r.eq72b = r.incident;
     r.eq74 = C2 / C1 * r.incident;
-    out.reflection = r;
+    out.exact_reflection = r;
     out.stats["reflection_C1_m_per_s"] = C1;
     out.stats["reflection_C2_m_per_s"] = C2;
   }

@@ -17,7 +17,7 @@ file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR})
 set(P ${WORK_DIR}/prefix)
 run("cmake --install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${P})
-foreach(f bin/smawave include/smawave/io/workflows.hpp lib/cmake/smawave/smawaveConfig.cmake
+foreach(f bin/smawave include/smawave/workflows/run.hpp lib/cmake/smawave/smawaveConfig.cmake
           lib/cmake/smawave/smawaveConfigVersion.cmake lib/cmake/smawave/smawaveTargets.cmake
           share/smawave/cases/fig10_three_wave.toml share/smawave/scripts/plot_run.py
           share/smawave/validation/suite.toml)

@@ -47,24 +47,24 @@ Scene paper_scene(int fig, const std::string& backbone = "rate_independent", dou
 std::string table(const RodResult& r) {
   std::ostringstream os;
   os << "| kind | speed m/s | leading | trailing | ahead MPa | behind MPa | born ms | born m | died ms | died m |\n";
-  for (const auto& w : r.waves) {
+  for (const auto& w : r.exact_waves) {
     os << "| " << w.kind << " | " << w.speed << " | " << w.speed_leading << " | " << w.speed_trailing
        << " | " << w.stress_ahead * 1e-6 << " | " << w.stress_behind * 1e-6 << " | " << w.born_t * 1e3
        << " | " << w.born_x << " | ";
     if (w.died_t) os << *w.died_t * 1e3 << " | " << *w.died_x << " |\n";
     else os << "- | - |\n";
   }
-  if (r.reflection.present)
-    os << "reflection at " << r.reflection.t * 1e3 << " ms: incident " << r.reflection.incident * 1e-6
-       << " MPa, increment " << r.reflection.reflected_increment * 1e-6 << " MPa, eq72b "
-       << r.reflection.eq72b * 1e-6 << ", eq74 " << r.reflection.eq74 * 1e-6 << " MPa\n";
+  if (r.exact_reflection.present)
+    os << "reflection at " << r.exact_reflection.t * 1e3 << " ms: incident " << r.exact_reflection.incident * 1e-6
+       << " MPa, increment " << r.exact_reflection.reflected_increment * 1e-6 << " MPa, eq72b "
+       << r.exact_reflection.eq72b * 1e-6 << ", eq74 " << r.exact_reflection.eq74 * 1e-6 << " MPa\n";
   for (const auto& [k, v] : r.stats) os << "  " << k << " = " << v << "\n";
   for (const auto& n : r.notes) os << "note: " << n << "\n";
   return os.str();
 }
 
 const Wave* find(const RodResult& r, const std::string& kind) {
-  for (const auto& w : r.waves)
+  for (const auto& w : r.exact_waves)
     if (w.kind == kind) return &w;
   return nullptr;
 }
@@ -77,13 +77,13 @@ BOOST_AUTO_TEST_CASE(fig12_elastic_wave_and_doubling) {
   BOOST_TEST_MESSAGE("Fig. 12 scene\n" << table(r));
   const double C1 = std::sqrt(sc.material.E_A / sc.rod.density);
   BOOST_TEST(r.solver == "reference");
-  BOOST_TEST_REQUIRE(r.waves.size() == 2u);
-  BOOST_TEST(r.waves[0].kind == "austenite_elastic");
-  BOOST_TEST(r.waves[0].speed == C1, tt::tolerance(1e-12));
-  BOOST_TEST(r.waves[1].kind == "reflected_austenite_elastic");
-  BOOST_TEST(r.reflection.present);
-  BOOST_TEST(r.reflection.incident == 150e6, tt::tolerance(1e-12));
-  BOOST_TEST(r.reflection.reflected_increment == r.reflection.eq72b, tt::tolerance(1e-12));
+  BOOST_TEST_REQUIRE(r.exact_waves.size() == 2u);
+  BOOST_TEST(r.exact_waves[0].kind == "austenite_elastic");
+  BOOST_TEST(r.exact_waves[0].speed == C1, tt::tolerance(1e-12));
+  BOOST_TEST(r.exact_waves[1].kind == "reflected_austenite_elastic");
+  BOOST_TEST(r.exact_reflection.present);
+  BOOST_TEST(r.exact_reflection.incident == 150e6, tt::tolerance(1e-12));
+  BOOST_TEST(r.exact_reflection.reflected_increment == r.exact_reflection.eq72b, tt::tolerance(1e-12));
   // Profiles: max(cells, 200) points; 1.5 L/C1: doubled near the wall, incident elsewhere.
   BOOST_TEST_REQUIRE(r.profiles.size() == 2u);
   BOOST_TEST(r.profiles[1].x.size() == static_cast<std::size_t>(sc.rod.cells));
@@ -115,9 +115,9 @@ BOOST_AUTO_TEST_CASE(fig13_three_stage_waves_and_eq74) {
   const Wave* rt = find(r, "reflected_transformation");
   BOOST_TEST_REQUIRE(rt);
   // The incident precursor is at sigma_s: the exact increment is within 3% of eq. (74).
-  BOOST_TEST(r.reflection.incident == 380e6, tt::tolerance(1e-9));
-  BOOST_TEST(r.reflection.reflected_increment == r.reflection.eq74, tt::tolerance(0.03));
-  BOOST_TEST(r.reflection.reflected_increment < 0.5 * r.reflection.eq72b);
+  BOOST_TEST(r.exact_reflection.incident == 380e6, tt::tolerance(1e-9));
+  BOOST_TEST(r.exact_reflection.reflected_increment == r.exact_reflection.eq74, tt::tolerance(0.03));
+  BOOST_TEST(r.exact_reflection.reflected_increment < 0.5 * r.exact_reflection.eq72b);
 }
 
 BOOST_AUTO_TEST_CASE(fig10_step_and_overtaking) {
@@ -133,7 +133,7 @@ BOOST_AUTO_TEST_CASE(fig10_step_and_overtaking) {
   BOOST_TEST(k->born_t == 0.075e-3, tt::tolerance(1e-12));
   BOOST_TEST(k->speed > t->speed_trailing);
   // Before the precursor reaches the wall there is no reflection.
-  BOOST_TEST(!r.reflection.present);
+  BOOST_TEST(!r.exact_reflection.present);
   // The stress profile at 0.3 ms is monotone towards the loaded end (monotone loading).
   const auto& p = r.profiles.back();
   for (std::size_t i = 1; i < p.stress.size(); ++i) BOOST_TEST(p.stress[i] >= p.stress[i - 1] - 1e3);
@@ -145,7 +145,7 @@ BOOST_AUTO_TEST_CASE(compression_is_the_mirror_image) {
   const RodResult r = run_reference(sc);
   BOOST_TEST(r.profiles[1].stress.front() == -300e6, tt::tolerance(1e-12));
   BOOST_TEST(r.profiles[0].velocity.back() < 0.0);
-  BOOST_TEST(r.reflection.incident == -150e6, tt::tolerance(1e-12));
+  BOOST_TEST(r.exact_reflection.incident == -150e6, tt::tolerance(1e-12));
 }
 
 BOOST_AUTO_TEST_CASE(velocity_loading) {

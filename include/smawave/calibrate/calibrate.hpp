@@ -24,6 +24,7 @@
 #include "smawave/core/result.hpp"
 #include "smawave/io/case.hpp"
 #include "smawave/reference/backbone.hpp"
+#include "smawave/workflows/run.hpp"
 
 namespace smawave::calibrate {
 
@@ -72,8 +73,8 @@ std::vector<double> default_point_strains(const Scene& s);
 // integrator.
 Quantities reference_quantities(const Scene& s, const QuantityOptions& o,
                                 const reference::Curve* dense = nullptr);
-// The wave quantities of a rod run (io::run: the measured wave table, reflection, gauges).
-Quantities rod_quantities(const Scene& s, const RodResult& r);
+// The wave quantities of a rod run (workflows::run: the measured wave table, reflection, gauges).
+Quantities rod_quantities(const Scene& s, const workflows::RunOutput& run);
 
 // Forward sensitivities of the point ODE by CVODES along a strain-controlled path from 0 to
 // eps_max (> 0 tension, < 0 compression) at |rate|: sigma(eps) and d sigma / d p for each key

@@ -1,6 +1,7 @@
 #pragma once
-// What a rod solver (MPM, MOL, reference) returns. The io layer writes it (profiles.csv,
-// gauges.csv, summary.json); the analysis layer measures the wave table from it.
+// What a rod solver (MPM, MOL, reference) returns: fields and statistics only. The analysis
+// layer measures the wave table from it (analysis::measure -> Measurements; the reference's
+// exact waves are its own members below, never measured ones); the io layer writes both.
 #include <map>
 #include <string>
 #include <vector>
@@ -50,8 +51,10 @@ struct RodResult {
   std::vector<GaugeSeries> gauges;
   XTField xt;
   std::vector<EnergyRecord> energy;
-  std::vector<Wave> waves;                // exact (reference) or measured (analysis fills)
-  Reflection reflection;
+  // The reference's exact wave table and reflection (front tracking of the backbone); empty and
+  // absent for MPM and MOL, whose measured waves live in analysis::Measurements only.
+  std::vector<Wave> exact_waves;
+  Reflection exact_reflection;
   std::map<std::string, double> stats;    // integrator statistics, steps, dt, cpu_s, ...
   // The SUNDIALS integrator's own statistics (ARKStepPrintAllStats / CVodePrintAllStats), as a
   // table and as CSV; empty for solvers without one SUNDIALS integrator (MPM, reference).

@@ -2,6 +2,7 @@
 // Case files (TOML, toml++): read, apply --set overrides, type-check against the schema, convert
 // to SI and validate. Every failure is an InputError naming the file, the key, the value and the
 // reason. The resolved scene (every key, after overrides and defaults) is kept for the manifest.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -15,11 +16,16 @@ struct LoadedCase {
   std::string resolved_json;  // the same, as JSON (for manifest.json)
 };
 
+// Typed edits of the scene (a caller's own values, e.g. the validation suite's job solver):
+// applied after every override, then checked with the rest and written into the resolved scene.
+using SceneEdit = std::function<void(Scene&)>;
+
 // overrides: "dotted.key=VALUE", VALUE read as a TOML value (a bare word is read as a string).
-LoadedCase load_case(const std::string& path, const std::vector<std::string>& overrides = {});
+LoadedCase load_case(const std::string& path, const std::vector<std::string>& overrides = {},
+                     const SceneEdit& edit = {});
 // The same from TOML text (tests, built-in scenes); `name` stands in for the file name.
 LoadedCase load_case_text(const std::string& toml_text, const std::string& name,
-                          const std::vector<std::string>& overrides = {});
+                          const std::vector<std::string>& overrides = {}, const SceneEdit& edit = {});
 
 // What `smawave keys` prints: every key with its type, unit, default, choices and description.
 struct KeyInfo {

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "smawave/analysis/measure.hpp"
 #include "smawave/core/result.hpp"
 #include "smawave/io/case.hpp"
 
@@ -64,9 +65,11 @@ void write_manifest(const std::filesystem::path& file, const LoadedCase& lc, con
 void write_profiles_csv(const std::filesystem::path& file, const RodResult& r);
 void write_gauges_csv(const std::filesystem::path& file, const RodResult& r);
 void write_xt_csv(const std::filesystem::path& file, const RodResult& r);
-// summary.json's content: scene, solver, method, waves, reflection, energy, stats, notes, reference.
-nlohmann::json summary_json(const RodResult& r, const Scene& s);
-void write_summary_json(const std::filesystem::path& file, const RodResult& r, const Scene& s);
+// summary.json's content: scene, solver, method, waves and reflection (the measurements m of r),
+// energy, stats, notes, reference.
+nlohmann::json summary_json(const RodResult& r, const analysis::Measurements& m, const Scene& s);
+void write_summary_json(const std::filesystem::path& file, const RodResult& r, const analysis::Measurements& m,
+                        const Scene& s);
 // Every figure a command tried to draw, for manifest.json and --strict-plots (all threads).
 struct FigureRecord {
   std::string script, folder;

@@ -6,6 +6,6 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(smawave 0.1 CONFIG REQUIRED)
 add_executable(consumer main.cpp)
-target_link_libraries(consumer PRIVATE smawave::io)
+target_link_libraries(consumer PRIVATE smawave::workflows)
 target_compile_definitions(consumer PRIVATE SMAWAVE_DATA_DIR="${SMAWAVE_DATA_DIR}"
                                             SMAWAVE_PROGRAM="$<TARGET_FILE:smawave::smawave>")

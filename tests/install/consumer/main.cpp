@@ -6,7 +6,7 @@
 
 #include "smawave/core/error.hpp"
 #include "smawave/io/case.hpp"
-#include "smawave/io/workflows.hpp"
+#include "smawave/workflows/run.hpp"
 
 int main() {
   using namespace smawave;
@@ -17,7 +17,7 @@ int main() {
     }
     const auto lc = io::load_case(std::string(SMAWAVE_DATA_DIR) + "/cases/fig08_backbone.toml",
                                   {"material.E_A_MPa=60000", "point.strain_max=0.004"});
-    const io::PointOutput p = io::point(lc.scene);
+    const workflows::PointOutput p = workflows::point(lc.scene);
     // The first rows are austenite elastic: stress = E_A strain.
     const auto& r = p.rows.at(1);
     const double slope_MPa = r.stress / r.strain * 1e-6;

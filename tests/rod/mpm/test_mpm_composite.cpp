@@ -22,7 +22,7 @@ double composite_speed(const std::vector<std::string>& sets) {
   auto lc = io::load_case(std::string(SMAWAVE_SOURCE_DIR) + "/cases/verify_rate_independent.toml", sets);
   lc.scene.output.plots = false;
   const RodResult r = run_rod(lc.scene);
-  const auto waves = lc.scene.solver.rod == "reference" ? r.waves : measure_waves(r.xt, lc.scene);
+  const auto waves = lc.scene.solver.rod == "reference" ? r.exact_waves : measure_waves(r.xt, lc.scene);
   for (const auto& w : waves)
     if (w.kind == "composite" || w.kind == "martensite_elastic") return w.speed;
   return std::nan("");

@@ -27,7 +27,8 @@
 // SolverError, an InputError from the generated setting, or the first non-finite value).
 // Nothing thrown by a run escapes the study: failures are results.
 //
-// Runs execute on a simple thread pool (`jobs`, 0 = all cores); progress is printed as
+// The errors are analysis/metrics.hpp's (path_error, rod_error): the study runs, the analysis
+// layer measures. Runs execute on the project's task pool (`jobs`, 0 = all cores); progress is printed as
 // "[k/N] ..." lines, or a bar when stdout is a terminal. Outputs go into the OutputStage:
 // work_precision.csv or stability.csv and PNG charts from scripts/plot_study.py.
 #include <limits>
@@ -38,7 +39,7 @@
 #include "smawave/io/case.hpp"
 #include "smawave/io/output.hpp"
 
-namespace smawave::io {
+namespace smawave::workflows {
 
 struct StudyOptions {
   int jobs = 0;               // runs in parallel; 0 = all cores
@@ -112,18 +113,18 @@ struct StabilityRow {
 // Run the work-precision study. `lc` is the command's case: the rod level runs on it when it
 // has a [loading] history (otherwise the rod level is skipped with a note). Writes
 // work_precision.csv (+ charts) into the stage and returns the rows.
-std::vector<WorkPrecisionRow> study_work_precision(const LoadedCase& lc, const StudyOptions& opt,
-                                                   const OutputStage& stage,
+std::vector<WorkPrecisionRow> study_work_precision(const io::LoadedCase& lc, const StudyOptions& opt,
+                                                   const io::OutputStage& stage,
                                                    std::vector<std::string>& notes);
 
 // Run the stability study on `lc`: point integrators on the case's material and [point] path,
 // MPM and MOL on its rod scene (when it has a [loading] history). Writes stability.csv and one
 // map per method (stability_<solver>_<method>.png).
-std::vector<StabilityRow> study_stability(const LoadedCase& lc, const StudyOptions& opt,
-                                          const OutputStage& stage, std::vector<std::string>& notes);
+std::vector<StabilityRow> study_stability(const io::LoadedCase& lc, const StudyOptions& opt,
+                                          const io::OutputStage& stage, std::vector<std::string>& notes);
 
 // CSV writers (also used by the tests); numbers never print as NaN (a blank cell instead).
 void write_work_precision_csv(const std::filesystem::path& file, const std::vector<WorkPrecisionRow>& rows);
 void write_stability_csv(const std::filesystem::path& file, const std::vector<StabilityRow>& rows);
 
-}  // namespace smawave::io
+}  // namespace smawave::workflows

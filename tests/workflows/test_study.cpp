@@ -16,7 +16,7 @@
 
 #include "smawave/io/case.hpp"
 #include "smawave/io/output.hpp"
-#include "smawave/io/study.hpp"
+#include "smawave/workflows/study.hpp"
 #include "smawave/point/integrator.hpp"
 #include "smawave/rod/mol.hpp"
 
@@ -38,8 +38,8 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-io::StudyOptions tiny() {
-  io::StudyOptions o;
+workflows::StudyOptions tiny() {
+  workflows::StudyOptions o;
   o.jobs = 2;
   o.progress = false;
   o.plots = false;
@@ -64,7 +64,7 @@ BOOST_AUTO_TEST_CASE(work_precision_csv_holds_every_method) {
   o.base_rtol = 1e-4;
   io::OutputStage stage(temp_out("wp"));
   std::vector<std::string> notes;
-  const auto rows = io::study_work_precision(lc, o, stage, notes);
+  const auto rows = workflows::study_work_precision(lc, o, stage, notes);
 
   const fs::path csv = stage.file("work_precision.csv");
   BOOST_REQUIRE(fs::exists(csv));
@@ -112,7 +112,7 @@ BOOST_AUTO_TEST_CASE(explicit_integrator_fails_on_stiff_scene) {
   o.stab_tolerances = std::vector<double>{};
   io::OutputStage stage(temp_out("stab"));
   std::vector<std::string> notes;
-  const auto rows = io::study_stability(lc, o, stage, notes);
+  const auto rows = workflows::study_stability(lc, o, stage, notes);
   BOOST_REQUIRE(fs::exists(stage.file("stability.csv")));
   const std::string text = slurp(stage.file("stability.csv"));
   BOOST_TEST(text.find("arkode-erk") != std::string::npos);

@@ -15,7 +15,7 @@
 #include <unistd.h>
 
 #include "smawave/core/error.hpp"
-#include "smawave/io/validate.hpp"
+#include "smawave/workflows/validate.hpp"
 
 using namespace smawave;
 namespace fs = std::filesystem;
@@ -41,7 +41,7 @@ void expect_error(const std::string& text, const std::string& key, const std::st
   const auto dir = tmpdir("bad");
   const auto file = write(dir, "suite.toml", text);
   try {
-    io::load_suite(file.string());
+    workflows::load_suite(file.string());
     BOOST_ERROR("no error for " << key);
   } catch (const InputError& e) {
     BOOST_TEST(e.key() == key, "key " << e.key() << " in: " << e.what());
@@ -60,26 +60,27 @@ Wave wave(const std::string& kind, double speed, double ahead, double behind) {
   return w;
 }
 
-io::JobResult job(const std::string& solver, double speed, double increment) {
-  io::JobResult j;
+workflows::JobResult job(const std::string& solver, double speed, double increment) {
+  workflows::JobResult j;
   j.scene = "e";
   j.solver = solver;
   j.status = "ok";
   j.result.xt.x = {0.0, 1.0};
   j.result.xt.t = {0.0, 1e-4};
   j.result.xt.stress = {0.0, 100e6, 0.0, 100e6};
-  j.result.waves = {wave("austenite_elastic", speed, 0, 100e6)};
-  j.result.reflection.present = true;
-  j.result.reflection.incident = 100e6;
-  j.result.reflection.reflected_increment = increment;
+  j.measured.waves = {wave("austenite_elastic", speed, 0, 100e6)};
+  j.measured.reflection.present = true;
+  j.measured.reflection.incident = 100e6;
+  j.measured.reflection.reflected_increment = increment;
   GaugeSpeed g;
   g.ok = true;
   g.speed = speed * 1.01;
-  j.xcorr = {g};
+  j.measured.xcorr = {g};
+  j.measured.window_speed = {speed};  // what analysis::measure finds: no track on a 2-point field
   return j;
 }
 
-const io::ErrorRow* row(const std::vector<io::ErrorRow>& rows, const std::string& quantity) {
+const workflows::ErrorRow* row(const std::vector<workflows::ErrorRow>& rows, const std::string& quantity) {
   for (const auto& r : rows)
     if (r.quantity == quantity) return &r;
   return nullptr;
@@ -101,11 +102,11 @@ BOOST_AUTO_TEST_CASE(bad_suites_are_input_errors) {
 
 BOOST_AUTO_TEST_CASE(bands_on_synthetic_results) {
   const auto dir = tmpdir("synthetic");
-  const auto suite = io::load_suite(write(dir, "suite.toml", kScene).string());
+  const auto suite = workflows::load_suite(write(dir, "suite.toml", kScene).string());
   BOOST_TEST(suite.solvers.size() == 3u);
   // Exact scene: mpm 1.9% off passes, mol 2.1% off fails; reflection mpm 2.9% passes.
-  std::vector<io::JobResult> jobs = {job("reference", 1000, 100e6), job("mpm", 1019, 102.9e6), job("mol", 979, 100e6)};
-  auto rows = io::build_rows(suite, jobs, false);
+  std::vector<workflows::JobResult> jobs = {job("reference", 1000, 100e6), job("mpm", 1019, 102.9e6), job("mol", 979, 100e6)};
+  auto rows = workflows::build_rows(suite, jobs, workflows::compare_jobs(suite, jobs), false);
   const auto* sp = row(rows, "speed austenite_elastic");
   BOOST_REQUIRE(sp);
   BOOST_TEST(*sp->reference == 1000.0);
@@ -126,12 +127,12 @@ BOOST_AUTO_TEST_CASE(bands_on_synthetic_results) {
   // A failed solver fails the band and says so.
   jobs[2].status = "failed";
   jobs[2].message = "ARK_CONV_FAILURE";
-  rows = io::build_rows(suite, jobs, false);
+  rows = workflows::build_rows(suite, jobs, workflows::compare_jobs(suite, jobs), false);
   sp = row(rows, "speed austenite_elastic");
   BOOST_TEST(!*sp->pass);
   BOOST_TEST(sp->note.find("mol failed") != std::string::npos, sp->note);
   // The files: header columns of errors.csv.
-  io::write_errors_csv(dir / "errors.csv", rows);
+  workflows::write_errors_csv(dir / "errors.csv", rows);
   std::ifstream in(dir / "errors.csv");
   std::string head;
   std::getline(in, head);
@@ -143,24 +144,24 @@ BOOST_AUTO_TEST_CASE(wave_matching) {
   const std::vector<Wave> measured = {wave("austenite_elastic", 2900, 0, 381e6), wave("transformation", 700, 381e6, 500e6),
                                       wave("reflected_austenite_elastic", 2900, 381e6, 760e6)};
   std::vector<bool> used(measured.size(), false);
-  BOOST_TEST(io::match_wave(wave("transformation", 750, 380e6, 500e6), measured, used, 500e6, 1.0, 3e-4) == 1);
-  BOOST_TEST(io::match_wave(wave("austenite_elastic", 2878, 0, 380e6), measured, used, 500e6, 1.0, 3e-4) == 0);
+  BOOST_TEST(analysis::match_wave(wave("transformation", 750, 380e6, 500e6), measured, used, 500e6, 1.0, 3e-4) == 1);
+  BOOST_TEST(analysis::match_wave(wave("austenite_elastic", 2878, 0, 380e6), measured, used, 500e6, 1.0, 3e-4) == 0);
   // Taken waves are not matched twice; levels far off are not matched at all.
-  BOOST_TEST(io::match_wave(wave("austenite_elastic", 2878, 0, 380e6), measured, used, 500e6, 1.0, 3e-4) == -1);
-  BOOST_TEST(io::match_wave(wave("plastic", 800, 700e6, 1000e6), measured, used, 500e6, 1.0, 3e-4) == -1);
+  BOOST_TEST(analysis::match_wave(wave("austenite_elastic", 2878, 0, 380e6), measured, used, 500e6, 1.0, 3e-4) == -1);
+  BOOST_TEST(analysis::match_wave(wave("plastic", 800, 700e6, 1000e6), measured, used, 500e6, 1.0, 3e-4) == -1);
 }
 
 BOOST_AUTO_TEST_CASE(reduced_suite_meets_the_bands) {
-  const auto suite = io::load_suite(std::string(SMAWAVE_SOURCE_DIR) + "/validation/suite_ci.toml");
+  const auto suite = workflows::load_suite(std::string(SMAWAVE_SOURCE_DIR) + "/validation/suite_ci.toml");
   const auto dir = tmpdir("ci");
-  io::ValidationReport rep;
+  workflows::ValidationReport rep;
   {
     io::OutputStage stage(dir / "out");
-    io::ValidateOptions opt;
+    workflows::ValidateOptions opt;
     opt.jobs = 2;
     opt.plots = false;
     opt.term = nullptr;
-    rep = io::run_validation(suite, opt, stage);
+    rep = workflows::run_validation(suite, opt, stage);
     stage.commit();
   }
   for (const char* f : {"errors.csv", "report.md", "report.tex", "suite.json"})

@@ -8,8 +8,10 @@
 // threads, each writing a normal run (profiles.csv, gauges.csv, xt.csv, summary.json,
 // manifest.json) into DIR/<scene>/<solver>/. A job that fails is a result, never a crash.
 //
-// Every wave is measured twice: by its front positions against time (fronts.hpp, GSL fit) and
-// by the time shift between two gauges (xcorr.hpp, FFTW). The error table compares MPM and MOL
+// Every wave is measured twice, once per job by analysis::measure: by its front positions against
+// time (fronts.hpp, GSL fit) and by the time shift between two gauges (xcorr.hpp, FFTW); the jobs
+// of one scene are then matched to its key waves by analysis::compare. The error table reads
+// those measurements and never measures. It compares MPM and MOL
 // with the reference (where it is exact: acceptance bands on that difference) or with each other
 // (viscous scenes: the reference follows the backbone at the nominal rate and is not exact), and
 // the two measuring methods with each other.
@@ -19,11 +21,12 @@
 #include <string>
 #include <vector>
 
-#include "smawave/analysis/xcorr.hpp"
+#include "smawave/analysis/measure.hpp"
 #include "smawave/core/result.hpp"
+#include "smawave/io/case.hpp"
 #include "smawave/io/output.hpp"
 
-namespace smawave::io {
+namespace smawave::workflows {
 
 struct SuiteTolerances {
   double exact_speed = 0.02;        // MPM, MOL wave speed against an exact reference
@@ -89,9 +92,9 @@ struct JobResult {
   std::string status = "pending";   // ok | failed | unavailable (solver not built)
   std::string message;              // failure diagnosis
   double wall_s = 0.0;
-  RodResult result;
+  RodResult result;                 // fields and statistics
+  analysis::Measurements measured;  // waves, reflection, cross-correlation (analysis::measure)
   Scene resolved;                   // the job's scene after every override (what it ran)
-  std::vector<GaugeSpeed> xcorr;    // per result.waves entry: the cross-correlation speed
   std::string reference;            // whether the reference is exact for the scene, and why
 };
 
@@ -116,11 +119,12 @@ struct ValidateOptions {
   bool progress = false;            // draw a progress bar (stdout is a terminal)
   std::FILE* term = stdout;         // summary lines (nullptr: quiet)
   bool plots = true;                // run validation/plot_validation.py
-  RunInfo info;
+  io::RunInfo info;
 };
 
 struct ValidationReport {
   std::vector<JobResult> jobs;
+  std::vector<analysis::Comparison> compared;  // per suite scene (key empty: no job ran)
   std::vector<ErrorRow> rows;
   int bands_checked = 0, bands_failed = 0;
   std::vector<std::string> notes;
@@ -131,18 +135,24 @@ struct ValidationReport {
 // Runs every job of the suite into stage.dir()/<scene>/<solver>/, measures, writes errors.csv,
 // report.md, report.tex, suite.json and the figures into stage.dir(). Throws InputError for bad
 // input (before any job runs); solver failures are recorded in the report.
-ValidationReport run_validation(const Suite& suite, const ValidateOptions& opt, const OutputStage& stage);
+ValidationReport run_validation(const Suite& suite, const ValidateOptions& opt, const io::OutputStage& stage);
 
-// The error table from finished jobs (exposed for tests).
-std::vector<ErrorRow> build_rows(const Suite& suite, const std::vector<JobResult>& jobs, bool full);
+// The suite's jobs and error table, without writing anything (stage == nullptr) or, as
+// `smawave validate` does, with every output written into the stage. Bad input (a case that
+// does not load with the suite's overrides) throws InputError before any job runs.
+ValidationReport validate(const Suite& suite, const ValidateOptions& opt, const io::OutputStage* stage = nullptr);
 
-// Index into `measured` of the wave that corresponds to `key` (same kind preferred, nearest
-// levels, birth), or -1; `used` marks waves already taken.
-int match_wave(const Wave& key, const std::vector<Wave>& measured, std::vector<bool>& used, double peak,
-               double length, double end_time);
+// The key solver of a scene's jobs: the first of reference, mol, mpm that ran ("" if none).
+std::string key_solver(const std::vector<const JobResult*>& scene_jobs);
+// analysis::compare of every suite scene's finished jobs (the jobs' measurements, matched).
+std::vector<analysis::Comparison> compare_jobs(const Suite& suite, const std::vector<JobResult>& jobs);
+
+// The error table from finished jobs and their comparison (exposed for tests); reads only.
+std::vector<ErrorRow> build_rows(const Suite& suite, const std::vector<JobResult>& jobs,
+                                 const std::vector<analysis::Comparison>& compared, bool full);
 
 void write_errors_csv(const std::filesystem::path& file, const std::vector<ErrorRow>& rows);
 void write_report_md(const std::filesystem::path& file, const Suite& suite, const ValidationReport& rep, bool full);
 void write_report_tex(const std::filesystem::path& file, const std::vector<ErrorRow>& rows);
 
-}  // namespace smawave::io
+}  // namespace smawave::workflows

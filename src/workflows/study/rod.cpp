@@ -1,0 +1,89 @@
+// The rod level of the studies: a rod run that never throws (a failure is a result), its
+// counters, and the scene variants the sweeps make.
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "smawave/analysis/metrics.hpp"
+#include "smawave/core/clock.hpp"
+#include "smawave/core/error.hpp"
+#include "smawave/rod/run.hpp"
+#include "internal.hpp"
+
+namespace smawave::workflows::study {
+
+RodOut run_rod_safely(const Scene& s) {
+  RodOut o;
+  const double c0 = thread_cpu_seconds();
+  try {
+    o.r = run_rod(s);
+    o.r.xt = {};
+    for (const auto& g : o.r.gauges)
+      for (std::size_t i = 0; i < g.stress.size(); ++i)
+        if (!std::isfinite(g.stress[i]))
+          throw SolverError(s.solver.rod, "output", 0, "NON_FINITE", g.t[i],
+                            fmt::format("first non-finite gauge stress at x = {:g} m", g.x));
+    for (const auto& pr : o.r.profiles)
+      for (std::size_t i = 0; i < pr.stress.size(); ++i)
+        if (!std::isfinite(pr.stress[i]))
+          throw SolverError(s.solver.rod, "output", 0, "NON_FINITE", pr.t,
+                            fmt::format("first non-finite profile stress at x = {:g} m", pr.x[i]));
+  } catch (...) {
+    o.failed = true;
+    o.message = failure_message(std::current_exception());
+    o.r = {};
+  }
+  o.cpu = thread_cpu_seconds() - c0;
+  return o;
+}
+
+double stat(const RodResult& r, const std::string& key) {
+  auto it = r.stats.find(key);
+  return it == r.stats.end() || !std::isfinite(it->second) ? 0.0 : it->second;
+}
+
+double rod_rhs(const RodResult& r) {
+  if (r.solver == "mpm") return stat(r, "point_rhs_evals");
+  return stat(r, "rhs_explicit") + stat(r, "rhs_implicit");
+}
+double rod_updates(const RodResult& r) {
+  return r.solver == "mpm" ? stat(r, "particle_updates") : stat(r, "cell_updates");
+}
+
+double rod_error_total(const RodOut& run, const RodOut& ref, const Scene& s) {
+  if (run.failed || ref.failed) return kNaN;
+  return analysis::rod_error(run.r, ref.r, s).total();
+}
+
+// The scene a study run uses: the case with a final profile and gauges, no plots.
+Scene study_scene(const Scene& base) {
+  Scene s = base;
+  s.output.plots = false;
+  s.output.profile_times = {s.output.end_time};
+  s.output.profile_points = 0;
+  if (s.output.gauges.empty()) s.output.gauges = {0.75 * s.rod.length, 0.5 * s.rod.length, 0.25 * s.rod.length};
+  return s;
+}
+
+Scene with_mol(Scene s, const std::string& integ, int cells, double rtol) {
+  const double ratio = s.solver.rtol > 0.0 ? s.solver.atol / s.solver.rtol : 1e-3;
+  s.solver.rod = "mol";
+  s.solver.mol_integrator = integ;
+  s.rod.cells = cells;
+  s.solver.rtol = rtol;
+  s.solver.atol = rtol * ratio;
+  return s;
+}
+
+Scene with_mpm(Scene s, const std::string& point_integ, int cells) {
+  s.solver.rod = "mpm";
+  // The MPM rod caps its step at the x-t snapshot interval (auto: end_time / 300); the study wants
+  // the step the CFL factor gives, so the snapshots (unused here) are made sparse.
+  s.output.xt_interval = std::max(s.output.xt_interval, s.output.end_time / 15.0);
+  s.solver.point_integrator = point_integ;
+  s.rod.cells = cells;
+  return s;
+}
+
+}  // namespace smawave::workflows::study

@@ -1,0 +1,252 @@
+// The work-precision study (include/smawave/workflows/study.hpp): error against cost, point
+// integrators across tolerances and macro steps, rod solvers across tolerances and cells.
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "smawave/analysis/metrics.hpp"
+#include "smawave/io/output.hpp"
+#include "smawave/rod/mol.hpp"
+#include "internal.hpp"
+
+namespace smawave::workflows {
+
+namespace {
+
+using namespace study;
+
+// The sweeps, from the options or the short / --full defaults.
+struct Sweeps {
+  std::vector<std::string> pmethods, mmethods;
+  std::vector<double> tols, steps, rtols;
+  std::vector<int> cells;
+  int repeats = 0, base_cells = 0, ref_cells = 0;
+  double base_rtol = 0.0, dt_ref = 0.0;
+  double macro_step = 0.0;  // s, dt of the adaptive point runs
+};
+
+Sweeps sweeps_of(const StudyOptions& opt) {
+  const bool full = opt.full;
+  Sweeps w;
+  w.pmethods = or_all(opt.point_methods, point_integrator_names());
+  w.mmethods = or_all(opt.mol_methods, mol_integrator_names());
+  w.tols = pick(opt.tolerances, {1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10},
+                {1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 3e-10, 1e-10},
+                full);
+  w.steps = pick(opt.macro_steps, {1e-6, 5e-7, 2e-7, 1e-7, 5e-8, 2e-8, 1e-8},
+                 {1e-6, 5e-7, 2e-7, 1e-7, 5e-8, 2e-8, 1e-8, 5e-9, 2e-9, 1e-9}, full);
+  w.repeats = opt.repeats > 0 ? opt.repeats : (full ? 5 : 3);
+  w.macro_step = opt.macro_step;
+  w.dt_ref = opt.macro_step;
+  for (double dt : w.steps) w.dt_ref = std::min(w.dt_ref, dt);
+  w.cells = pick(opt.rod_cells, {50, 100, 200}, {50, 100, 200, 400, 800}, full);
+  w.rtols = pick(opt.rod_tolerances, {1e-3, 1e-5, 1e-7}, {1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8}, full);
+  w.base_cells = opt.base_cells > 0 ? opt.base_cells : (full ? 200 : 100);
+  w.base_rtol = opt.base_rtol > 0.0 ? opt.base_rtol : (full ? 1e-6 : 1e-5);
+  int finest = w.base_cells;
+  for (int c : w.cells) finest = std::max(finest, c);
+  w.ref_cells = opt.reference_cells > 0 ? opt.reference_cells : 2 * finest;
+  return w;
+}
+
+struct PointJob {
+  std::size_t problem;
+  std::string method, sweep, setting;
+  double tol, dt;
+  PathOut out;
+};
+struct RodJob {
+  std::string solver, method;
+  int cells;
+  double rtol;
+  RodOut out;
+};
+struct RodRowSpec {
+  std::size_t job;
+  std::string sweep;
+};
+
+// Everything the study runs, and the results the tasks fill in (sized before any task exists:
+// the tasks hold references into these vectors).
+struct Plan {
+  Sweeps w;
+  std::vector<PointProblem> problems;
+  std::vector<PathOut> point_ref;
+  std::vector<std::string> point_ref_what;
+  Scene base;
+  RodOut rod_ref;
+  std::string rod_ref_what;
+  std::vector<PointJob> pjobs;
+  std::vector<RodJob> rjobs;  // deduplicated: the base point is shared by the two MOL sweeps
+  std::vector<RodRowSpec> rrows;
+
+  void add_rod(const std::string& solver, const std::string& method, int c, double rtol, const std::string& sweep) {
+    std::size_t k = 0;
+    while (k < rjobs.size() &&
+           !(rjobs[k].solver == solver && rjobs[k].method == method && rjobs[k].cells == c && rjobs[k].rtol == rtol))
+      ++k;
+    if (k == rjobs.size()) rjobs.push_back({solver, method, c, rtol, {}});
+    rrows.push_back({k, sweep});
+  }
+};
+
+// Point problems (loaded here, not in the threads): the options' cases or Fig. 8 and Fig. 16.
+std::vector<PointProblem> point_problems(const StudyOptions& opt) {
+  std::vector<std::string> files = opt.point_cases;
+  if (files.empty())
+    files = {(io::source_dir() / "cases" / "fig08_backbone.toml").string(),
+             (io::source_dir() / "cases" / "fig16_rate_3000.toml").string()};
+  std::vector<PointProblem> out;
+  for (const auto& f : files) out.push_back(point_problem(io::load_case(f).scene, opt.point_strain_max));
+  return out;
+}
+
+void plan_runs(Plan& p, bool do_rod) {
+  const Sweeps& w = p.w;
+  for (std::size_t ip = 0; ip < p.problems.size(); ++ip)
+    for (const auto& m : w.pmethods) {
+      if (is_fixed_step(m)) {
+        for (double dt : w.steps)
+          p.pjobs.push_back({ip, m, "step", fmt::format("dt={:g}us", dt * 1e6), PointIntegratorOptions{}.rtol, dt, {}});
+      } else {
+        for (double tol : w.tols) p.pjobs.push_back({ip, m, "tolerance", tol_label(tol), tol, w.macro_step, {}});
+      }
+    }
+  if (!do_rod) return;
+  for (const auto& m : w.mmethods) {
+    for (double tol : w.rtols) p.add_rod("mol", m, w.base_cells, tol, "tolerance");
+    for (int c : w.cells) p.add_rod("mol", m, c, w.base_rtol, "resolution");
+  }
+  for (const auto& m : w.pmethods)
+    for (int c : w.cells) p.add_rod("mpm", m, c, 0.0, "resolution");
+}
+
+// The tasks: the references first (the longest runs start first), then every run.
+std::vector<Task> tasks_of(Plan& p, bool do_rod) {
+  std::vector<Task> tasks;
+  for (std::size_t ip = 0; ip < p.problems.size(); ++ip)
+    tasks.push_back({"point " + p.problems[ip].name + " reference", [&p, ip] {
+                       p.point_ref[ip] = converged_path(p.problems[ip], p.w.dt_ref, 1e-12, p.point_ref_what[ip]);
+                       return short_status(p.point_ref[ip].failed, p.point_ref_what[ip]);
+                     }});
+  if (do_rod)
+    tasks.push_back({"rod " + p.base.name + " reference", [&p] {
+                       if (p.base.physics.elastic()) {
+                         Scene s = p.base;
+                         s.solver.rod = "reference";
+                         s.solver.backbone = "rate_independent";  // elastic: the backbone is a line
+                         p.rod_ref = run_rod_safely(s);
+                         p.rod_ref_what = "exact reference (run_reference)";
+                       } else {
+                         p.rod_ref = run_rod_safely(with_mol(p.base, "imex", p.w.ref_cells, 1e-8));
+                         p.rod_ref_what = fmt::format("converged MOL (imex, {} cells, rtol 1e-8)", p.w.ref_cells);
+                       }
+                       return short_status(p.rod_ref.failed, p.rod_ref.message);
+                     }});
+  for (auto& j : p.pjobs)
+    tasks.push_back({fmt::format("point {} {} {}", p.problems[j.problem].name, j.method, j.setting), [&p, pj = &j] {
+                       const auto o = point_options({}, pj->tol);
+                       pj->out = drive_path(p.problems[pj->problem], pj->method, o, pj->dt, p.w.repeats, 0);
+                       return short_status(pj->out.failed, pj->out.message);
+                     }});
+  for (auto& j : p.rjobs)
+    tasks.push_back({j.solver == "mol" ? fmt::format("rod mol {} cells={} {}", j.method, j.cells, tol_label(j.rtol))
+                                       : fmt::format("rod mpm {} cells={}", j.method, j.cells),
+                     [&p, rj = &j] {
+                       rj->out = run_rod_safely(rj->solver == "mol" ? with_mol(p.base, rj->method, rj->cells, rj->rtol)
+                                                                    : with_mpm(p.base, rj->method, rj->cells));
+                       return short_status(rj->out.failed, rj->out.message);
+                     }});
+  return tasks;
+}
+
+WorkPrecisionRow point_row(const Plan& p, const PointJob& j) {
+  WorkPrecisionRow r;
+  r.level = "point";
+  r.problem = p.problems[j.problem].name;
+  r.solver = "point";
+  r.method = j.method;
+  r.sweep = j.sweep;
+  r.setting = j.setting;
+  r.tolerance = j.sweep == "tolerance" ? j.tol : kNaN;
+  r.dt = j.dt;
+  r.failed = j.out.failed;
+  r.message = j.out.message;
+  r.reference = p.point_ref_what[j.problem];
+  if (!r.failed) {
+    r.error = path_error(j.out, p.point_ref[j.problem]);
+    r.cpu_s = j.out.cpu_best;
+    r.updates = static_cast<double>(j.out.stats.calls);
+    r.cpu_per_update = r.updates > 0 ? r.cpu_s / r.updates : kNaN;
+    r.rhs_evals = static_cast<double>(j.out.stats.rhs_evals);
+    r.steps = static_cast<double>(j.out.stats.steps);
+    r.failures = failures_of(j.out.stats);
+    if (std::isnan(r.error)) r.message = "no reference: " + p.point_ref_what[j.problem];
+  }
+  return r;
+}
+
+WorkPrecisionRow rod_row(const Plan& p, const RodRowSpec& spec) {
+  const RodJob& j = p.rjobs[spec.job];
+  WorkPrecisionRow r;
+  r.level = "rod";
+  r.problem = p.base.name;
+  r.solver = j.solver;
+  r.method = j.method;
+  r.sweep = spec.sweep;
+  r.cells = j.cells;
+  r.setting = spec.sweep == "tolerance" ? tol_label(j.rtol) : fmt::format("cells={}", j.cells);
+  r.tolerance = j.solver == "mol" ? j.rtol : kNaN;
+  r.failed = j.out.failed;
+  r.message = j.out.message;
+  r.reference = p.rod_ref.failed ? "none: " + p.rod_ref.message : p.rod_ref_what;
+  r.cpu_s = j.out.cpu;
+  if (r.failed) return r;
+  const auto& res = j.out.r;
+  r.dt = j.solver == "mpm" ? stat(res, "dt_s") : kNaN;
+  if (!p.rod_ref.failed) {
+    const analysis::RodError e = analysis::rod_error(res, p.rod_ref.r, p.base);
+    r.error_arrival = e.arrival;
+    r.error_profile = e.profile;
+    r.error = e.total();
+  } else {
+    r.error = r.error_arrival = r.error_profile = kNaN;
+  }
+  r.updates = rod_updates(res);
+  r.cpu_per_update = r.updates > 0 ? r.cpu_s / r.updates : kNaN;
+  r.rhs_evals = rod_rhs(res);
+  r.steps = stat(res, "steps");
+  r.failures = stat(res, "err_test_fails") + stat(res, "nonlin_conv_fails") + stat(res, "point_error_test_fails") +
+               stat(res, "point_conv_fails") + stat(res, "point_not_converged");
+  return r;
+}
+
+}  // namespace
+
+std::vector<WorkPrecisionRow> study_work_precision(const io::LoadedCase& lc, const StudyOptions& opt,
+                                                   const io::OutputStage& stage, std::vector<std::string>& notes) {
+  const Levels lv = levels(lc, opt, notes);
+  Plan p;
+  p.w = sweeps_of(opt);
+  if (lv.point) p.problems = point_problems(opt);
+  p.point_ref.resize(p.problems.size());
+  p.point_ref_what.resize(p.problems.size());
+  p.base = study_scene(lc.scene);
+  plan_runs(p, lv.rod);
+  std::vector<Task> tasks = tasks_of(p, lv.rod);
+  run_tasks(tasks, opt.jobs, opt.progress);
+
+  std::vector<WorkPrecisionRow> rows;
+  for (const auto& j : p.pjobs) rows.push_back(point_row(p, j));
+  for (const auto& spec : p.rrows) rows.push_back(rod_row(p, spec));
+  if (lv.rod && p.rod_ref.failed) notes.push_back("study: the rod reference failed: " + p.rod_ref.message);
+  for (std::size_t ip = 0; ip < p.problems.size(); ++ip)
+    if (p.point_ref[ip].failed) notes.push_back("study: the point reference failed: " + p.point_ref_what[ip]);
+
+  write_work_precision_csv(stage.file("work_precision.csv"), rows);
+  plot(stage, "work-precision", opt);
+  return rows;
+}
+
+}  // namespace smawave::workflows
