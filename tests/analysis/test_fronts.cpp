@@ -8,6 +8,7 @@
 
 #include "smawave/analysis/fronts.hpp"
 #include "smawave/material/model.hpp"
+#include "tension_scene.hpp"
 
 using namespace smawave;
 
@@ -19,14 +20,7 @@ double ramp(double x, double c, double w, double lo, double hi) {
   return lo + (hi - lo) * s;
 }
 
-Scene tension_scene() {
-  Scene sc;
-  sc.material = preset("niti-tension");
-  sc.physics = Physics{true, true, false};
-  sc.rod.length = 1.0;
-  sc.rod.density = 6450.0;
-  return sc;
-}
+using test::tension_scene;
 
 std::vector<double> grid(int n) {
   std::vector<double> x(static_cast<std::size_t>(n));

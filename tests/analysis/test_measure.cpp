@@ -11,17 +11,14 @@
 #include "smawave/analysis/measure.hpp"
 #include "smawave/analysis/metrics.hpp"
 #include "smawave/material/model.hpp"
+#include "tension_scene.hpp"
 
 using namespace smawave;
 
 namespace {
 
 Scene tension_scene() {
-  Scene sc;
-  sc.material = preset("niti-tension");
-  sc.physics = Physics{true, true, false};
-  sc.rod.length = 1.0;
-  sc.rod.density = 6450.0;
+  Scene sc = test::tension_scene();
   sc.output.end_time = 6e-4;
   return sc;
 }
