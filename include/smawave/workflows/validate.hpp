@@ -11,10 +11,13 @@
 // Every wave is measured twice, once per job by analysis::measure: by its front positions against
 // time (fronts.hpp, GSL fit) and by the time shift between two gauges (xcorr.hpp, FFTW); the jobs
 // of one scene are then matched to its key waves by analysis::compare. The error table reads
-// those measurements and never measures. It compares MPM and MOL
-// with the reference (where it is exact: acceptance bands on that difference) or with each other
-// (viscous scenes: the reference follows the backbone at the nominal rate and is not exact), and
-// the two measuring methods with each other.
+// those measurements and never measures. It compares MPM and MOL with the reference (where it
+// is exact: acceptance bands on that difference) or with each other (viscous scenes: the
+// reference follows the backbone at the nominal rate and is not exact), and the two measuring
+// methods with each other.
+//
+// Files: validate/plan.cpp (load_suite, the job list), validate/jobs.cpp (running, measuring,
+// compare_jobs), validate/table.cpp (build_rows), validate/report.cpp (the writers).
 #include <cstdio>
 #include <map>
 #include <optional>
@@ -83,7 +86,8 @@ struct Suite {
 };
 
 // Reads and checks a suite file; InputError (file, key, value, reason) on bad input, including
-// a case file that does not exist or does not load with the suite's overrides.
+// a case file that does not exist (a case that does not load with its overrides is an
+// InputError of validate(), before any job runs).
 Suite load_suite(const std::string& path);
 
 // One (scene, solver) job after it ran.
