@@ -246,7 +246,9 @@ ErrorRow methods_row(const SceneTable& t, std::size_t k) {
       notes.push_back(s + ": " + g->why);
       continue;
     }
-    const double fronts = t.sj.get(s)->measured.window_speed[static_cast<std::size_t>(t.index(s, k))];
+    const auto& ws = t.sj.get(s)->measured.window_speed;  // one per wave, with the xcorr
+    const auto i = static_cast<std::size_t>(t.index(s, k));
+    const double fronts = i < ws.size() ? ws[i] : w->speed;
     const double e = rel(g->speed, fronts);
     if (s == "reference") {
       r.reference = g->speed;
