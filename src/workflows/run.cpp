@@ -1,9 +1,9 @@
 // The run and point workflows (include/smawave/workflows/run.hpp).
 #include "smawave/workflows/run.hpp"
 
-#include <chrono>
 #include <memory>
 
+#include "smawave/core/clock.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/io/budget.hpp"
 #include "smawave/io/fields_hdf5.hpp"
@@ -16,10 +16,10 @@ RunOutput run(const Scene& s, FieldSink* fields, const analysis::MeasureOptions&
   if (s.loading.history.empty())
     throw InputError(s.source, "loading.times_ms", "", "missing required key (a rod scene needs a [loading] history)");
   io::check_budget(s, io::RunKind::rod);
-  const auto t0 = std::chrono::steady_clock::now();
+  const double w0 = wall_seconds();
   RunOutput out;
   out.result = run_rod(s, fields);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = wall_seconds() - w0;
   if (!out.result.stats.count("wall_s")) out.result.stats["wall_s"] = wall;
   out.measured = analysis::measure(out.result, s, what);
   return out;

@@ -1,10 +1,10 @@
 // What the two studies share: the task list on the project's task pool, failure messages, the
 // levels of a study, the plots, and the CSV writers.
-#include <chrono>
 #include <cmath>
 
 #include <fmt/format.h>
 
+#include "smawave/core/clock.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/core/task_pool.hpp"
 #include "smawave/core/text.hpp"
@@ -22,10 +22,10 @@ void run_tasks(std::vector<Task>& tasks, int jobs, bool progress) {
   run_task_pool(
       tasks.size(), jobs, [&](std::size_t i) { return tasks[i].label; },
       [&](std::size_t i) {
-        const auto w0 = std::chrono::steady_clock::now();
+        const double w0 = wall_seconds();
         std::string status = tasks[i].run();
         if (status.size() > 90) status = status.substr(0, 87) + "...";
-        const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+        const double w = wall_seconds() - w0;
         return fmt::format("{}: {} ({:.2f} s)", tasks[i].label, status, w);
       },
       po);

@@ -1,11 +1,11 @@
 // Running the validation suite: every (scene, solver) job on the task pool, each solved and
 // measured once (workflows::run with the cross-correlation), then every scene's jobs compared
 // (analysis::compare), the error table built and the outputs written.
-#include <chrono>
 #include <optional>
 
 #include <fmt/format.h>
 
+#include "smawave/core/clock.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/core/task_pool.hpp"
 #include "smawave/io/run_files.hpp"
@@ -23,7 +23,7 @@ using detail::Job;
 // One job: solve and measure, write its run into top/<scene>/<solver>/ (when top is given).
 // A failure is recorded in `out`, never thrown.
 void run_job(const Job& job, const io::OutputStage* top, const io::RunInfo& info, JobResult& out) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = wall_seconds();
   out.scene = job.scene->name;
   out.solver = job.solver;
   out.reference = reference_validity(job.lc.scene).why;
@@ -40,7 +40,7 @@ void run_job(const Job& job, const io::OutputStage* top, const io::RunInfo& info
       io::write_run(job.lc, out.result, out.measured, *js);
       io::RunInfo ri = info;
       ri.command = "validate";
-      ri.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      ri.wall_s = wall_seconds() - t0;
       io::write_manifest(js->file("manifest.json"), job.lc, ri);
       js->commit();
     }
@@ -62,7 +62,7 @@ void run_job(const Job& job, const io::OutputStage* top, const io::RunInfo& info
     out.status = "failed";
     out.message = "unknown exception";
   }
-  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.wall_s = wall_seconds() - t0;
 }
 
 // The pool's line for a finished job.
@@ -77,14 +77,14 @@ std::string job_line(const Job& job, const JobResult& r) {
 
 void write_outputs(const Suite& suite, const ValidateOptions& opt, const io::OutputStage& stage,
                    const std::vector<Job>& jobs, ValidationReport& rep,
-                   std::chrono::steady_clock::time_point t_start) {
+                   double t_start) {
   write_errors_csv(stage.file("errors.csv"), rep.rows);
   detail::write_suite_json(stage.file("suite.json"), suite, jobs, rep.jobs, opt.full);
   if (opt.plots) {
     std::string note;
     io::run_plot_script("../validation/plot_validation.py", {stage.dir().string()}, note);  // recorded in figure_log()
   }
-  rep.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  rep.wall_s = wall_seconds() - t_start;
   write_report_md(stage.file("report.md"), suite, rep, opt.full);
   write_report_tex(stage.file("report.tex"), rep.rows);
 }
@@ -128,7 +128,7 @@ ValidationReport validate(const Suite& suite, const ValidateOptions& opt, const 
   ValidationReport rep;
   rep.jobs.resize(jobs.size());
   rep.command_line = detail::join(opt.info.argv, " ");
-  const auto t_start = std::chrono::steady_clock::now();
+  const double t_start = wall_seconds();
   TaskPoolOptions po;
   po.term = opt.term;
   po.bar = opt.progress;
@@ -150,7 +150,7 @@ ValidationReport validate(const Suite& suite, const ValidateOptions& opt, const 
       rep.bands_failed += !*r.pass;
     }
   if (!stage) {
-    rep.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    rep.wall_s = wall_seconds() - t_start;
     return rep;
   }
   write_outputs(suite, opt, *stage, jobs, rep, t_start);
