@@ -30,8 +30,8 @@
 #include "smawave/core/error.hpp"
 #include "smawave/core/text.hpp"
 #include "smawave/io/output.hpp"
-#include "smawave/io/workflows.hpp"
 #include "smawave/rod/run.hpp"
+#include "smawave/workflows/run.hpp"
 #include "smawave/sundials/callback.hpp"
 
 namespace smawave::calibrate {
@@ -320,7 +320,7 @@ void residuals_and_verdict(const std::vector<Target>& targets, const Quantities&
 void rod_check(const CalibrationOptions& o, Fit& fit) {
   Scene s = fit.fitted.scene;
   s.solver.rod = id_of(rod_solvers(), o.check, "--check");
-  const Quantities qr = rod_quantities(s, io::run(s));
+  const Quantities qr = rod_quantities(s, workflows::run(s));
   fit.check_solver = o.check;
   for (const auto& row : fit.residuals) {
     CheckRow c{row.target.quantity, row.unit, row.target.value, row.fitted, std::nullopt};

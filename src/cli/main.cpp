@@ -33,10 +33,11 @@
 #include "smawave/core/error.hpp"
 #include "smawave/core/progress.hpp"
 #include "smawave/io/case.hpp"
-#include "smawave/io/commands.hpp"
+#include "smawave/io/run_files.hpp"
 #include "smawave/io/output.hpp"
-#include "smawave/io/study.hpp"
-#include "smawave/io/validate.hpp"
+#include "smawave/workflows/run.hpp"
+#include "smawave/workflows/study.hpp"
+#include "smawave/workflows/validate.hpp"
 #include "smawave/point/integrator.hpp"
 #include "smawave/rod/run.hpp"
 
@@ -246,7 +247,7 @@ int cmd_point(const Args& a, const Finish& finish) {
   io::OutputStage stage(out_dir(a.point, a.point_c, default_out("point", a.point_c.input)), a.point_c.force);
   std::vector<std::string> notes;
   progress::enable(!a.point_c.quiet && ::isatty(STDERR_FILENO) != 0);
-  const std::string stats = io::run_point(lc, stage, notes);
+  const std::string stats = workflows::run_point(lc, stage, notes);
   progress::done();
   if (!a.point_c.quiet) std::fputs(stats.c_str(), stdout);
   return finish(lc, stage, notes, a.point_c.strict_plots);
@@ -261,10 +262,11 @@ int cmd_run(const Args& a, const Finish& finish) {
                         a.run_c.force);
   std::vector<std::string> notes;
   progress::enable(!a.run_c.quiet && ::isatty(STDERR_FILENO) != 0);
-  const auto r = io::run_scene(lc, stage, notes);
+  const auto out = workflows::run_scene(lc, stage, notes);
   progress::done();
+  const RodResult& r = out.result;
   std::printf("%s: %s (%s)\n%s", lc.scene.name.c_str(), r.solver.c_str(), r.method.c_str(),
-              io::wave_table_text(r).c_str());
+              io::wave_table_text(out.measured).c_str());
   if (!a.run_c.quiet) std::fputs(io::run_statistics_text(r).c_str(), stdout);
   return finish(lc, stage, notes, a.run_c.strict_plots);
 }
@@ -274,15 +276,15 @@ int cmd_validate(const Args& a, const Finish& finish) {
   info.command = "validate";
   const std::string suite_file =
       a.val_c.input.empty() ? (io::source_dir() / "validation" / "suite.toml").string() : a.val_c.input;
-  const auto suite = io::load_suite(suite_file);
+  const auto suite = workflows::load_suite(suite_file);
   io::OutputStage stage(out_dir(a.validate, a.val_c, default_out("validate", suite_file)), a.val_c.force);
-  io::ValidateOptions vo;
+  workflows::ValidateOptions vo;
   vo.full = a.full;
   vo.jobs = a.jobs;
   vo.sets = a.val_c.sets;
   vo.progress = ::isatty(::fileno(stdout)) != 0;
   vo.info = info;
-  const auto rep = io::run_validation(suite, vo, stage);
+  const auto rep = workflows::run_validation(suite, vo, stage);
   std::size_t ran = 0;
   for (const auto& j : rep.jobs) ran += j.status == "ok";
   std::printf("%zu of %zu jobs ran; acceptance bands: %d checked, %d failed\n", ran, rep.jobs.size(),
@@ -368,14 +370,14 @@ struct StudyCounts {
 
 StudyCounts run_study(const Args& a, const io::LoadedCase& lc, const io::OutputStage& stage,
                       std::vector<std::string>& notes) {
-  io::StudyOptions opt;
+  workflows::StudyOptions opt;
   opt.jobs = a.jobs;
   opt.full = a.full;
   opt.level = a.study_level;
   opt.plots = lc.scene.output.plots;
   StudyCounts c;
   if (a.study_kind == "work-precision") {
-    const auto rows = io::study_work_precision(lc, opt, stage, notes);
+    const auto rows = workflows::study_work_precision(lc, opt, stage, notes);
     c.rows = rows.size();
     // A run that serves two sweeps (the base tolerance at the base resolution) is one run
     // and a row in each sweep: count runs as the progress bar does.
@@ -389,7 +391,7 @@ StudyCounts run_study(const Args& a, const io::LoadedCase& lc, const io::OutputS
     c.runs = runs.size();
     c.failed = failed_runs.size();
   } else {
-    const auto rows = io::study_stability(lc, opt, stage, notes);
+    const auto rows = workflows::study_stability(lc, opt, stage, notes);
     c.runs = c.rows = rows.size();
     for (const auto& r : rows) {
       c.failed += r.outcome == "failed" ? 1 : 0;

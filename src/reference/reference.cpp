@@ -230,7 +230,7 @@ int wave_table(const Solution& sol, double sig_scale, RodResult& out) {
     wv.died_t = w.died_t;
     wv.died_x = w.died_x;
     wv.samples = w.fronts;
-    out.waves.push_back(wv);
+    out.exact_waves.push_back(wv);
   }
   return minor;
 }
@@ -254,7 +254,7 @@ void first_reflection(const Solution& sol, double rho, RodResult& out) {
   }
   r.eq72b = r.incident;
   r.eq74 = C2 / C1 * r.incident;
-  out.reflection = r;
+  out.exact_reflection = r;
   out.stats["reflection_C1_m_per_s"] = C1;
   out.stats["reflection_C2_m_per_s"] = C2;
 }
