@@ -4,7 +4,7 @@
 # Every layer is installed and exported as smawave::NAME (cmake/Install.cmake). The order
 # (CMakeLists.txt adds them so, lowest first; docs/architecture.md says what each may touch):
 #   core -> sundials -> material -> point -> scene -> reference -> rod -> config -> analysis -> io
-#   -> calibrate -> cli
+#   -> workflows -> calibrate -> cli
 # config sits above rod because the case schema reads every family's registry, and those live
 # with what they make or run (point integrators in point, rod solvers and their variants in rod).
 # sundials (the RAII owners, flag checks and callback guard of every SUNDIALS user) depends on core
