@@ -18,7 +18,7 @@ function(smawave_add_test name)
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 endfunction()
 
-foreach(layer core sundials material point scene reference rod config analysis io workflows calibrate cli fuzz install python)
+foreach(layer core sundials material point scene reference rod config analysis io workflows calibrate cli fuzz install python layout)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()
