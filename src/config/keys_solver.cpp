@@ -51,7 +51,7 @@ void add_solver_choice_and_tolerances(std::vector<Key>& k) {
                      std::function([](S& s) -> MolIntegrator& { return s.solver.mol_integrator; }),
                      mol_integrators()));
   k.push_back(choice("solver", "mol_ssp",
-                     "SSP Runge-Kutta table of mol_integrator = ssp, split or local (auto: ssprk33 for split, ssprk104 otherwise)",
+                     "SSP Runge-Kutta table of mol_integrator = ssp, split or local (auto: ssprk33 for split with its step limit on an inelastic scene, ssprk104 otherwise)",
                      std::function([](S& s) -> MolSsp& { return s.solver.mol_ssp; }), mol_ssp_tables()));
   k.push_back(number("solver", "mol_split_cfl",
                      "-, largest c_max h / dx of mol_integrator = split's step while cells flow (0: the SSP step; docs/mol.md)",

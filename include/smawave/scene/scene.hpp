@@ -87,9 +87,9 @@ struct SolverOptions {
   // Step budget of one MOL run (all segments); 0 = 20 (ssp, split, local) or 100 (erk, imex,
   // mri, bdf) times the CFL step count T / (rod.cfl dx / c_max), at least 5000 (docs/mol.md).
   long mol_max_steps = 0;
-  // SSP table of mol_integrator = ssp | split | local; automatic ("auto"): ssprk33 for split (its
-  // step is limited by mol_split_cfl while cells flow, so SSPRK(10,4)'s larger step is of no use
-  // there), ssprk104 for ssp and local.
+  // SSP table of mol_integrator = ssp | split | local; automatic ("auto"): ssprk33 for split on an
+  // inelastic scene with mol_split_cfl > 0 (its step is limited while cells flow, so SSPRK(10,4)'s
+  // larger step is of no use there), ssprk104 otherwise.
   MolSsp mol_ssp = MolSsp::automatic;
   // split: while cells flow, the step is at most mol_split_cfl dx / c_max (its relaxations must
   // come often: docs/mol.md, "split on flowing material"); 0 = the SSP step C_ssp rod.cfl dx / c_max.

@@ -61,9 +61,11 @@ const std::vector<std::string>& ssp_table_names() {
   return n;
 }
 
-std::string resolve_ssp_table(const SolverOptions& solver) {
+std::string resolve_ssp_table(const Scene& scene) {
+  const SolverOptions& solver = scene.solver;
   if (solver.mol_ssp != MolSsp::automatic) return name_of(solver.mol_ssp);
-  return solver.mol_integrator == MolIntegrator::split && solver.mol_split_cfl > 0.0 ? "ssprk33" : "ssprk104";
+  const bool limited = solver.mol_integrator == MolIntegrator::split && solver.mol_split_cfl > 0.0;
+  return limited && !scene.physics.elastic() ? "ssprk33" : "ssprk104";
 }
 
 SspTable ssp_table(const std::string& name) {

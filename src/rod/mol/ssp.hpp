@@ -31,9 +31,10 @@ struct SspTable {
 // "ssprk33" (Shu-Osher, 3 stages, order 3, C = 1) or "ssprk104" (Ketcheson 2008, 10 stages,
 // order 4, C = 6; built from its low-storage form). Throws InternalError for other names.
 SspTable ssp_table(const std::string& name);
-// The table solver.mol_ssp names ("auto": ssprk33 for split with its step limited by
-// solver.mol_split_cfl, whose steps are too short for SSPRK(10,4)'s larger one; ssprk104 otherwise).
-std::string resolve_ssp_table(const SolverOptions& solver);
+// The table solver.mol_ssp names ("auto": ssprk33 for split on an inelastic scene with its step
+// limited by solver.mol_split_cfl, whose steps are too short for SSPRK(10,4)'s larger one;
+// ssprk104 otherwise, split on an elastic scene too, where nothing relaxes).
+std::string resolve_ssp_table(const Scene& scene);
 const std::vector<std::string>& ssp_table_names();
 
 }  // namespace smawave::mol

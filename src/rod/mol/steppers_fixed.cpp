@@ -33,7 +33,7 @@ class FixedStep final : public Base {
   FixedStep(RodSystem& sys, SUNContext ctx, N_Vector y0, Mode mode)
       : Base(sys, ctx, mode == Mode::ssp ? "ssp" : mode == Mode::split ? "split" : "local"),
         split_(mode == Mode::split), local_(mode == Mode::local && sys.layout().inelastic()),
-        table_(ssp_table(resolve_ssp_table(sys.scene().solver))), ycur_(fast_vector(sys.layout().size(), ctx)),
+        table_(ssp_table(resolve_ssp_table(sys.scene()))), ycur_(fast_vector(sys.layout().size(), ctx)),
         yprev_(fast_vector(sys.layout().size(), ctx)) {
     const Scene& sc = sys.scene();
     // split with material.rate_source = "local" is refused at load (io::load_case).

@@ -9,12 +9,14 @@
 #include "mol_test_util.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/rod/mol.hpp"
+#include "smawave/rod/registry.hpp"
 
 using namespace smawave;
 using namespace smawave::moltest;
 namespace bdata = boost::unit_test::data;
 
-BOOST_DATA_TEST_CASE(front_speed_and_reflection, bdata::make({"erk", "imex", "mri", "bdf", "ssp", "local"}), integ) {
+// Every MOL integrator of the registry (split is ssp on an elastic rod: nothing relaxes).
+BOOST_DATA_TEST_CASE(front_speed_and_reflection, bdata::make(mol_integrator_names()), integ) {
   Scene s = elastic_scene(400, integ);
   const double c = kC(), S = 100e6;
   const double t1 = 0.2 / c, t2 = 0.8 / c, t3 = 1.5 / c;
