@@ -238,10 +238,7 @@ void validity_notes(const Scene& scene, const mol::Layout& lay, RodResult& res) 
   // wave step loads a flowing cell with its elastic modulus, which smears and speeds up the
   // transformation and plastic fronts when the step is the CFL step, at Table 2's stiffness and
   // below; solver.mol_split_cfl (0.1 by default) limits the step while cells flow.
-  const double split_cfl = scene.solver.mol_split_cfl;
-  const double ssp_cfl =
-      mol::ssp_table(mol::resolve_ssp_table(scene)).ssp_coefficient * scene.rod.cfl;
-  if (scene.solver.mol_integrator == MolIntegrator::split && lay.inelastic() && !(split_cfl > 0.0 && split_cfl < ssp_cfl))
+  if (scene.solver.mol_integrator == MolIntegrator::split && lay.inelastic() && mol::split_cfl_limit(scene) == 0.0)
     res.notes.push_back("split: the fronts of a flowing material run fast at the CFL step (the wave step "
                         "loads flowing cells elastically between relaxations: +8.6 % on "
                         "cases/stiff_mol.toml, docs/mol.md); solver.mol_split_cfl = 0.1 (the default) "

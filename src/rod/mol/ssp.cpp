@@ -68,6 +68,13 @@ std::string resolve_ssp_table(const Scene& scene) {
   return limited && !scene.physics.elastic() ? "ssprk33" : "ssprk104";
 }
 
+double split_cfl_limit(const Scene& scene) {
+  const double limit = scene.solver.mol_split_cfl;
+  if (scene.solver.mol_integrator != MolIntegrator::split || scene.physics.elastic() || !(limit > 0.0)) return 0.0;
+  const double ssp_cfl = ssp_table(resolve_ssp_table(scene)).ssp_coefficient * scene.rod.cfl;
+  return limit < ssp_cfl ? limit : 0.0;
+}
+
 SspTable ssp_table(const std::string& name) {
   SspTable t;
   if (name == "ssprk104") t = ssprk104();

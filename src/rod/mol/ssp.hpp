@@ -35,6 +35,10 @@ SspTable ssp_table(const std::string& name);
 // limited by solver.mol_split_cfl, whose steps are too short for SSPRK(10,4)'s larger one;
 // ssprk104 otherwise, split on an elastic scene too, where nothing relaxes).
 std::string resolve_ssp_table(const Scene& scene);
+// The Courant number c_max h / dx at which split's step is limited while cells flow
+// (solver.mol_split_cfl), or 0 when nothing limits it: another integrator, an elastic scene,
+// mol_split_cfl = 0, or a limit at or above the SSP step C_ssp rod.cfl.
+double split_cfl_limit(const Scene& scene);
 const std::vector<std::string>& ssp_table_names();
 
 }  // namespace smawave::mol

@@ -4,6 +4,7 @@
 
 #include "smawave/core/error.hpp"
 #include "smawave/rod/registry.hpp"
+#include "ssp.hpp"
 #include "stepper_base.hpp"
 
 namespace smawave::mol {
@@ -16,8 +17,7 @@ long step_budget(const RodSystem& sys) {
   // n rod.cfl / mol_split_cfl while cells flow); the error-controlled ones legitimately take
   // 10-30 n at tight tolerances on a step load (docs/perf/mol.md).
   const MolIntegrator integ = sys.scene().solver.mol_integrator;
-  const double split_cfl = sys.scene().solver.mol_split_cfl;
-  if (integ == MolIntegrator::split && split_cfl > 0.0 && split_cfl < sys.cfl()) n *= sys.cfl() / split_cfl;
+  if (const double limit = split_cfl_limit(sys.scene()); limit > 0.0 && limit < sys.cfl()) n *= sys.cfl() / limit;
   const double factor = mol_integrator_entry(integ).traits.fixed_step ? 20.0 : 100.0;
   return std::max(5000L, static_cast<long>(factor * n));
 }

@@ -33,6 +33,7 @@ class FixedStep final : public Base {
   FixedStep(RodSystem& sys, SUNContext ctx, N_Vector y0, Mode mode)
       : Base(sys, ctx, mode == Mode::ssp ? "ssp" : mode == Mode::split ? "split" : "local"),
         split_(mode == Mode::split), local_(mode == Mode::local && sys.layout().inelastic()),
+        split_limit_(split_ ? split_cfl_limit(sys.scene()) : 0.0),
         table_(ssp_table(resolve_ssp_table(sys.scene()))), ycur_(fast_vector(sys.layout().size(), ctx)),
         yprev_(fast_vector(sys.layout().size(), ctx)) {
     const Scene& sc = sys.scene();
@@ -204,18 +205,17 @@ class FixedStep final : public Base {
   }
 
  private:
-  // The SSP step C_ssp rod.cfl dx / c_max; split's at most solver.mol_split_cfl dx / c_max while
-  // the last relaxation found flowing cells (its splitting error grows with the time between two
-  // relaxations, not with the stiffness: docs/mol.md, "split on flowing material").
+  // The SSP step C_ssp rod.cfl dx / c_max; split's split_limit_ dx / c_max (below the SSP step,
+  // split_cfl_limit) while the last relaxation found flowing cells (its splitting error grows with
+  // the time between two relaxations, not with the stiffness: docs/mol.md, "split on flowing
+  // material").
   double step_size() {
     const double c = sys_.current_max_speed(ycur_.data());
-    const double h = table_.table().ssp_coefficient * sys_.cfl() * sys_.dx() / c;
-    const double split_cfl = sys_.scene().solver.mol_split_cfl;
-    if (!(split_ && flowing_ && split_cfl > 0.0)) return h;
-    const double hs = split_cfl * sys_.dx() / c;
-    if (hs >= h) return h;
-    ++split_limited_;
-    return hs;
+    if (flowing_ && split_limit_ > 0.0) {
+      ++split_limited_;
+      return split_limit_ * sys_.dx() / c;
+    }
+    return table_.table().ssp_coefficient * sys_.cfl() * sys_.dx() / c;
   }
   void wave_step(double h) {
     void* m = mem_.get();
@@ -274,6 +274,7 @@ class FixedStep final : public Base {
   }
 
   bool split_, local_;
+  double split_limit_;      // split: split_cfl_limit(scene), 0 = no limit
   bool flowing_ = false;    // split: the last relaxation found a flowing cell
   long split_limited_ = 0;  // split: steps limited by solver.mol_split_cfl
   double h_now_ = 0.0;
