@@ -38,15 +38,6 @@ Model1D::Model1D(const MaterialParams& p, const Physics& phys) : p_(p), phys_(ph
   nominal_ = thresholds(std::abs(p_.nominal_strain_rate));
 }
 
-double Model1D::n(const State1D& y) const noexcept {
-  return std::clamp(std::abs(y.eps_tr) / p_.eps_m, 0.0, 1.0);
-}
-
-double Model1D::modulus(const State1D& y) const noexcept {
-  const double nn = n(y);
-  return (1.0 - nn) * p_.E_A + nn * p_.E_M;
-}
-
 Thresholds Model1D::thresholds(double strain_rate) const noexcept {
   double fs = 1.0, ff = 1.0, fy = 1.0;
   if (phys_.rate_dependence) {
@@ -65,39 +56,6 @@ Thresholds Model1D::thresholds(double strain_rate) const noexcept {
   th.sigma_f = p_.sigma_f0_tr * ff * (1.0 + m2 * dT);
   th.sigma_y = p_.sigma_y0_p * fy;
   return th;
-}
-
-Thresholds Model1D::thresholds_for(double eps_dot) const noexcept {
-  return p_.rate_source == RateSource::local ? thresholds(eps_dot) : nominal_;
-}
-
-double Model1D::F_tr(const State1D& y, const Thresholds& th) const noexcept {
-  const double nn = n(y);
-  return std::abs(y.stress - y.a) - ((1.0 - nn) * th.sigma_s + nn * th.sigma_f);
-}
-
-double Model1D::F_p(const State1D& y, const Thresholds& th) const noexcept {
-  return std::abs(y.stress - y.b) - th.sigma_y - y.R;
-}
-
-Flow Model1D::flow_tr(const State1D& y, const Thresholds& th) const noexcept {
-  Flow f;
-  f.dir = sgn(y.stress - y.a);
-  f.F = F_tr(y, th);
-  if (!phys_.transformation) return f;
-  // Saturation: at n = 1 the flow may not increase |eps_tr| (docs/model.md: n confined to [0,1]).
-  if (std::abs(y.eps_tr) >= p_.eps_m && f.dir * y.eps_tr > 0.0) return f;
-  overstress(f.F, p_.Z1, p_.n1, p_.rate_ref, f.lambda, f.dlambda_dF);
-  return f;
-}
-
-Flow Model1D::flow_p(const State1D& y, const Thresholds& th) const noexcept {
-  Flow f;
-  f.dir = sgn(y.stress - y.b);
-  f.F = F_p(y, th);
-  if (!phys_.plasticity) return f;
-  overstress(f.F, p_.Z2, p_.n2, p_.rate_ref, f.lambda, f.dlambda_dF);
-  return f;
 }
 
 bool Model1D::elastic(const State1D& y, double eps_dot) const noexcept {

@@ -10,6 +10,7 @@
 //   R_dot      = m (R1 - R) |eps_p_dot|                            eq. (33)
 // with F_tr = |sigma - a| - sigma_s(n), n = |eps_tr| / eps_m in [0, 1], and
 //      F_p  = |sigma - b| - sigma_y - R. See docs/model.md for every reading of the paper.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string_view>
@@ -125,6 +126,49 @@ inline void Model1D::overstress(double F, double Z, double nexp, double rate_ref
   else xn1 = std::pow(x, nexp - 1.0);
   lambda = rate_ref * xn1 * x;
   dlambda_dF = rate_ref * nexp * xn1 / Z;
+}
+
+// The small evaluations every integrator and the rods call per point and step, inline.
+inline double Model1D::n(const State1D& y) const noexcept {
+  return std::clamp(std::abs(y.eps_tr) / p_.eps_m, 0.0, 1.0);
+}
+
+inline double Model1D::modulus(const State1D& y) const noexcept {
+  const double nn = n(y);
+  return (1.0 - nn) * p_.E_A + nn * p_.E_M;
+}
+
+inline Thresholds Model1D::thresholds_for(double eps_dot) const noexcept {
+  return p_.rate_source == RateSource::local ? thresholds(eps_dot) : nominal_;
+}
+
+inline double Model1D::F_tr(const State1D& y, const Thresholds& th) const noexcept {
+  const double nn = n(y);
+  return std::abs(y.stress - y.a) - ((1.0 - nn) * th.sigma_s + nn * th.sigma_f);
+}
+
+inline double Model1D::F_p(const State1D& y, const Thresholds& th) const noexcept {
+  return std::abs(y.stress - y.b) - th.sigma_y - y.R;
+}
+
+inline Flow Model1D::flow_tr(const State1D& y, const Thresholds& th) const noexcept {
+  Flow f;
+  f.dir = y.stress - y.a < 0.0 ? -1.0 : 1.0;
+  f.F = F_tr(y, th);
+  if (!phys_.transformation) return f;
+  // Saturation: at n = 1 the flow may not increase |eps_tr| (docs/model.md: n confined to [0,1]).
+  if (std::abs(y.eps_tr) >= p_.eps_m && f.dir * y.eps_tr > 0.0) return f;
+  overstress(f.F, p_.Z1, p_.n1, p_.rate_ref, f.lambda, f.dlambda_dF);
+  return f;
+}
+
+inline Flow Model1D::flow_p(const State1D& y, const Thresholds& th) const noexcept {
+  Flow f;
+  f.dir = y.stress - y.b < 0.0 ? -1.0 : 1.0;
+  f.F = F_p(y, th);
+  if (!phys_.plasticity) return f;
+  overstress(f.F, p_.Z2, p_.n2, p_.rate_ref, f.lambda, f.dlambda_dF);
+  return f;
 }
 
 inline bool Model1D::elastic_step(State1D& y, double eps_dot, double dt,

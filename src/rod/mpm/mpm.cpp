@@ -134,7 +134,9 @@ struct PointLaw {
     D_prev[p] = D;
     H_prev[p] = H;
     P.sigma[p] = y.stress;
-    E_max = std::max(E_max, model.modulus(y));
+    // The modulus depends on eps_tr only: every point's initial modulus is in E_max (all start
+    // alike), so only a point whose eps_tr moved can raise it.
+    if (y.eps_tr != etr) E_max = std::max(E_max, model.modulus(y));
   }
 };
 
