@@ -143,7 +143,10 @@ class Kernel {
     std::fill_n(G_.p.begin(), nn, 0.0);
     std::fill_n(G_.f.begin(), nn, 0.0);
     const bool usf = order_ == Update::usf;
-    particles_to_grid(nn, usf, load);
+    if (usf)
+      particles_to_grid<true>(nn, load);
+    else
+      particles_to_grid<false>(nn, load);
     if (usf) {
       update_stress<false>(G_.v.data(), dt, law);
       add_internal_force();
@@ -156,7 +159,17 @@ class Kernel {
     // The updated momenta are re-mapped for MUSL's strain rate and, with tracked domains, for
     // the corner velocities of every update order.
     const bool remap = musl || Shape::domains;
-    grid_to_particles(nn, dt, remap, rep);
+    // With tracked domains the corners re-derive every centre and the extents after G2P, so
+    // G2P's positions are dead, except with a velocity end, whose constraint of the re-mapped
+    // velocities reads the end position and the extent in between.
+    const bool positions = !Shape::domains || load.velocity;
+    if (pic_ > 0.0) {
+      if (positions) grid_to_particles<true, true>(nn, dt, remap, rep);
+      else grid_to_particles<false, true>(nn, dt, remap, rep);
+    } else {
+      if (positions) grid_to_particles<true, false>(nn, dt, remap, rep);
+      else grid_to_particles<false, false>(nn, dt, remap, rep);
+    }
     double* gv = G_.v.data();
     if (remap) {
       const double* gm = G_.m.data();
@@ -215,7 +228,8 @@ class Kernel {
 
   // P2G: weights at the positions of the start of the step; mass, momentum (and, except
   // for USF, the internal force with the stress of the start of the step); the grid velocity.
-  void particles_to_grid(std::size_t nn, bool usf, const EndLoad& load) {
+  template <bool Usf>
+  void particles_to_grid(std::size_t nn, const EndLoad& load) {
     const std::size_t n = P_.size();
     double* gm = G_.m.data();
     double* gp = G_.p.data();
@@ -234,7 +248,7 @@ class Kernel {
       for (int k = 0; k < K; ++k) {
         gm[i0 + k] += mp * w[k];
         gp[i0 + k] += mv * w[k];
-        if (!usf) gf[i0 + k] += vs * g[k];
+        if constexpr (!Usf) gf[i0 + k] += vs * g[k];
       }
       if (mass_extra != 0.0) gm[i0 + 1] += mp * mass_extra;
     }
@@ -276,8 +290,10 @@ class Kernel {
     }
   }
 
-  // G2P: the particles' velocities (FLIP, with a PIC fraction) and positions; with remap the
-  // updated momenta go back to the grid with the same weights.
+  // G2P: the particles' velocities (FLIP, with a PIC fraction) and, with Positions, positions
+  // and extents; with remap the updated momenta go back to the grid with the same weights.
+  // Pic: pic_ > 0 (FLIP otherwise, without the PIC velocity sum).
+  template <bool Positions, bool Pic>
   void grid_to_particles(std::size_t nn, double dt, bool remap, StepReport& rep) {
     const std::size_t n = P_.size();
     double* gp = G_.p.data();
@@ -292,23 +308,29 @@ class Kernel {
       double dv = 0.0, vx = 0.0;
       for (int k = 0; k < K; ++k) {
         dv += w[k] * (gvL[i0 + k] - gv[i0 + k]);
-        vx += w[k] * gvL[i0 + k];
+        if constexpr (Positions || Pic) vx += w[k] * gvL[i0 + k];
       }
-      const double vp = pic > 0.0 ? (1.0 - pic) * (P_.v[p] + dv) + pic * vx : P_.v[p] + dv;
+      double vp;
+      if constexpr (Pic) vp = (1.0 - pic) * (P_.v[p] + dv) + pic * vx;
+      else vp = P_.v[p] + dv;
       P_.v[p] = vp;
-      const double xp = P_.x[p] + dt * vx;
-      P_.x[p] = xp;
       if (remap) {
         const double mv = P_.m[p] * vp;
         for (int k = 0; k < K; ++k) gp[i0 + k] += mv * w[k];
       }
       vmax = std::max(vmax, std::abs(vp));
-      xmin = std::min(xmin, xp);
-      xmax = std::max(xmax, xp + P_.l[p]);
+      if constexpr (Positions) {
+        const double xp = P_.x[p] + dt * vx;
+        P_.x[p] = xp;
+        xmin = std::min(xmin, xp);
+        xmax = std::max(xmax, xp + P_.l[p]);
+      }
     }
     rep.v_max = vmax;
-    x_min_ = xmin;
-    x_max_ = xmax;
+    if constexpr (Positions) {
+      x_min_ = xmin;
+      x_max_ = xmax;
+    }
   }
 
   // Strain rate sum_i g_ip v_i from the grid velocities gv, then the constitutive update, the
