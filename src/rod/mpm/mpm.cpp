@@ -92,20 +92,25 @@ struct PointLaw {
   std::vector<PointHint*> queue_h{};
   std::vector<double> queue_rate{}, queue_etr{}, queue_ep{};
   std::vector<std::size_t> queue_p{};
+  // Small enough to inline into the kernel's stress pass (the queueing is out of line).
   void operator()(std::size_t p, double eps_dot, double dt) {
-    State1D& y = state[p];
-    if (batch) {
-      queue_p.push_back(p);
-      queue_y.push_back(&y);
-      queue_h.push_back(&hint[p]);
-      queue_rate.push_back(eps_dot);
-      queue_etr.push_back(y.eps_tr);
-      queue_ep.push_back(y.eps_p);
+    if (batch) [[unlikely]] {
+      enqueue(p, eps_dot);
       return;
     }
+    State1D& y = state[p];
     const double etr = y.eps_tr, ep = y.eps_p;
     integ.advance(y, eps_dot, dt, &hint[p]);
     record(p, eps_dot, dt, etr, ep);
+  }
+  [[gnu::noinline]] void enqueue(std::size_t p, double eps_dot) {
+    State1D& y = state[p];
+    queue_p.push_back(p);
+    queue_y.push_back(&y);
+    queue_h.push_back(&hint[p]);
+    queue_rate.push_back(eps_dot);
+    queue_etr.push_back(y.eps_tr);
+    queue_ep.push_back(y.eps_p);
   }
   void finish(double dt) {
     if (queue_p.empty()) return;
