@@ -111,6 +111,11 @@ void add_mpm_keys(std::vector<Key>& k) {
                      [](S& s) -> double& { return s.solver.mpm_viscosity_linear; }, 1.0, nonnegative));
   k.push_back(number("solver", "mpm_viscosity_quadratic", "-, quadratic artificial viscosity c_Q of the MPM rod",
                      [](S& s) -> double& { return s.solver.mpm_viscosity_quadratic; }, 1.0, nonnegative));
+  k.push_back(number("solver", "mpm_hourglass",
+                     "-, hourglass control of the MPM GIMP domains (MUSL): fraction of the corner shift that evens out "
+                     "neighbouring particle stresses beyond the local gradient; 0 = off",
+                     [](S& s) -> double& { return s.solver.mpm_hourglass; }, 1.0,
+                     [](double v) { return v >= 0.0 && v <= 0.75 ? std::string{} : std::string{"must be in [0, 0.75] (stable below 0.75)"}; }));
   k.push_back(number("solver", "mpm_viscosity_extrema", "-, extra linear viscosity c_E of the MPM rod, only next to a local extremum of the grid velocity (ringing)",
                      [](S& s) -> double& { return s.solver.mpm_viscosity_extrema; }, 1.0, nonnegative));
   k.push_back(boolean("solver", "force_dt", "allow a time step above the stable limit (studies)",

@@ -212,6 +212,10 @@ void validate_path_and_solvers(const Scene& s, const Origins& o, const Fail& fai
     if (s.solver.mpm_shape == MpmShape::gimp && r.particles_per_cell < 2)
       fail("rod.particles_per_cell", r.particles_per_cell,
            "GIMP (solver.mpm_shape) needs at least 2 particles per cell (particle size <= cell size / 2)");
+    if (s.solver.mpm_hourglass > 0.0 &&
+        (s.solver.mpm_shape != MpmShape::gimp || s.solver.mpm_update != MpmUpdate::musl))
+      fail("solver.mpm_hourglass", s.solver.mpm_hourglass,
+           "needs solver.mpm_shape = \"gimp\" and solver.mpm_update = \"musl\" (it moves the GIMP domain corners)");
     if (s.solver.mpm_traction_layers > r.cells)
       fail("solver.mpm_traction_layers", s.solver.mpm_traction_layers,
            fmt::format("must be at most rod.cells = {}", r.cells));

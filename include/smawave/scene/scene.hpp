@@ -70,6 +70,10 @@ struct SolverOptions {
   double mpm_viscosity_linear = 0.1;          // c_L
   double mpm_viscosity_quadratic = 0.0;       // c_Q
   double mpm_viscosity_extrema = 0.5;         // c_E: extra linear viscosity next to a local extremum of the grid velocity (ringing; docs/mpm.md)
+  // Hourglass control of the GIMP domains (MUSL): each inner domain corner moves by this
+  // fraction of the shift that evens out the two particles' stresses beyond the local stress
+  // gradient; 0 = off. docs/mpm.md, "Odd-even mode".
+  double mpm_hourglass = 0.0;
   bool force_dt = false;                      // allow a step above the stable limit (studies)
   double dt = 0.0;                            // s; 0 = from CFL
   // MOL variants

@@ -148,7 +148,7 @@ class Kernel {
     else
       particles_to_grid<false>(nn, load);
     if (usf) {
-      update_stress<false>(G_.v.data(), dt, law);
+      update_stress<false, false>(G_.v.data(), dt, law);
       add_internal_force();
     }
     StepReport rep;
@@ -184,9 +184,13 @@ class Kernel {
     // squared, force ~ its overlap) v^L is large, and the end corner would take its share of it.
     // For MUSL the corners move in the stress pass (the same velocities, one pass fewer).
     if (order_ == Update::usl) {
-      update_stress<false>(G_.vL.data(), dt, law);
+      update_stress<false, false>(G_.vL.data(), dt, law);
     } else if (musl) {
-      update_stress<Shape::domains>(gv, dt, law);
+      // Hourglass control needs the tracked domains (checked at load).
+      if (Shape::domains && hg_ > 0.0)
+        update_stress<Shape::domains, Shape::domains>(gv, dt, law);
+      else
+        update_stress<Shape::domains, false>(gv, dt, law);
     }
     if constexpr (Shape::domains)
       if (!musl) move_corners(gv, dt);
@@ -211,6 +215,9 @@ class Kernel {
   // Particle velocity update v_p <- (1 - a) (v_p + sum w dv) + a sum w v^L: a = 0 is FLIP
   // (eq. 57), a = 1 is PIC (strongly dissipative); a small a damps particle-level noise.
   void set_pic_fraction(double a) noexcept { pic_ = a; }
+
+  // Hourglass control of the tracked domains (MUSL): see corner_shifts(). 0 = off.
+  void set_hourglass(double hg) noexcept { hg_ = hg; }
 
   // Strain rate (chosen measure) of the last step, per particle.
   const std::vector<double>& rates() const noexcept { return rate_; }
@@ -337,29 +344,20 @@ class Kernel {
   // artificial viscosity and the particle's volume and half-length.
   // With Corners (tracked domains, MUSL: gv is also the corners' velocity), each particle's
   // right corner moves in the same pass and the particle is re-derived from its corners after
-  // its update (move_corners() otherwise).
-  template <bool Corners, class Law>
+  // its update (move_corners() otherwise). Hg (with Corners): the hourglass corner shifts.
+  template <bool Corners, bool Hg, class Law>
   void update_stress(const double* gv, double dt, Law& law) {
     const std::size_t n = P_.size();
     const std::size_t nn = G_.size();
-    if (cE_ > 0.0) {
-      // Local extrema of the grid velocity, above round-off of the largest velocity jump.
-      extremum_.resize(nn);
-      double dmax = 0.0;
-      for (std::size_t i = 1; i < nn; ++i) dmax = std::max(dmax, std::abs(gv[i] - gv[i - 1]));
-      const double tol = 1e-3 * dmax;
-      extremum_[0] = 0;
-      extremum_[nn - 1] = 0;
-      for (std::size_t i = 1; i + 1 < nn; ++i) {
-        const double a = gv[i] - gv[i - 1], b = gv[i + 1] - gv[i];
-        extremum_[i] = (a * b < 0.0) & (std::min(std::abs(a), std::abs(b)) > tol);
-      }
-    }
+    if (cE_ > 0.0) mark_extrema(gv, nn);
     const unsigned char* ext = extremum_.data();
     // q V_p = m_p h (c C + c_Q h |d|) d: no division by the volume.
     const double hC = G_.h * C_, hhQ = G_.h * G_.h * cQ_;
     const std::size_t last = nn - 2;
     double c_next = 0.0, xmin = 0.0, xmax = 0.0;
+    constexpr bool hg = Corners && Hg;
+    if constexpr (hg) corner_shifts();
+    const double* shift = shift_.data();
     if constexpr (Corners) {
       c_next = move_corner(corner_[0], gv, dt, last);
       corner_[0] = c_next;
@@ -371,9 +369,18 @@ class Kernel {
       const int i0 = i0_[p];
       double d = 0.0;  // dv/dx
       for (int k = 0; k < K; ++k) d += g[k] * gv[i0 + k];
-      const double e = ref_strain_ ? d * (P_.V[p] * inv_V0_[p]) : d;  // measure handed on
+      double dd = d, dh = 0.0, s0 = 0.0;  // dv/dx of the domain, with the hourglass corner shifts
+      if constexpr (hg) {
+        dh = (shift[p + 1] - shift[p]) / (2.0 * P_.l[p] * dt);
+        dd = d + dh;
+        s0 = P_.sigma[p];
+      }
+      const double e = ref_strain_ ? dd * (P_.V[p] * inv_V0_[p]) : dd;  // measure handed on
       rate_[p] = e;
       law(p, e, dt);
+      // The stress power the shifts take (trapezoidal in the stress; a batched law updates the
+      // stress after the pass: the start stress then).
+      if constexpr (hg) visc_work_ -= 0.5 * (s0 + P_.sigma[p]) * P_.V[p] * dh * dt;
       P_.eps[p] += e * dt;
       if (visc_) {
         // q = rho h (c_L C + c_Q h |d|) d: resists extension and compression alike (the fronts
@@ -390,7 +397,8 @@ class Kernel {
       }
       if constexpr (Corners) {
         const double a = c_next;
-        const double b = move_corner(corner_[p + 1], gv, dt, last);
+        double b = move_corner(corner_[p + 1], gv, dt, last);
+        if constexpr (hg) b += shift[p + 1];
         corner_[p + 1] = b;
         c_next = b;
         const double xp = 0.5 * (a + b);
@@ -412,9 +420,47 @@ class Kernel {
     if constexpr (requires { law.finish(dt); }) law.finish(dt);  // a batched law's solve
   }
 
+  // c_E: the local extrema of the grid velocity gv, above round-off of the largest velocity jump.
+  void mark_extrema(const double* gv, std::size_t nn) {
+    extremum_.resize(nn);
+    double dmax = 0.0;
+    for (std::size_t i = 1; i < nn; ++i) dmax = std::max(dmax, std::abs(gv[i] - gv[i - 1]));
+    const double tol = 1e-3 * dmax;
+    extremum_[0] = 0;
+    extremum_[nn - 1] = 0;
+    for (std::size_t i = 1; i + 1 < nn; ++i) {
+      const double a = gv[i] - gv[i - 1], b = gv[i + 1] - gv[i];
+      extremum_[i] = (a * b < 0.0) & (std::min(std::abs(a), std::abs(b)) > tol);
+    }
+  }
+
+  // Hourglass control of the tracked domains. A stress difference between two neighbouring
+  // particles whose shared corner lies inside a cell is invisible to the grid (both have the same
+  // weight gradients there), so nothing evens it out: behind a composite shock the two particles
+  // of a cell keep different strains (the odd-even mode, docs/mpm.md). Each inner corner c (between
+  // particles c - 1 and c) is shifted by hg times the displacement that would even out their
+  // stresses with the stiffest modulus E = rho C^2, using the stress jump minus the local mean
+  // gradient (s_{c+1} - s_{c-2}) / 3, so that a linear stress field is left alone; the two corners
+  // next to the ends use the plain jump. The shifts enter the strain rates handed to the points
+  // (the domains and the strains stay consistent) and the stress power they take is counted as
+  // dissipated with the viscosity's. The odd-even mode decays by 1 - (8/3) hg E_t / E per step.
+  void corner_shifts() {
+    const std::size_t n = P_.size();
+    shift_.assign(n + 1, 0.0);
+    const double* s = P_.sigma.data();
+    const double E = P_.m[0] * inv_V0_[0] * C_ * C_;
+    for (std::size_t c = 1; c < n; ++c) {
+      double jump = s[c] - s[c - 1];
+      if (c >= 2 && c + 1 < n) jump -= (s[c + 1] - s[c - 2]) / 3.0;
+      const double k = E / (2.0 * P_.l[c - 1]) + E / (2.0 * P_.l[c]);
+      shift_[c] = hg_ * jump / k;
+    }
+  }
+
   // A corner c moved with the hat-interpolated grid velocity gv; a corner outside the grid (an
   // unstable run, caught at the next step) holds still.
-  double move_corner(double c, const double* gv, double dt, std::size_t last) const noexcept {
+  [[gnu::always_inline]] double move_corner(double c, const double* gv, double dt,
+                                            std::size_t last) const noexcept {
     const double s = c * G_.inv_h;
     if (!(s >= 0.0 && s < static_cast<double>(last))) [[unlikely]]
       return c;
@@ -508,6 +554,8 @@ class Kernel {
   bool visc_ = false;
   double cL_ = 0.0, cQ_ = 0.0, cE_ = 0.0, C_ = 0.0, visc_work_ = 0.0;
   std::vector<unsigned char> extremum_;  // per grid node (c_E > 0 only)
+  double hg_ = 0.0;                // hourglass control (tracked domains, MUSL): fraction of the shift
+  std::vector<double> shift_;      // per corner, m (hg_ > 0 only)
   double pic_ = 0.0;       // PIC fraction of the particle velocity update (0: FLIP)
   double max_end_ = 0.0;  // m, the loaded end beyond this: SolverError
   double x_min_ = 0.0, x_max_ = 0.0;  // m, smallest centre and largest right edge, last step

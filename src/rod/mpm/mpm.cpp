@@ -92,8 +92,9 @@ struct PointLaw {
   std::vector<PointHint*> queue_h{};
   std::vector<double> queue_rate{}, queue_etr{}, queue_ep{};
   std::vector<std::size_t> queue_p{};
-  // Small enough to inline into the kernel's stress pass (the queueing is out of line).
-  void operator()(std::size_t p, double eps_dot, double dt) {
+  // Inlined into the kernel's stress pass (the queueing is out of line): a call per point cost
+  // ~20 instructions of register saves (callgrind, Fig. 10 at 500 cells).
+  [[gnu::always_inline]] void operator()(std::size_t p, double eps_dot, double dt) {
     if (batch) [[unlikely]] {
       enqueue(p, eps_dot);
       return;
@@ -282,6 +283,7 @@ class MpmRun {
                 field_due_.every_step() ? static_cast<std::size_t>(steps_est_) + events_.size()
                                         : field_due_.times().size() + 1) {
     kernel_.set_pic_fraction(s.solver.mpm_pic);
+    kernel_.set_hourglass(s.solver.mpm_hourglass);
     kernel_.set_viscosity(rule_.cL, rule_.cQ, units::bar_speed(E_stiff, s.rod.density), rule_.cE);
     for (double t : s.output.profile_times)
       if (t >= 0.0 && t <= T_ * (1.0 + 1e-12)) prof_t_.push_back(std::min(t, T_));

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "smawave/core/result.hpp"
 #include "smawave/scene/scene.hpp"
@@ -56,6 +57,14 @@ inline double mean_stress(const GaugeSeries& g, double t0, double t1) {
       ++n;
     }
   return n ? s / n : std::nan("");
+}
+
+// Speed of the composite shock (or of a martensite elastic front in its place) in a wave list;
+// NaN when there is none.
+inline double composite_speed_of(const std::vector<Wave>& waves) {
+  for (const auto& w : waves)
+    if (w.kind == "composite" || w.kind == "martensite_elastic") return w.speed;
+  return std::nan("");
 }
 
 }  // namespace smawave::test

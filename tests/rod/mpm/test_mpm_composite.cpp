@@ -13,6 +13,7 @@
 #include "smawave/analysis/fronts.hpp"
 #include "smawave/io/case.hpp"
 #include "smawave/rod/run.hpp"
+#include "mpm_test_util.hpp"
 
 using namespace smawave;
 
@@ -22,10 +23,8 @@ double composite_speed(const std::vector<std::string>& sets) {
   auto lc = io::load_case(std::string(SMAWAVE_SOURCE_DIR) + "/cases/verify_rate_independent.toml", sets);
   lc.scene.output.plots = false;
   const RodResult r = run_rod(lc.scene);
-  const auto waves = lc.scene.solver.rod == RodSolver::reference ? r.exact_waves : measure_waves(r.xt, lc.scene);
-  for (const auto& w : waves)
-    if (w.kind == "composite" || w.kind == "martensite_elastic") return w.speed;
-  return std::nan("");
+  return test::composite_speed_of(lc.scene.solver.rod == RodSolver::reference ? r.exact_waves
+                                                                             : measure_waves(r.xt, lc.scene));
 }
 
 }  // namespace

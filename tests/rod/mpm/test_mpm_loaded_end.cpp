@@ -57,6 +57,15 @@ BOOST_AUTO_TEST_CASE(the_last_cell_carries_the_traction_in_compression_and_tensi
   BOOST_TEST(end_error("fig15_compression", 2000) < 0.05);
 }
 
+BOOST_AUTO_TEST_CASE(hourglass_control_evens_out_the_last_cell_of_a_rate_dependent_scene) {
+  // Fig. 17 (compression, 500 1/s): the two particles of the last cell are 6.8% apart from the
+  // load with the defaults (the odd-even mode, docs/mpm.md); the hourglass control evens them out.
+  const double plain = end_error("fig17_rate_500", 2000);
+  const double hg = end_error("fig17_rate_500", 2000, {"solver.mpm_hourglass=0.35"});
+  BOOST_TEST(plain > 0.04);
+  BOOST_TEST(hg < 0.02);
+}
+
 BOOST_AUTO_TEST_CASE(the_layer_traction_leaves_a_boundary_layer) {
   // What the test above would see with eq. (48) over one cell layer: the last particle reads a
   // fraction of the load.
