@@ -1,47 +1,30 @@
 // The registries of the rod families (include/smawave/rod/registry.hpp). Names are listed in
-// the order `smawave keys` prints them.
+// the order `smawave keys` prints them. The tables with a make or kernel column live with what
+// they make: the MOL integrators in src/rod/mol/steppers.cpp, the limiters in
+// src/rod/mol/rod_system.cpp, the MPM shapes in src/rod/mpm/mpm.cpp.
 #include "smawave/rod/registry.hpp"
 
 namespace smawave {
 
 namespace {
-using P = SundialsPackage;
-// {id, name, {fixed_step, implicit, package, uses_point_integrator}}
-constexpr MolIntegratorEntry kMolIntegrators[] = {
-    {MolIntegrator::erk, "erk", {false, false, P::arkode, false}},
-    {MolIntegrator::imex, "imex", {false, true, P::arkode, false}},
-    {MolIntegrator::mri, "mri", {false, true, P::arkode, false}},
-    {MolIntegrator::bdf, "bdf", {false, true, P::cvode, false}},
-    {MolIntegrator::ssp, "ssp", {true, false, P::none, false}},
-    {MolIntegrator::split, "split", {true, true, P::none, true}},
-    {MolIntegrator::local, "local", {true, true, P::none, true}},
-};
 constexpr NamedChoice<MolScheme> kSchemes[] = {{MolScheme::godunov, "godunov"}, {MolScheme::muscl, "muscl"}};
-constexpr NamedChoice<MolLimiter> kLimiters[] = {
-    {MolLimiter::minmod, "minmod"},     {MolLimiter::mc, "mc"},         {MolLimiter::vanleer, "vanleer"},
-    {MolLimiter::superbee, "superbee"}, {MolLimiter::hybrid, "hybrid"}, {MolLimiter::automatic, "auto"}};
 constexpr NamedChoice<MolSsp> kSsp[] = {
     {MolSsp::automatic, "auto"}, {MolSsp::ssprk104, "ssprk104"}, {MolSsp::ssprk33, "ssprk33"}};
 constexpr NamedChoice<MpmUpdate> kUpdates[] = {
     {MpmUpdate::usl, "usl"}, {MpmUpdate::usf, "usf"}, {MpmUpdate::musl, "musl"}};
-constexpr NamedChoice<MpmShape> kShapes[] = {
-    {MpmShape::linear, "linear"}, {MpmShape::gimp, "gimp"}, {MpmShape::bspline2, "bspline2"}};
 constexpr NamedChoice<MpmTraction> kTractions[] = {
     {MpmTraction::surface, "surface"}, {MpmTraction::layers, "layers"}, {MpmTraction::boundary_node, "boundary_node"}};
 constexpr NamedChoice<MpmStrain> kStrains[] = {{MpmStrain::reference, "reference"}, {MpmStrain::current, "current"}};
 }  // namespace
 
-std::span<const MolIntegratorEntry> mol_integrators() { return kMolIntegrators; }
 const MolIntegratorEntry& mol_integrator_entry(MolIntegrator id) { return entry_of(mol_integrators(), id); }
 const std::vector<std::string>& mol_integrator_names() {
   static const std::vector<std::string> names = names_of(mol_integrators());
   return names;
 }
 std::span<const NamedChoice<MolScheme>> mol_schemes() { return kSchemes; }
-std::span<const NamedChoice<MolLimiter>> mol_limiters() { return kLimiters; }
 std::span<const NamedChoice<MolSsp>> mol_ssp_tables() { return kSsp; }
 std::span<const NamedChoice<MpmUpdate>> mpm_updates() { return kUpdates; }
-std::span<const NamedChoice<MpmShape>> mpm_shapes() { return kShapes; }
 std::span<const NamedChoice<MpmTraction>> mpm_tractions() { return kTractions; }
 std::span<const NamedChoice<MpmStrain>> mpm_strains() { return kStrains; }
 

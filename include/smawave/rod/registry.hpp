@@ -3,12 +3,24 @@
 // integrators with their traits, and the names of the MOL and MPM variants. Each table is the one
 // place its names are spelled: the case schema's choices (src/config), --help, `smawave keys`,
 // the studies and the tests read it. The enums are declared with the scene (scene/scene.hpp).
+#include <memory>
 #include <span>
 #include <string>
 
+#include <sundials/sundials_nvector.h>  // N_Vector, SUNContext: the MOL steppers' factory arguments
+
+#include "smawave/core/fields.hpp"
 #include "smawave/core/registry.hpp"
+#include "smawave/core/result.hpp"
 #include "smawave/point/integrator.hpp"
 #include "smawave/scene/scene.hpp"
+
+// The rod layer's own types behind the make and kernel columns (src/rod/mol, src/rod/mpm).
+namespace smawave::mol {
+class Stepper;
+class RodSystem;
+struct LimiterKernels;
+}  // namespace smawave::mol
 
 namespace smawave {
 
@@ -25,16 +37,29 @@ struct MolIntegratorEntry {
   MolIntegrator id;
   std::string_view name;
   MolIntegratorTraits traits;
+  std::unique_ptr<mol::Stepper> (*make)(mol::RodSystem& sys, SUNContext ctx, N_Vector y0);
 };
-std::span<const MolIntegratorEntry> mol_integrators();
+// A MUSCL limiter: its reconstruction kernels (null for "auto", which resolves to another entry).
+struct MolLimiterEntry {
+  MolLimiter id;
+  std::string_view name;
+  const mol::LimiterKernels* kernels;
+};
+// An MPM shape family: the whole MPM run with that shape (the kernel is a template on it).
+struct MpmShapeEntry {
+  MpmShape id;
+  std::string_view name;
+  RodResult (*run)(const Scene& scene, FieldSink* fields);
+};
+std::span<const MolIntegratorEntry> mol_integrators();  // src/rod/mol/steppers.cpp
 const MolIntegratorEntry& mol_integrator_entry(MolIntegrator id);
 const std::vector<std::string>& mol_integrator_names();
 
 std::span<const NamedChoice<MolScheme>> mol_schemes();
-std::span<const NamedChoice<MolLimiter>> mol_limiters();
+std::span<const MolLimiterEntry> mol_limiters();  // src/rod/mol/rod_system.cpp
 std::span<const NamedChoice<MolSsp>> mol_ssp_tables();
 std::span<const NamedChoice<MpmUpdate>> mpm_updates();
-std::span<const NamedChoice<MpmShape>> mpm_shapes();
+std::span<const MpmShapeEntry> mpm_shapes();  // src/rod/mpm/mpm.cpp
 std::span<const NamedChoice<MpmTraction>> mpm_tractions();
 std::span<const NamedChoice<MpmStrain>> mpm_strains();
 
@@ -51,10 +76,10 @@ std::string name_of(MpmStrain v);
 // Each enum's registry, for parse_name<Id>(name) (core/registry.hpp).
 inline std::span<const MolIntegratorEntry> registry_of(MolIntegrator) { return mol_integrators(); }
 inline std::span<const NamedChoice<MolScheme>> registry_of(MolScheme) { return mol_schemes(); }
-inline std::span<const NamedChoice<MolLimiter>> registry_of(MolLimiter) { return mol_limiters(); }
+inline std::span<const MolLimiterEntry> registry_of(MolLimiter) { return mol_limiters(); }
 inline std::span<const NamedChoice<MolSsp>> registry_of(MolSsp) { return mol_ssp_tables(); }
 inline std::span<const NamedChoice<MpmUpdate>> registry_of(MpmUpdate) { return mpm_updates(); }
-inline std::span<const NamedChoice<MpmShape>> registry_of(MpmShape) { return mpm_shapes(); }
+inline std::span<const MpmShapeEntry> registry_of(MpmShape) { return mpm_shapes(); }
 inline std::span<const NamedChoice<MpmTraction>> registry_of(MpmTraction) { return mpm_tractions(); }
 inline std::span<const NamedChoice<MpmStrain>> registry_of(MpmStrain) { return mpm_strains(); }
 

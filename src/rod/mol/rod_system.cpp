@@ -21,19 +21,9 @@ Scheme parse_scheme(const Scene& s) {
 
 // "auto" (the default): superbee on an elastic scene, van Leer as soon as a flow is switched on
 // (docs/mol.md, "Limiter").
-std::string resolved_limiter(const Scene& s) {
-  if (s.solver.mol_limiter != MolLimiter::automatic) return name_of(s.solver.mol_limiter);
-  return s.physics.elastic() ? "superbee" : "vanleer";
-}
-
-Limiter parse_limiter(const Scene& s) {
-  const std::string name = resolved_limiter(s);
-  if (name == "minmod") return Limiter::minmod;
-  if (name == "mc") return Limiter::mc;
-  if (name == "vanleer") return Limiter::vanleer;
-  if (name == "superbee") return Limiter::superbee;
-  if (name == "hybrid") return Limiter::hybrid;
-  throw InternalError("mol: a limiter without a branch: " + name);
+MolLimiter resolved_limiter(const Scene& s) {
+  if (s.solver.mol_limiter != MolLimiter::automatic) return s.solver.mol_limiter;
+  return s.physics.elastic() ? MolLimiter::superbee : MolLimiter::vanleer;
 }
 
 }  // namespace
@@ -46,7 +36,7 @@ RodSystem::RodSystem(const Scene& scene)
   if (g.cells < 2 || !(g.length > 0.0) || !(g.density > 0.0) || !(g.cfl > 0.0) || !(scene.output.end_time > 0.0))
     throw InternalError("RodSystem: the scene's rod or end time was not checked (io::load_case checks them)");
   scheme_ = parse_scheme(scene);
-  limiter_ = parse_limiter(scene);
+  limiter_ = entry_of(mol_limiters(), resolved_limiter(scene)).kernels;
   traction_ = scene.loading.kind == LoadKind::traction;
   ramp_ = scene.loading.history.ramp();
   local_rate_ = scene.material.rate_source == RateSource::local;
@@ -100,7 +90,7 @@ RodSystem::RodSystem(const Scene& scene)
 
 std::string RodSystem::method_tag() const {
   if (scheme_ == Scheme::godunov) return "godunov";
-  return "muscl-" + resolved_limiter(scene_);
+  return "muscl-" + name_of(resolved_limiter(scene_));
 }
 
 void RodSystem::set_segment(double t_begin, double t_end) {
@@ -302,40 +292,51 @@ void RodSystem::reconstruct(const double* y, double g) {
     }
     return;
   }
-  switch (limiter_) {
-    case Limiter::minmod: reconstruct_with(Minmod{}, y, g); return;
-    case Limiter::mc: reconstruct_with(Mc{}, y, g); return;
-    case Limiter::vanleer: reconstruct_with(VanLeer{}, y, g); return;
-    case Limiter::superbee: reconstruct_with(Superbee{}, y, g); return;
-    case Limiter::hybrid:
-      // Superbee where the cell and its neighbours have never flowed, van Leer where any of
-      // them carries inelastic strain (docs/mol.md, "Limiter").
-      reconstruct_with(Superbee{}, y, g);
-      if (!lay_.inelastic()) return;
-      {
-        bool prev = false, cur = has_flowed(y, 0);
-        for (int i = 0; i < N; ++i) {
-          const bool next = i + 1 < N && has_flowed(y, i + 1);
-          if (prev || cur || next) reconstruct_at(VanLeer{}, y, g, i);
-          prev = cur;
-          cur = next;
-        }
-      }
-      return;
+  (this->*limiter_->reconstruct)(y, g);
+}
+
+template <class Lim>
+void RodSystem::reconstruct_by(const double* y, double g) {
+  reconstruct_with(Lim{}, y, g);
+}
+
+template <class Lim>
+void RodSystem::fluxes_elastic_by(double g, const double* y) {
+  fluxes_elastic(Lim{}, g, y);
+}
+
+void RodSystem::reconstruct_hybrid(const double* y, double g) {
+  // Superbee where the cell and its neighbours have never flowed, van Leer where any of them
+  // carries inelastic strain (docs/mol.md, "Limiter").
+  reconstruct_with(Superbee{}, y, g);
+  if (!lay_.inelastic()) return;
+  bool prev = false, cur = has_flowed(y, 0);
+  for (int i = 0; i < lay_.cells; ++i) {
+    const bool next = i + 1 < lay_.cells && has_flowed(y, i + 1);
+    if (prev || cur || next) reconstruct_at(VanLeer{}, y, g, i);
+    prev = cur;
+    cur = next;
   }
 }
+
+namespace {
+template <class Lim>
+constexpr LimiterKernels kKernels{&RodSystem::reconstruct_by<Lim>, &RodSystem::fluxes_elastic_by<Lim>};
+// hybrid is superbee on an elastic scene: nothing has flowed.
+constexpr LimiterKernels kHybrid{&RodSystem::reconstruct_hybrid, &RodSystem::fluxes_elastic_by<Superbee>};
+// The MUSCL limiters: {id, name, kernels}; "auto" resolves to one of them (resolved_limiter).
+constexpr MolLimiterEntry kLimiters[] = {
+    {MolLimiter::minmod, "minmod", &kKernels<Minmod>},       {MolLimiter::mc, "mc", &kKernels<Mc>},
+    {MolLimiter::vanleer, "vanleer", &kKernels<VanLeer>},    {MolLimiter::superbee, "superbee", &kKernels<Superbee>},
+    {MolLimiter::hybrid, "hybrid", &kHybrid},                {MolLimiter::automatic, "auto", nullptr}};
+}  // namespace
 
 void RodSystem::fluxes(double t, const double* y) {
   const int N = lay_.cells;
   const double g = load(t);
   if (!lay_.inelastic() && scheme_ == Scheme::muscl && N >= 3) {
-    switch (limiter_) {  // hybrid is superbee on an elastic scene: nothing has flowed
-      case Limiter::minmod: fluxes_elastic(Minmod{}, g, y); return;
-      case Limiter::mc: fluxes_elastic(Mc{}, g, y); return;
-      case Limiter::vanleer: fluxes_elastic(VanLeer{}, g, y); return;
-      case Limiter::superbee:
-      case Limiter::hybrid: fluxes_elastic(Superbee{}, g, y); return;
-    }
+    (this->*limiter_->fluxes_elastic)(g, y);
+    return;
   }
   modulus_and_impedance(y);
   reconstruct(y, g);
@@ -542,3 +543,7 @@ void RodSystem::fill_atol(double* atol) const {
 }
 
 }  // namespace smawave::mol
+
+namespace smawave {
+std::span<const MolLimiterEntry> mol_limiters() { return mol::kLimiters; }
+}  // namespace smawave

@@ -34,7 +34,13 @@
 namespace smawave::mol {
 
 enum class Scheme { godunov, muscl };
-enum class Limiter { minmod, mc, vanleer, superbee, hybrid };
+class RodSystem;
+// A MUSCL limiter's two kernels, the kernels column of its registry entry (mol_limiters(),
+// rod_system.cpp): the face states of every cell, and the elastic scene's face invariants.
+struct LimiterKernels {
+  void (RodSystem::*reconstruct)(const double* y, double g);
+  void (RodSystem::*fluxes_elastic)(double g, const double* y);
+};
 
 struct Layout {
   int cells = 0;
@@ -94,6 +100,14 @@ class RodSystem {
   // Counters (for statistics): cell updates through each RHS.
   long wave_evals = 0, relax_evals = 0, jac_evals = 0;
 
+  // The limiters' kernels (LimiterKernels), one template per limiter function object; hybrid
+  // is superbee except near cells that have flowed, where it is van Leer.
+  template <class Lim>
+  void reconstruct_by(const double* y, double g);
+  template <class Lim>
+  void fluxes_elastic_by(double g, const double* y);
+  void reconstruct_hybrid(const double* y, double g);
+
  private:
   void modulus_and_impedance(const double* y);
   void reconstruct(const double* y, double g);
@@ -116,7 +130,7 @@ class RodSystem {
   Model1D model_;
   Layout lay_;
   Scheme scheme_ = Scheme::muscl;
-  Limiter limiter_ = Limiter::mc;
+  const LimiterKernels* limiter_ = nullptr;  // from the limiter's registry entry
   bool traction_ = true;
   bool ramp_ = false;
   bool local_rate_ = false;

@@ -1,4 +1,5 @@
-// The MOL steppers by name (see steppers.hpp); each family is in its own file.
+// The MOL integrators' registry with its make column, and the step budget (see steppers.hpp);
+// each family of steppers is in its own file.
 #include <algorithm>
 #include <cmath>
 
@@ -23,15 +24,33 @@ long step_budget(const RodSystem& sys) {
 }
 
 std::unique_ptr<Stepper> make_stepper(MolIntegrator id, RodSystem& sys, SUNContext ctx, N_Vector y0) {
-  switch (id) {  // one case per entry of the registry (rod/registry.cpp); -Wswitch names a missing one
-    case MolIntegrator::erk: return make_erk(sys, ctx, y0);
-    case MolIntegrator::imex: return make_imex(sys, ctx, y0);
-    case MolIntegrator::mri: return make_mri(sys, ctx, y0);
-    case MolIntegrator::bdf: return make_bdf(sys, ctx, y0);
-    case MolIntegrator::ssp: return make_fixed_step(sys, ctx, y0, Mode::ssp);
-    case MolIntegrator::split: return make_fixed_step(sys, ctx, y0, Mode::split);
-    case MolIntegrator::local: return make_fixed_step(sys, ctx, y0, Mode::local);
-  }
-  throw InternalError("make_stepper: a MOL integrator without a stepper");
+  return mol_integrator_entry(id).make(sys, ctx, y0);
 }
 }  // namespace smawave::mol
+
+namespace smawave {
+
+namespace {
+using P = SundialsPackage;
+using mol::Mode;
+using mol::RodSystem;
+template <Mode M>
+std::unique_ptr<mol::Stepper> make_fixed(RodSystem& sys, SUNContext ctx, N_Vector y0) {
+  return mol::make_fixed_step(sys, ctx, y0, M);
+}
+// The MOL integrators: {id, name, {fixed_step, implicit, package, uses_point_integrator}, make}.
+// Adding one is its entry here, its enum value (scene/scene.hpp) and its stepper's file.
+constexpr MolIntegratorEntry kMolIntegrators[] = {
+    {MolIntegrator::erk, "erk", {false, false, P::arkode, false}, mol::make_erk},
+    {MolIntegrator::imex, "imex", {false, true, P::arkode, false}, mol::make_imex},
+    {MolIntegrator::mri, "mri", {false, true, P::arkode, false}, mol::make_mri},
+    {MolIntegrator::bdf, "bdf", {false, true, P::cvode, false}, mol::make_bdf},
+    {MolIntegrator::ssp, "ssp", {true, false, P::none, false}, make_fixed<Mode::ssp>},
+    {MolIntegrator::split, "split", {true, true, P::none, true}, make_fixed<Mode::split>},
+    {MolIntegrator::local, "local", {true, true, P::none, true}, make_fixed<Mode::local>},
+};
+}  // namespace
+
+std::span<const MolIntegratorEntry> mol_integrators() { return kMolIntegrators; }
+
+}  // namespace smawave

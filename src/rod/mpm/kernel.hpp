@@ -25,11 +25,14 @@
 
 #include "shape.hpp"
 #include "smawave/core/error.hpp"
+#include "smawave/scene/scene.hpp"
 
 namespace smawave::mpm {
 
-enum class Update { usl, usf, musl };
-enum class TractionMode { boundary_node, layers, surface };
+// The update order and the loaded end's traction are the scene's own enums (MpmUpdate,
+// MpmTraction; their names in rod/registry.hpp).
+using Update = MpmUpdate;
+using TractionMode = MpmTraction;
 
 struct Particles {
   std::vector<double> X;      // m, reference position (from the fixed end)

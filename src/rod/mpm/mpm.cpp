@@ -241,15 +241,6 @@ struct StepRule {
   }
 };
 
-mpm::Update update_order(MpmUpdate u) {
-  return u == MpmUpdate::usl ? mpm::Update::usl : u == MpmUpdate::usf ? mpm::Update::usf : mpm::Update::musl;
-}
-mpm::TractionMode traction_mode(MpmTraction t) {
-  return t == MpmTraction::layers    ? mpm::TractionMode::layers
-         : t == MpmTraction::surface ? mpm::TractionMode::surface
-                                     : mpm::TractionMode::boundary_node;
-}
-
 // One MPM run of a scene with one constitutive law: the time loop over the event times (outputs
 // and kinks of the history), the outputs (Recorder, full fields, energies) and the statistics.
 template <class Shape, class Law>
@@ -258,7 +249,7 @@ class MpmRun {
   MpmRun(const Scene& s, Particles& P, mpm::Grid& G, Law& law, double E_stiff,
          const std::function<double()>& stored, const std::function<double()>& E_current, FieldSink* field_sink)
       : s_(s), P_(P), G_(G), law_(law), stored_(stored), E_current_(E_current),
-        kernel_(P, G, update_order(s.solver.mpm_update), traction_mode(s.solver.mpm_traction),
+        kernel_(P, G, s.solver.mpm_update, s.solver.mpm_traction,
                 s.rod.length - s.solver.mpm_traction_layers * G.h, s.solver.mpm_strain == MpmStrain::reference),
         rule_{G.h, s.rod.density, s.solver.mpm_viscosity_linear, s.solver.mpm_viscosity_quadratic,
               s.solver.mpm_viscosity_extrema, s.rod.cfl, Shape::smooth},
@@ -526,10 +517,9 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
   return res;
 }
 
-}  // namespace
-
-RodResult run_mpm(const Scene& s, FieldSink* fields) {
-  require_checked(s);
+// The MPM run with the shape functions Shape: particles, grid, then the constitutive law.
+template <class Shape>
+RodResult run_shaped(const Scene& s, FieldSink* fields) {
   const double L = s.rod.length, rho = s.rod.density, A = s.rod.area;
   const int cells = s.rod.cells, ppc = s.rod.particles_per_cell;
   const std::size_t n = static_cast<std::size_t>(cells) * static_cast<std::size_t>(ppc);
@@ -562,10 +552,21 @@ RodResult run_mpm(const Scene& s, FieldSink* fields) {
                            ? " over " + std::to_string(s.solver.mpm_traction_layers) + " cell layers"
                            : std::string()) +
                       "; strain measure '" + name_of(s.solver.mpm_strain) + "'");
-  if (s.solver.mpm_shape == MpmShape::linear) return dispatch_law<mpm::Linear>(s, P, G, std::move(res), fields);
-  if (s.solver.mpm_shape == MpmShape::gimp) return dispatch_law<mpm::Gimp>(s, P, G, std::move(res), fields);
-  return dispatch_law<mpm::BSpline2>(s, P, G, std::move(res), fields);
+  return dispatch_law<Shape>(s, P, G, std::move(res), fields);
 }
 
+// The MPM shape functions (shape.hpp): {id, name, run}.
+constexpr MpmShapeEntry kShapes[] = {{MpmShape::linear, "linear", run_shaped<mpm::Linear>},
+                                     {MpmShape::gimp, "gimp", run_shaped<mpm::Gimp>},
+                                     {MpmShape::bspline2, "bspline2", run_shaped<mpm::BSpline2>}};
+
+}  // namespace
+
+std::span<const MpmShapeEntry> mpm_shapes() { return kShapes; }
+
+RodResult run_mpm(const Scene& s, FieldSink* fields) {
+  require_checked(s);
+  return entry_of(mpm_shapes(), s.solver.mpm_shape).run(s, fields);
+}
 
 }  // namespace smawave
