@@ -26,6 +26,7 @@
 #include <nlohmann/json.hpp>
 
 #include "detail.hpp"
+#include "smawave/config/case.hpp"
 #include "smawave/calibrate/calibrate.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/core/text.hpp"
@@ -318,8 +319,8 @@ void residuals_and_verdict(const std::vector<Target>& targets, const Quantities&
 
 // The final check: a full rod run at the fitted values, its measured quantities beside the model's.
 void rod_check(const CalibrationOptions& o, Fit& fit) {
-  Scene s = fit.fitted.scene;
-  s.solver.rod = id_of(rod_solvers(), o.check, "--check");
+  const Scene s = config::edit_scene(
+      fit.fitted.scene, [&](Scene& e) { e.solver.rod = id_of(rod_solvers(), o.check, "--check"); }, "--check");
   const Quantities qr = rod_quantities(s, workflows::run(s));
   fit.check_solver = o.check;
   for (const auto& row : fit.residuals) {

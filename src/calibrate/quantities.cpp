@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "detail.hpp"
+#include "smawave/config/case.hpp"
 #include "smawave/calibrate/calibrate.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/core/units.hpp"
@@ -75,7 +76,7 @@ void add_point_stresses(const Scene& s, const std::vector<double>& strains, Quan
     const Model1D model(s.material, s.physics);
     auto integ = make_point_integrator(s.solver.point_integrator, model, s.solver.point);
     PointPath path;
-    path.control = "strain";
+    path.control = PathControl::strain;
     path.strain_rate = std::abs(s.point.strain_rate);
     path.strain_max = sign * emax;
     path.samples = std::max(2000, static_cast<int>(emax / 2e-5));
@@ -125,14 +126,13 @@ using namespace detail;
 Quantities reference_quantities(const Scene& s0, const QuantityOptions& o, const reference::Curve* dense) {
   Quantities q;
   if (o.waves) {
-    Scene s = s0;
-    if (o.trim) {
-      // The waves' speeds and plateaus are those at their birth: end just after the last load step.
-      const auto& bt = s.loading.history.breakpoints();
+    // The waves' speeds and plateaus are those at their birth: end just after the last load step.
+    const Scene s = !o.trim ? s0 : config::edit_scene(s0, [](Scene& e) {
+      const auto& bt = e.loading.history.breakpoints();
       const double last = bt.empty() ? 0.0 : std::max(0.0, bt.back());
-      s.output.end_time = std::min(s.output.end_time, last + 0.02 * s.output.end_time);
-      s.output.profile_times = {s.output.end_time};
-    }
+      e.output.end_time = std::min(e.output.end_time, last + 0.02 * e.output.end_time);
+      e.output.profile_times = {e.output.end_time};
+    }, "calibrate: waves at their birth");
     const reference::Curve own = dense ? reference::Curve{} : reference_backbone(s);
     const reference::Curve& curve = dense ? *dense : own;
     const RodResult r = run_reference(s, curve);

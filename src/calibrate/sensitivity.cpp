@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "detail.hpp"
+#include "smawave/config/case.hpp"
 #include "smawave/calibrate/calibrate.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/core/text.hpp"
@@ -203,9 +204,7 @@ void cvodes_rows(const CaseSource& src, const Scene& s0, const std::vector<doubl
 void difference_rows(const CaseSource& src, const Scene& s0, const std::vector<double>& strains,
                      const std::string& rod, SensitivityTable& t) {
   auto with_rod = [&](const Scene& s) {
-    Scene r = s;
-    r.solver.rod = id_of(rod_solvers(), rod, "--rod");
-    return r;
+    return config::edit_scene(s, [&](Scene& r) { r.solver.rod = id_of(rod_solvers(), rod, "--rod"); }, "--rod");
   };
   Quantities base_rod, base_bb, base_pt;
   if (rod != "none") base_rod = rod_quantities(with_rod(s0), workflows::run(with_rod(s0)));

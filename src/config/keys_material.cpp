@@ -86,22 +86,10 @@ void add_material_flow(std::vector<Key>& k) {
                      [](S& s) -> double& { return s.material.nominal_strain_rate; }, 1.0, positive));
   k.push_back(number("material", "ref_strain_rate_per_s", "1/s, eps_dot_0 of eqs. (22a,b)",
                      [](S& s) -> double& { return s.material.ref_strain_rate; }, 1.0, positive));
-  {
-    Key r{"material", "rate_source", Type::string,
-          "strain rate in the rate-dependent thresholds (eqs. 22a,b): the scene's nominal rate or the point's local rate", {}, {}};
-    r.set = [](Scene& s, const toml::node& n) {
-      auto str = n.as_string();
-      const std::string v = str ? str->get() : "";
-      if (v == "nominal") s.material.rate_source = RateSource::nominal;
-      else if (v == "local") s.material.rate_source = RateSource::local;
-      else throw KeyError{"material.rate_source", node_text(n), "expected \"nominal\" or \"local\""};
-    };
-    r.get = [](const Scene& s, toml::table& t) {
-      t.insert_or_assign("rate_source", s.material.rate_source == RateSource::local ? "local" : "nominal");
-    };
-    r.choices = {"nominal", "local"};
-    k.push_back(std::move(r));
-  }
+  k.push_back(choice("material", "rate_source",
+                     "strain rate in the rate-dependent thresholds (eqs. 22a,b): the scene's nominal rate or the point's "
+                     "local rate",
+                     std::function([](S& s) -> RateSource& { return s.material.rate_source; }), rate_sources()));
   k.push_back(number("material", "temperature_K", "K, temperature of the scene",
                      [](S& s) -> double& { return s.material.temperature; }, 1.0, positive));
   k.push_back(number("material", "T0_K", "K, reference temperature of the tables",

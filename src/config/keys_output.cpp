@@ -18,8 +18,8 @@ std::span<const NamedChoice<FieldFormat>> field_formats() { return kFieldFormats
 
 void add_point_and_output(std::vector<Key>& k) {
   // [point]
-  k.push_back(text("point", "control", "what the point path prescribes: strain or stress",
-                     [](S& s) -> std::string& { return s.point.control; }, {"strain", "stress"}));
+  k.push_back(choice("point", "control", "what the point path prescribes: strain or stress",
+                     std::function([](S& s) -> PathControl& { return s.point.control; }), path_controls()));
   k.push_back(number("point", "strain_rate_per_s", "1/s, strain rate of the point path",
                      [](S& s) -> double& { return s.point.strain_rate; }, 1.0, positive));
   k.push_back(number("point", "strain_max", "-, peak strain (negative: compression)",

@@ -34,21 +34,8 @@ void add_physics_and_rod(std::vector<Key>& k) {
 // collected in g_loading and assembled by the loader once the whole file is read.
 void add_loading(std::vector<Key>& k) {
   // [loading]
-  {
-    Key kind{"loading", "kind", Type::string, "what the loaded end x = L is given: a traction (stress) or a velocity", {}, {}};
-    kind.set = [](Scene& s, const toml::node& n) {
-      auto str = n.as_string();
-      const std::string v = str ? str->get() : "";
-      if (v == "traction") s.loading.kind = LoadKind::traction;
-      else if (v == "velocity") s.loading.kind = LoadKind::velocity;
-      else throw KeyError{"loading.kind", node_text(n), "expected \"traction\" or \"velocity\""};
-    };
-    kind.get = [](const Scene& s, toml::table& t) {
-      t.insert_or_assign("kind", s.loading.kind == LoadKind::velocity ? "velocity" : "traction");
-    };
-    kind.choices = {"traction", "velocity"};
-    k.push_back(std::move(kind));
-  }
+  k.push_back(choice("loading", "kind", "what the loaded end x = L is given: a traction (stress) or a velocity",
+                     std::function([](S& s) -> LoadKind& { return s.loading.kind; }), load_kinds()));
   {
     Key times{"loading", "times_ms", Type::number_array, "ms, start time of each load value", {}, {}};
     times.set = [](Scene&, const toml::node& n) {

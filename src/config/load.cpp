@@ -202,9 +202,9 @@ void validate_integrators(const Scene& s, const Origins& o, const Fail& fail) {
 
 // The point path and the rod solvers' own requirements.
 void validate_path_and_solvers(const Scene& s, const Origins& o, const Fail& fail) {
-  if (s.point.control == "strain" && !(std::abs(s.point.strain_max) > 0.0))
+  if (s.point.control == PathControl::strain && !(std::abs(s.point.strain_max) > 0.0))
     fail("point.strain_max", s.point.strain_max, "must be nonzero for control = \"strain\"");
-  if (s.point.control == "stress" && !(std::abs(s.point.stress_max) > 0.0))
+  if (s.point.control == PathControl::stress && !(std::abs(s.point.stress_max) > 0.0))
     fail("point.stress_max_MPa", units::Pa_to_MPa(s.point.stress_max), "must be nonzero for control = \"stress\"");
   const auto& r = s.rod;
   if (s.solver.rod == RodSolver::mpm) {
@@ -242,6 +242,40 @@ void validate(const Scene& s, const Origins& o) {
   validate_path_and_solvers(s, o, fail);
 }
 
+// Every schema key of the scene with its value, in the key's unit (the resolved scene).
+void write_keys(const Scene& s, toml::table& t) {
+  for (const auto& k : schema()) {
+    if (!t.get(k.table)) t.insert(k.table, toml::table{});
+    k.get(s, *t.get(k.table)->as_table());
+  }
+}
+
+// Reads every key of `root` into `s` through the schema (its type and range checks).
+void read_keys(const toml::table& root, Scene& s, LoadingScratch& scratch, const Origins& origins) {
+  g_loading = &scratch;
+  try {
+    for (const auto& k : schema()) {
+      const toml::node* n = root.at_path(k.path()).node();
+      if (n) k.set(s, *n);
+    }
+  } catch (const KeyError& e) {
+    g_loading = nullptr;
+    origins.fail(e.key, e.value, e.reason);
+  }
+  g_loading = nullptr;
+}
+
+// The key checks of a scene changed in code: each key's value written back in its unit and read
+// again through the schema into a scratch scene (the scene keeps its own values).
+void check_keys(const Scene& s, const Origins& origins) {
+  toml::table t;
+  write_keys(s, t);
+  if (s.loading.history.empty()) t.erase("loading");  // a point scene has no history (as in its file)
+  Scene scratch;
+  LoadingScratch loading;
+  read_keys(t, scratch, loading, origins);
+}
+
 LoadedCase load_table(toml::table root, Origins& origins, const std::vector<std::string>& overrides,
                       const SceneEdit& edit) {
   const std::string& file = origins.file;
@@ -265,17 +299,7 @@ LoadedCase load_table(toml::table root, Origins& origins, const std::vector<std:
   }
   if (auto t = root["title"].value<std::string>()) s.title = *t;
   LoadingScratch scratch;
-  g_loading = &scratch;
-  try {
-    for (const auto& k : schema()) {
-      const toml::node* n = root.at_path(k.path()).node();
-      if (n) k.set(s, *n);
-    }
-  } catch (const KeyError& e) {
-    g_loading = nullptr;
-    origins.fail(e.key, e.value, e.reason);
-  }
-  g_loading = nullptr;
+  read_keys(root, s, scratch, origins);
   if (root.get("loading")) {
     if (!scratch.have_times) throw InputError(file, "loading.times_ms", "", "missing required key");
     if (!scratch.have_values)
@@ -293,17 +317,17 @@ LoadedCase load_table(toml::table root, Origins& origins, const std::vector<std:
   // solver.rtol also sets the point integrator's, unless point_rtol is given.
   if (!root.at_path("solver.point_rtol").node() && root.at_path("solver.rtol").node())
     s.solver.point.rtol = s.solver.rtol;
-  if (edit) edit(s);  // typed edits: after every override, before the checks and the resolved scene
+  if (edit) {  // typed edits: after every override, checked as the file's values are
+    edit(s);
+    check_keys(s, Origins{file + " (edited)", {}, {}, nullptr});
+  }
   validate(s, origins);
 
   // The resolved scene: every schema key with its value.
   toml::table resolved;
   for (const char* mk : {"title", "description", "figure"})
     if (auto n = root.get(mk)) resolved.insert(mk, *n);
-  for (const auto& k : schema()) {
-    if (!resolved.get(k.table)) resolved.insert(k.table, toml::table{});
-    k.get(s, *resolved.get(k.table)->as_table());
-  }
+  write_keys(s, resolved);
   std::ostringstream ts, js;
   ts << toml::toml_formatter{resolved};
   js << toml::json_formatter{resolved};
@@ -316,6 +340,15 @@ LoadedCase load_table(toml::table root, Origins& origins, const std::vector<std:
 
 LoadedCase load_case(const std::string& path, const std::vector<std::string>& overrides, const SceneEdit& edit) {
   return load_case_text(read_case_text(path), path, overrides, edit);
+}
+
+Scene edit_scene(const Scene& base, const SceneEdit& edit, const std::string& who) {
+  Scene s = base;
+  edit(s);
+  const Origins origins{(base.source.empty() ? base.name : base.source) + " (" + who + ")", {}, {}, nullptr};
+  check_keys(s, origins);
+  validate(s, origins);
+  return s;
 }
 
 LoadedCase load_case_text(const std::string& text, const std::string& name,

@@ -107,7 +107,7 @@ CostEstimate point_cost(const Scene& s) {
   CostEstimate c;
   const double de = 1e-5;  // PointPath::max_strain_increment
   const double samples = s.point.samples;
-  const double strain = s.point.control == "stress" ? std::abs(s.point.stress_max) / s.material.E_A
+  const double strain = s.point.control == PathControl::stress ? std::abs(s.point.stress_max) / s.material.E_A
                                                     : std::abs(s.point.strain_max);
   const double passes = s.point.unload ? 2.0 : 1.0;
   const double calls = passes * std::max(samples, strain / de);
@@ -119,7 +119,7 @@ CostEstimate point_cost(const Scene& s) {
   c.steps = calls * sub;
   c.cell_steps = c.steps;
   c.steps_key = sub > 1.0 ? "solver.fixed_step_us"
-                : strain / de > samples ? (s.point.control == "stress" ? "point.stress_max_MPa" : "point.strain_max")
+                : strain / de > samples ? (s.point.control == PathControl::stress ? "point.stress_max_MPa" : "point.strain_max")
                                         : "point.samples";
   c.bytes = passes * samples * 10.0 * kDouble;
   c.bytes_key = "point.samples";

@@ -88,6 +88,11 @@ constexpr PresetEntry kPresets[] = {
 
 std::span<const PresetEntry> presets() { return kPresets; }
 
+namespace {
+constexpr NamedChoice<RateSource> kRateSources[] = {{RateSource::nominal, "nominal"}, {RateSource::local, "local"}};
+}  // namespace
+std::span<const NamedChoice<RateSource>> rate_sources() { return kRateSources; }
+
 std::vector<std::string> preset_names() { return names_of(presets()); }
 
 MaterialParams preset(const std::string& name) {

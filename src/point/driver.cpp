@@ -12,6 +12,13 @@
 namespace smawave {
 
 namespace {
+constexpr NamedChoice<PathControl> kControls[] = {{PathControl::strain, "strain"}, {PathControl::stress, "stress"}};
+}  // namespace
+
+std::span<const NamedChoice<PathControl>> path_controls() { return kControls; }
+std::string name_of(PathControl v) { return name_of(path_controls(), v); }
+
+namespace {
 
 struct Walker {
   const Model1D& m;
@@ -46,19 +53,14 @@ void fill_speeds(std::vector<PointRow>& rows, double density) {
   }
 }
 
-void validate(const PointPath& p) {
-  if (p.control != "strain" && p.control != "stress")
-    throw InputError("", "point.control", p.control, "must be \"strain\" or \"stress\"");
-  if (!(std::abs(p.strain_rate) > 0.0))
-    throw InputError("", "point.strain_rate_per_s", fmt::format("{:g}", p.strain_rate), "must be nonzero");
-  if (p.control == "strain" && !(std::abs(p.strain_max) > 0.0))
-    throw InputError("", "point.strain_max", fmt::format("{:g}", p.strain_max), "must be nonzero");
-  if (p.control == "stress" && !(std::abs(p.stress_max) > 0.0))
-    throw InputError("", "point.stress_max_MPa", fmt::format("{:g}", p.stress_max * 1e-6), "must be nonzero");
-  if (p.samples < 2)
-    throw InputError("", "point.samples", fmt::format("{}", p.samples), "must be at least 2");
-  if (!(p.max_strain_increment > 0.0))
-    throw InternalError("drive_point: PointPath::max_strain_increment must be positive");
+// The case load checks point.strain_rate_per_s, strain_max, stress_max_MPa and samples; a path
+// built in code that breaks them is a bug in its caller.
+void require_valid(const PointPath& p) {
+  const bool peak = p.control == PathControl::strain ? std::abs(p.strain_max) > 0.0 : std::abs(p.stress_max) > 0.0;
+  if (!(std::abs(p.strain_rate) > 0.0) || !peak || p.samples < 2 || !(p.max_strain_increment > 0.0))
+    throw InternalError(fmt::format("drive_point: a path with a zero rate or peak, {} samples or a nonpositive "
+                                    "strain increment (the case load checks point.*)",
+                                    p.samples));
 }
 
 // Calls per output interval so that each call moves at most max_strain_increment.
@@ -176,14 +178,14 @@ void drive_stress(Walker& w, const PointPath& p) {
 
 std::vector<PointRow> drive_point(const Model1D& model, PointIntegrator& integrator,
                                   const PointPath& path, double density) {
-  validate(path);
+  require_valid(path);
   Walker w{model, integrator, State1D{}, PointHint{}, 0.0, 0.0, 0.0, {}};
-  const double peak_strain = path.control == "strain" ? path.strain_max : path.stress_max / model.params().E_A;
+  const double peak_strain = path.control == PathControl::strain ? path.strain_max : path.stress_max / model.params().E_A;
   w.t_end = std::abs(peak_strain / path.strain_rate) * (path.unload ? 2.0 : 1.0);
   w.rows.reserve(static_cast<std::size_t>(path.samples) * (path.unload ? 2 : 1) + 2);
   w.eps_dot = path.strain_rate;
   w.record();
-  if (path.control == "strain") drive_strain(w, path);
+  if (path.control == PathControl::strain) drive_strain(w, path);
   else drive_stress(w, path);
   fill_speeds(w.rows, density);
   return std::move(w.rows);
@@ -193,7 +195,7 @@ std::vector<std::pair<double, double>> backbone(const Model1D& model, PointInteg
                                                 double strain_rate, double strain_max,
                                                 int samples) {
   PointPath p;
-  p.control = "strain";
+  p.control = PathControl::strain;
   p.strain_rate = strain_rate;
   p.strain_max = strain_max;
   p.samples = samples;

@@ -241,7 +241,7 @@ Curve driven_backbone(const Model1D& model, const PointIntegratorOptions& opts, 
                       double sigma_cap, double eps_max, int samples) {
   auto integ = make_point_integrator("arkode-dirk", model, opts);
   PointPath path;
-  path.control = "strain";
+  path.control = PathControl::strain;
   path.strain_rate = std::abs(strain_rate);
   path.strain_max = eps_max;
   path.samples = samples;

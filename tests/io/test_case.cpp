@@ -246,3 +246,66 @@ BOOST_AUTO_TEST_CASE(the_template_is_a_case_with_every_default) {
   for (const auto& k : io::known_keys())
     if (k != "loading.values_m_per_s") BOOST_TEST(io::case_template().find("\n" + k.substr(k.find('.') + 1) + " = ") != std::string::npos, k);
 }
+
+// point.control is a choice through its registry, refused at load under its key; so are a zero
+// peak for the chosen control and too few samples (the driver does not check them again).
+BOOST_AUTO_TEST_CASE(point_options_are_checked_at_load) {
+  expect_error(base, {"point.control=torque"}, "point.control", "unknown value (known: strain, stress)");
+  expect_error(base, {"point.control=stress"}, "point.stress_max_MPa", "must be nonzero for control = \"stress\"");
+  expect_error(base, {"point.strain_max=0"}, "point.strain_max", "must be nonzero for control = \"strain\"");
+  expect_error(base, {"point.samples=1"}, "point.samples", "");
+  expect_error(base, {"loading.kind=torque"}, "loading.kind", "unknown value (known: traction, velocity)");
+  expect_error(base, {"material.rate_source=global"}, "material.rate_source", "unknown value (known: nominal, local)");
+}
+
+// A scene changed in code (a study's cells, tolerances, integrator) is checked as a loaded one
+// is: each key's range in its unit, then the checks across keys; the message names the case and
+// who edited it, the key and the value. A good edit keeps the scene's values as they are.
+BOOST_AUTO_TEST_CASE(edited_scenes_are_checked_as_loaded_ones) {
+  const Scene s = io::load_case_text(base, "case.toml").scene;
+  const Scene ok = config::edit_scene(s, [](Scene& e) { e.rod.cells = 123; }, "study");
+  BOOST_TEST(ok.rod.cells == 123);
+  BOOST_TEST(ok.material.E_A == s.material.E_A);
+  BOOST_TEST(ok.loading.history.values() == s.loading.history.values());
+  auto expect_edit_error = [&](const config::SceneEdit& edit, const std::string& key, const std::string& needle) {
+    try {
+      config::edit_scene(s, edit, "study");
+      BOOST_ERROR("no error for key " << key);
+    } catch (const InputError& e) {
+      BOOST_TEST(e.key() == key);
+      BOOST_TEST(std::string(e.what()).rfind("case.toml (study)", 0) == 0, "message: " << e.what());
+      BOOST_TEST(std::string(e.what()).find(needle) != std::string::npos, "message: " << e.what());
+      BOOST_TEST(std::string(e.what()).find('\n') == std::string::npos);
+    }
+  };
+  expect_edit_error([](Scene& e) { e.rod.cells = 0; }, "rod.cells", "must be an integer in 1..");
+  expect_edit_error([](Scene& e) { e.solver.rod = RodSolver::mol; e.rod.cells = 1; }, "rod.cells", "at least 2 cells");
+  expect_edit_error([](Scene& e) { e.rod.cfl = 1.5; }, "rod.cfl", "must be at most 1");
+  expect_edit_error([](Scene& e) { e.solver.rtol = -1.0; }, "solver.rtol", "must be positive");
+  // The typed edit of load_case (the validation jobs' solver) gets the same key checks.
+  try {
+    io::load_case_text(base, "case.toml", {}, [](Scene& e) { e.rod.cells = 0; });
+    BOOST_ERROR("no error for an edited rod.cells = 0");
+  } catch (const InputError& e) {
+    BOOST_TEST(e.key() == "rod.cells");
+    BOOST_TEST(std::string(e.what()).rfind("case.toml (edited)", 0) == 0, "message: " << e.what());
+  }
+}
+
+// Every case file's scene passes the edited-scene check unchanged (the round trip of its keys
+// through their units refuses nothing a load accepts).
+BOOST_AUTO_TEST_CASE(every_case_passes_the_edit_check) {
+  namespace fs = std::filesystem;
+  int n = 0;
+  for (const auto& f : fs::directory_iterator(fs::path(SMAWAVE_SOURCE_DIR) / "cases")) {
+    if (f.path().extension() != ".toml") continue;
+    const Scene s = io::load_case(f.path().string()).scene;
+    try {
+      config::edit_scene(s, [](Scene&) {}, "test");
+    } catch (const InputError& e) {
+      BOOST_ERROR(f.path().filename() << ": " << e.what());
+    }
+    ++n;
+  }
+  BOOST_TEST(n > 10);
+}

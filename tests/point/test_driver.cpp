@@ -112,7 +112,7 @@ BOOST_AUTO_TEST_CASE(stress_control_reaches_the_target) {
   const Model1D m(preset("niti-compression"), Physics{true, true, false});
   auto it = make_point_integrator("return-map", m, PointIntegratorOptions{});
   PointPath path;
-  path.control = "stress";
+  path.control = PathControl::stress;
   path.stress_max = -800e6;
   path.strain_rate = 1000.0;
   path.samples = 101;
@@ -141,16 +141,21 @@ BOOST_AUTO_TEST_CASE(backbone_is_monotone) {
   BOOST_TEST(cb.back().second < 0.0);
 }
 
-BOOST_AUTO_TEST_CASE(bad_paths_are_input_errors) {
+// point.control is an enum (an unknown name is refused at load under point.control: tests/io/
+// test_case.cpp, bad_choices_name_their_key; tests/cli/test_cli.cpp); the load also refuses a
+// zero peak or fewer than 2 samples under their keys (tests/cli/test_bad_input.cpp), so a path
+// that reaches the driver with one was built wrong in code.
+BOOST_AUTO_TEST_CASE(bad_paths_are_internal_errors) {
   const Model1D m(preset("niti-tension"), Physics{});
   auto it = make_point_integrator("return-map", m, PointIntegratorOptions{});
   PointPath p;
-  p.control = "torque";
-  BOOST_REQUIRE_THROW(drive_point(m, *it, p, 6450.0), InputError);
-  p.control = "stress";
+  BOOST_TEST(name_of(p.control) == "strain");
+  BOOST_TEST((parse_name<PathControl>("stress") == PathControl::stress));
+  BOOST_REQUIRE_THROW(parse_name<PathControl>("torque", "point.control"), InputError);
+  p.control = PathControl::stress;
   p.stress_max = 0.0;
-  BOOST_REQUIRE_THROW(drive_point(m, *it, p, 6450.0), InputError);
-  p.control = "strain";
+  BOOST_REQUIRE_THROW(drive_point(m, *it, p, 6450.0), InternalError);
+  p.control = PathControl::strain;
   p.samples = 1;
-  BOOST_REQUIRE_THROW(drive_point(m, *it, p, 6450.0), InputError);
+  BOOST_REQUIRE_THROW(drive_point(m, *it, p, 6450.0), InternalError);
 }

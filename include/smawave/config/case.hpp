@@ -29,6 +29,12 @@ LoadedCase load_case(const std::string& path, const std::vector<std::string>& ov
 LoadedCase load_case_text(const std::string& toml_text, const std::string& name,
                           const std::vector<std::string>& overrides = {}, const SceneEdit& edit = {});
 
+// A loaded scene changed in code (a study's cells, tolerances, integrators): `edit` applied to a
+// copy, which is then checked exactly as a loaded scene is (every key's type and range in its
+// unit, then the checks across keys). A bad value is an InputError naming "<case> (<who>)",
+// the key, the value and the reason.
+Scene edit_scene(const Scene& base, const SceneEdit& edit, const std::string& who);
+
 // What `smawave keys` prints: every key with its type, unit, default, choices and description.
 struct KeyInfo {
   std::string path;          // "material.E_A_MPa"

@@ -6,6 +6,8 @@
 #include <string_view>
 #include <vector>
 
+#include "smawave/core/registry.hpp"
+
 namespace smawave {
 
 // Which physics a scene needs. Both flows off: elastic, and no inelastic code is entered.
@@ -18,6 +20,8 @@ struct Physics {
 
 // Where the strain rate of eqs. (22a,b) comes from (docs/model.md: nominal by default).
 enum class RateSource { nominal, local };
+std::span<const NamedChoice<RateSource>> rate_sources();  // material.rate_source: "nominal", "local"
+inline std::span<const NamedChoice<RateSource>> registry_of(RateSource) { return rate_sources(); }
 
 struct MaterialParams {
   std::string preset;          // "niti-tension", "niti-compression" or "custom"

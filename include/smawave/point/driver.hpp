@@ -13,17 +13,27 @@
 // Rows are written at `samples` equally spaced times over the loading (unloading continues at
 // the same interval). Each integrator call advances at most max_strain_increment of strain.
 // speed = sqrt(max(d sigma / d eps, 0) / density), by central differences between rows.
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "smawave/core/registry.hpp"
 #include "smawave/material/model.hpp"
 #include "smawave/point/integrator.hpp"
 
 namespace smawave {
 
+// What a point path prescribes (point.control): the strain, or the stress.
+enum class PathControl { strain, stress };
+std::span<const NamedChoice<PathControl>> path_controls();  // {strain, "strain"}, {stress, "stress"}
+inline std::span<const NamedChoice<PathControl>> registry_of(PathControl) { return path_controls(); }
+std::string name_of(PathControl v);
+
+// A path as typed values (the case load checks point.* under their keys; a path built in code
+// with a zero rate or peak or fewer than 2 samples is a programming error, InternalError).
 struct PointPath {
-  std::string control = "strain";  // "strain" | "stress"
+  PathControl control = PathControl::strain;
   double strain_rate = 1000.0;     // 1/s (magnitude; the sign is taken from the peak)
   double strain_max = 0.12;        // peak strain for strain control (negative: compression)
   double stress_max = 0.0;         // Pa, peak stress for stress control
@@ -38,7 +48,6 @@ struct PointRow {
   double speed;
 };
 
-// Throws InputError for a bad path (unknown control, zero rate or peak, samples < 2).
 std::vector<PointRow> drive_point(const Model1D& model, PointIntegrator& integrator,
                                   const PointPath& path, double density);
 

@@ -6,11 +6,14 @@
 // The choices are enums, not strings. Each enum's registry (its names, traits and what runs it)
 // lives in the family's own layer: PointMethod in point/integrator.hpp, the rod families below in
 // rod/registry.hpp, Backbone in reference/reference.hpp; name_of(value) prints a value back.
+#include <span>
 #include <string>
 #include <vector>
 
 #include "smawave/core/history.hpp"
+#include "smawave/core/registry.hpp"
 #include "smawave/material/params.hpp"
+#include "smawave/point/driver.hpp"
 #include "smawave/point/integrator.hpp"
 
 namespace smawave {
@@ -25,6 +28,8 @@ struct RodGeometry {
 };
 
 enum class LoadKind { traction, velocity };
+std::span<const NamedChoice<LoadKind>> load_kinds();  // loading.kind: "traction", "velocity"
+inline std::span<const NamedChoice<LoadKind>> registry_of(LoadKind) { return load_kinds(); }
 
 // The rod solvers and their variants (registries: rod/registry.hpp, reference/reference.hpp).
 enum class RodSolver { mpm, mol, reference };
@@ -97,7 +102,7 @@ struct SolverOptions {
 };
 
 struct PointControl {
-  std::string control = "strain";  // "strain" | "stress"
+  PathControl control = PathControl::strain;  // what the path prescribes (point/driver.hpp)
   double strain_rate = 1000.0;     // 1/s (signed by strain_max for compression)
   double strain_max = 0.12;        // peak strain (negative: compression)
   double stress_max = 0.0;         // Pa, peak stress for stress control

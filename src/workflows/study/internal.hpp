@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "smawave/config/case.hpp"
 #include "smawave/core/result.hpp"
 #include "smawave/point/integrator.hpp"
 #include "smawave/workflows/study.hpp"
@@ -94,7 +95,11 @@ double rod_error_total(const RodOut& run, const RodOut& ref, const Scene& s);
 
 // The scene a study run uses: the case with a final profile and gauges, no plots.
 Scene study_scene(const Scene& base);
-Scene with_mol(Scene s, const std::string& integ, int cells, double rtol);
-Scene with_mpm(Scene s, const std::string& point_integ, int cells);
+// The case's scene edited in code and checked as a loaded one is (config::edit_scene); `more`
+// are a study's further edits of the same scene.
+using config::SceneEdit;
+Scene study_edit(const Scene& base, const SceneEdit& edit);
+Scene with_mol(const Scene& base, const std::string& integ, int cells, double rtol, const SceneEdit& more = {});
+Scene with_mpm(const Scene& base, const std::string& point_integ, int cells, const SceneEdit& more = {});
 
 }  // namespace smawave::workflows::study

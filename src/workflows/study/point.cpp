@@ -14,8 +14,8 @@
 namespace smawave::workflows::study {
 
 PointProblem point_problem(const Scene& s, double strain_max_override) {
-  if (s.point.control != "strain")
-    throw InputError(s.source, "point.control", s.point.control, "the study drives strain-controlled paths only");
+  if (s.point.control != PathControl::strain)
+    throw InputError(s.source, "point.control", name_of(s.point.control), "the study drives strain-controlled paths only");
   PointProblem p;
   p.name = s.name;
   p.material = s.material;

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "smawave/analysis/metrics.hpp"
+#include "smawave/config/case.hpp"
 #include "smawave/core/clock.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/rod/run.hpp"
@@ -57,34 +58,43 @@ double rod_error_total(const RodOut& run, const RodOut& ref, const Scene& s) {
   return analysis::rod_error(run.r, ref.r, s).total();
 }
 
+// Every scene a study makes is its case's scene edited through config::edit_scene, so that a
+// study's cells, tolerances or integrators are checked exactly as the case file's values are (a
+// bad one is an InputError naming the key), never a solver's InternalError.
+Scene study_edit(const Scene& base, const SceneEdit& edit) { return config::edit_scene(base, edit, "study"); }
+
 // The scene a study run uses: the case with a final profile and gauges, no plots.
 Scene study_scene(const Scene& base) {
-  Scene s = base;
-  s.output.plots = false;
-  s.output.profile_times = {s.output.end_time};
-  s.output.profile_points = 0;
-  if (s.output.gauges.empty()) s.output.gauges = {0.75 * s.rod.length, 0.5 * s.rod.length, 0.25 * s.rod.length};
-  return s;
+  return study_edit(base, [](Scene& s) {
+    s.output.plots = false;
+    s.output.profile_times = {s.output.end_time};
+    s.output.profile_points = 0;
+    if (s.output.gauges.empty()) s.output.gauges = {0.75 * s.rod.length, 0.5 * s.rod.length, 0.25 * s.rod.length};
+  });
 }
 
-Scene with_mol(Scene s, const std::string& integ, int cells, double rtol) {
-  const double ratio = s.solver.rtol > 0.0 ? s.solver.atol / s.solver.rtol : 1e-3;
-  s.solver.rod = RodSolver::mol;
-  s.solver.mol_integrator = id_of(mol_integrators(), integ, "solver.mol_integrator");
-  s.rod.cells = cells;
-  s.solver.rtol = rtol;
-  s.solver.atol = rtol * ratio;
-  return s;
+Scene with_mol(const Scene& base, const std::string& integ, int cells, double rtol, const SceneEdit& more) {
+  return study_edit(base, [&](Scene& s) {
+    const double ratio = s.solver.rtol > 0.0 ? s.solver.atol / s.solver.rtol : 1e-3;
+    s.solver.rod = RodSolver::mol;
+    s.solver.mol_integrator = id_of(mol_integrators(), integ, "solver.mol_integrator");
+    s.rod.cells = cells;
+    s.solver.rtol = rtol;
+    s.solver.atol = rtol * ratio;
+    if (more) more(s);
+  });
 }
 
-Scene with_mpm(Scene s, const std::string& point_integ, int cells) {
-  s.solver.rod = RodSolver::mpm;
-  // The MPM rod caps its step at the x-t snapshot interval (auto: end_time / 300); the study wants
-  // the step the CFL factor gives, so the snapshots (unused here) are made sparse.
-  s.output.xt_interval = std::max(s.output.xt_interval, s.output.end_time / 15.0);
-  s.solver.point_integrator = id_of(point_integrators(), point_integ, "solver.point_integrator");
-  s.rod.cells = cells;
-  return s;
+Scene with_mpm(const Scene& base, const std::string& point_integ, int cells, const SceneEdit& more) {
+  return study_edit(base, [&](Scene& s) {
+    s.solver.rod = RodSolver::mpm;
+    // The MPM rod caps its step at the x-t snapshot interval (auto: end_time / 300); the study
+    // wants the step the CFL factor gives, so the snapshots (unused here) are made sparse.
+    s.output.xt_interval = std::max(s.output.xt_interval, s.output.end_time / 15.0);
+    s.solver.point_integrator = id_of(point_integrators(), point_integ, "solver.point_integrator");
+    s.rod.cells = cells;
+    if (more) more(s);
+  });
 }
 
 }  // namespace smawave::workflows::study

@@ -128,21 +128,22 @@ void plan_rod(Plan& p, const StudyOptions& opt) {
   p.mol_ref.resize(p.w.mmethods.empty() ? 0 : p.variants.size());
   p.mol_ref_what.resize(p.mol_ref.size());
   for (double c : p.w.cfls) {
-    Scene s = with_mpm(base, name_of(base.solver.point_integrator), p.w.cells);
-    s.rod.cfl = c;
-    s.solver.force_dt = true;
+    Scene s = with_mpm(base, name_of(base.solver.point_integrator), p.w.cells, [c](Scene& e) {
+      e.rod.cfl = c;
+      e.solver.force_dt = true;
+    });
     p.rjobs.push_back({"mpm", name_of(base.solver.point_integrator), "cfl", c, 0, s, {}});
   }
   for (const auto& m : p.w.mmethods) {
     for (const auto& sw : p.physics_sweeps) {
-      Scene s = with_mol(base, m, p.w.cells, base.solver.rtol);
-      s.material = p.variants[sw.variant].mat;
-      s.solver.mol_max_steps = opt.mol_step_budget;
+      Scene s = with_mol(base, m, p.w.cells, base.solver.rtol, [&](Scene& e) {
+        e.material = p.variants[sw.variant].mat;
+        e.solver.mol_max_steps = opt.mol_step_budget;
+      });
       p.rjobs.push_back({"mol", m, sw.parameter, sw.value, sw.variant, s, {}});
     }
     for (double tol : p.w.stols) {
-      Scene s = with_mol(base, m, p.w.cells, tol);
-      s.solver.mol_max_steps = opt.mol_step_budget;
+      Scene s = with_mol(base, m, p.w.cells, tol, [&](Scene& e) { e.solver.mol_max_steps = opt.mol_step_budget; });
       p.rjobs.push_back({"mol", m, "rtol", tol, 0, s, {}});
     }
   }
@@ -170,8 +171,8 @@ void rod_tasks(Plan& p, std::vector<Task>& tasks) {
     tasks.push_back({fmt::format("rod mol reference {}={:g}", p.variants[v].parameter, p.variants[v].value), [&p, v] {
                        std::string fails;
                        for (const char* m : {"bdf", "imex"}) {
-                         Scene s = with_mol(p.base, m, p.w.cells, 1e-8);
-                         s.material = p.variants[v].mat;
+                         const Scene s = with_mol(p.base, m, p.w.cells, 1e-8,
+                                                  [&](Scene& e) { e.material = p.variants[v].mat; });
                          p.mol_ref[v] = run_rod_safely(s);
                          if (!p.mol_ref[v].failed) {
                            p.mol_ref_what[v] = fmt::format("mol {} rtol 1e-8, {} cells", m, p.w.cells);
@@ -183,8 +184,8 @@ void rod_tasks(Plan& p, std::vector<Task>& tasks) {
                        return "failed: " + p.mol_ref_what[v];
                      }});
   tasks.push_back({"rod mpm reference cfl=0.1", [&p] {
-                     Scene s = with_mpm(p.base, name_of(p.base.solver.point_integrator), p.w.cells);
-                     s.rod.cfl = 0.1;
+                     const Scene s = with_mpm(p.base, name_of(p.base.solver.point_integrator), p.w.cells,
+                                              [](Scene& e) { e.rod.cfl = 0.1; });
                      p.mpm_ref = run_rod_safely(s);
                      return short_status(p.mpm_ref.failed, p.mpm_ref.message);
                    }});

@@ -60,6 +60,7 @@ struct RodJob {
   std::string solver, method;
   int cells;
   double rtol;
+  Scene scene;  // made and checked at planning: a bad setting is an InputError before any run
   RodOut out;
 };
 struct RodRowSpec {
@@ -74,7 +75,7 @@ struct Plan {
   std::vector<PointProblem> problems;
   std::vector<PathOut> point_ref;
   std::vector<std::string> point_ref_what;
-  Scene base;
+  Scene base, rod_ref_scene;
   RodOut rod_ref;
   std::string rod_ref_what;
   std::vector<PointJob> pjobs;
@@ -86,7 +87,9 @@ struct Plan {
     while (k < rjobs.size() &&
            !(rjobs[k].solver == solver && rjobs[k].method == method && rjobs[k].cells == c && rjobs[k].rtol == rtol))
       ++k;
-    if (k == rjobs.size()) rjobs.push_back({solver, method, c, rtol, {}});
+    if (k == rjobs.size())
+      rjobs.push_back({solver, method, c, rtol,
+                       solver == "mol" ? with_mol(base, method, c, rtol) : with_mpm(base, method, c), {}});
     rrows.push_back({k, sweep});
   }
 };
@@ -114,6 +117,13 @@ void plan_runs(Plan& p, bool do_rod) {
       }
     }
   if (!do_rod) return;
+  p.rod_ref_scene = p.base.physics.elastic() ? study_edit(p.base,
+                                                          [](Scene& e) {
+                                                            e.solver.rod = RodSolver::reference;
+                                                            // elastic: the backbone is a line
+                                                            e.solver.backbone = Backbone::rate_independent;
+                                                          })
+                                             : with_mol(p.base, "imex", w.ref_cells, 1e-8);
   for (const auto& m : w.mmethods) {
     for (double tol : w.rtols) p.add_rod("mol", m, w.base_cells, tol, "tolerance");
     for (int c : w.cells) p.add_rod("mol", m, c, w.base_rtol, "resolution");
@@ -132,16 +142,10 @@ std::vector<Task> tasks_of(Plan& p, bool do_rod) {
                      }});
   if (do_rod)
     tasks.push_back({"rod " + p.base.name + " reference", [&p] {
-                       if (p.base.physics.elastic()) {
-                         Scene s = p.base;
-                         s.solver.rod = RodSolver::reference;
-                         s.solver.backbone = Backbone::rate_independent;  // elastic: the backbone is a line
-                         p.rod_ref = run_rod_safely(s);
-                         p.rod_ref_what = "exact reference (run_reference)";
-                       } else {
-                         p.rod_ref = run_rod_safely(with_mol(p.base, "imex", p.w.ref_cells, 1e-8));
-                         p.rod_ref_what = fmt::format("converged MOL (imex, {} cells, rtol 1e-8)", p.w.ref_cells);
-                       }
+                       p.rod_ref = run_rod_safely(p.rod_ref_scene);
+                       p.rod_ref_what = p.base.physics.elastic()
+                                            ? std::string("exact reference (run_reference)")
+                                            : fmt::format("converged MOL (imex, {} cells, rtol 1e-8)", p.w.ref_cells);
                        return short_status(p.rod_ref.failed, p.rod_ref.message);
                      }});
   for (auto& j : p.pjobs)
@@ -153,9 +157,8 @@ std::vector<Task> tasks_of(Plan& p, bool do_rod) {
   for (auto& j : p.rjobs)
     tasks.push_back({j.solver == "mol" ? fmt::format("rod mol {} cells={} {}", j.method, j.cells, tol_label(j.rtol))
                                        : fmt::format("rod mpm {} cells={}", j.method, j.cells),
-                     [&p, rj = &j] {
-                       rj->out = run_rod_safely(rj->solver == "mol" ? with_mol(p.base, rj->method, rj->cells, rj->rtol)
-                                                                    : with_mpm(p.base, rj->method, rj->cells));
+                     [rj = &j] {
+                       rj->out = run_rod_safely(rj->scene);
                        return short_status(rj->out.failed, rj->out.message);
                      }});
   return tasks;
