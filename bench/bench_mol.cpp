@@ -2,31 +2,30 @@
 // against the cell count, for each integrator, on
 //   - the elastic rod (E = 100 GPa, rho = 8000, 100 MPa step, 0.3 ms), rtol 1e-6;
 //   - the paper's Fig. 10 scene (tension, 500 then 1000 MPa, 0.3 ms), rtol 1e-4.
-//   - the case files of issue [mol-speed], loaded as `smawave run` loads them (Case/<case>/<integrator>/<cells>):
+//   - the case files of issue [mol-speed], loaded as `smawave run` loads them (Case/<case>/<integrator>/<cells>,
+//     the integrator by its name in the MOL registry, e.g. Case/0/local/2000):
 //     0 cases/verify_elastic.toml (0.45 ms), 1 cases/fig10_three_wave.toml, 2 cases/stiff_transformation.toml,
 //     3 the same at Table 2 stiffness (Z1 = 10 MPa), 4 cases/stiff_mol.toml, 5 the same at Table 2 stiffness;
 //   - MpmFig10/<cells>: the MPM rod (return map) on cases/fig10_three_wave.toml, for the comparison.
-// Integrators: 0 erk, 1 imex, 2 mri, 3 bdf, 4 ssp, 5 split, 6 local.
-// Run:  build/release/bench/bench_mol --benchmark_filter='Case/0/6/2000|Case/1/6/2000|MpmFig10'
+// Integrators: every entry of mol_integrators() (erk, imex, mri, bdf, ssp, split, local), by name:
+// Elastic/<integrator>/<cells>, Fig10/<integrator>/<cells> (not the explicit fixed-step ssp).
+// Run:  build/release/bench/bench_mol --benchmark_filter='Case/0/local/2000|Case/1/local/2000|MpmFig10'
 // Results and targets: docs/perf/mol.md.
 #include <benchmark/benchmark.h>
 
 #include <string>
+#include <vector>
 
 #include "smawave/io/case.hpp"
 #include "smawave/material/params.hpp"
 #include "smawave/rod/mol.hpp"
+#include "smawave/rod/registry.hpp"
 #include "smawave/rod/run.hpp"
 
 namespace {
 
 using smawave::History;
 using smawave::Scene;
-
-const char* integrator(int64_t i) {
-  static const char* names[] = {"erk", "imex", "mri", "bdf", "ssp", "split", "local"};
-  return names[i];
-}
 
 Scene elastic(int cells, const std::string& integ) {
   Scene s;
@@ -86,10 +85,6 @@ Scene case_scene(int64_t which, int cells, const std::string& integ) {
   return smawave::io::load_case(std::string(SMAWAVE_SOURCE_DIR "/cases/") + files[which] + ".toml", set).scene;
 }
 
-void Case(benchmark::State& state) {
-  run(state, case_scene(state.range(0), static_cast<int>(state.range(2)), integrator(state.range(1))));
-}
-
 void MpmFig10(benchmark::State& state) {
   const Scene s = smawave::io::load_case(SMAWAVE_SOURCE_DIR "/cases/fig10_three_wave.toml",
                                          {"rod.cells=" + std::to_string(state.range(0)), "output.plots=false"})
@@ -101,20 +96,33 @@ void MpmFig10(benchmark::State& state) {
   state.SetLabel("mpm/" + smawave::name_of(s.solver.point_integrator));
 }
 
-void Elastic(benchmark::State& state) {
-  run(state, elastic(static_cast<int>(state.range(1)), integrator(state.range(0))));
-}
-void Fig10(benchmark::State& state) {
-  run(state, fig10(static_cast<int>(state.range(1)), integrator(state.range(0))));
-}
+// Registered over the MOL registry: a new integrator is benchmarked by its name.
+const int registered = [] {
+  using smawave::mol_integrators;
+  const auto ms = benchmark::kMillisecond;
+  for (const auto& e : mol_integrators())
+    for (int cells : {250, 500, 1000, 2000})
+      benchmark::RegisterBenchmark(("Elastic/" + std::string(e.name) + "/" + std::to_string(cells)).c_str(),
+                                   [n = std::string(e.name), cells](benchmark::State& st) { run(st, elastic(cells, n)); })
+          ->Unit(ms)->Iterations(1);
+  for (const auto& e : mol_integrators()) {
+    if (e.traits.fixed_step && !e.traits.implicit) continue;  // ssp: explicit, no stiff relaxation
+    for (int cells : {250, 500, 1000, 2000})
+      benchmark::RegisterBenchmark(("Fig10/" + std::string(e.name) + "/" + std::to_string(cells)).c_str(),
+                                   [n = std::string(e.name), cells](benchmark::State& st) { run(st, fig10(cells, n)); })
+          ->Unit(ms)->Iterations(1);
+  }
+  for (int which = 0; which < 6; ++which)
+    for (const auto& e : mol_integrators())
+      for (int cells : {100, 250, 500, 1000, 2000, 4000, 8000})
+        benchmark::RegisterBenchmark(
+            ("Case/" + std::to_string(which) + "/" + std::string(e.name) + "/" + std::to_string(cells)).c_str(),
+            [which, n = std::string(e.name), cells](benchmark::State& st) { run(st, case_scene(which, cells, n)); })
+            ->Unit(ms)->Iterations(1);
+  return 0;
+}();
 
 }  // namespace
 
-BENCHMARK(Elastic)->ArgsProduct({{0, 1, 2, 3, 4, 5, 6}, {250, 500, 1000, 2000}})
-    ->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(Fig10)->ArgsProduct({{0, 1, 2, 3, 5, 6}, {250, 500, 1000, 2000}})
-    ->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(Case)->ArgsProduct({{0, 1, 2, 3, 4, 5}, {0, 1, 2, 3, 4, 5, 6}, {100, 250, 500, 1000, 2000, 4000, 8000}})
-    ->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(MpmFig10)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_MAIN();

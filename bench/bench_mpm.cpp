@@ -6,10 +6,12 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "smawave/io/case.hpp"
 #include "smawave/io/output.hpp"
 #include "smawave/rod/mpm.hpp"
+#include "smawave/rod/registry.hpp"
 
 using namespace smawave;
 
@@ -48,41 +50,51 @@ void report(benchmark::State& st, const RodResult& r, double& updates, double& c
   st.counters["run_cpu_s"] = r.stats.at("cpu_s");
 }
 
-template <int Shape>
-void BM_mpm_elastic(benchmark::State& st) {
-  static const char* shapes[] = {"gimp", "linear", "bspline2"};
-  Scene s = elastic(static_cast<int>(st.range(0)));
-  s.solver.mpm_shape = smawave::parse_name<smawave::MpmShape>(shapes[Shape]);
-  st.SetLabel(shapes[Shape]);
+void BM_mpm_elastic(benchmark::State& st, MpmShape shape, int particles) {
+  Scene s = elastic(particles);
+  s.solver.mpm_shape = shape;
+  st.SetLabel(name_of(shape));
   double updates = 0, cpu = 0;
   for (auto _ : st) {
     const RodResult r = run_mpm(s);
     report(st, r, updates, cpu);
   }
 }
-BENCHMARK_TEMPLATE(BM_mpm_elastic, 0)->Arg(1000)->Arg(4000)->Arg(16000)->Arg(64000)->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(BM_mpm_elastic, 1)->Arg(1000)->Arg(4000)->Arg(16000)->Arg(64000)->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(BM_mpm_elastic, 2)->Arg(1000)->Arg(4000)->Arg(16000)->Arg(64000)->Unit(benchmark::kMillisecond);
 
-template <int I>
-void BM_mpm_fig10(benchmark::State& st) {
-  static const char* names[] = {"return-map", "semi-implicit", "arkode-erk", "cvode-bdf",
-                                "arkode-dirk"};
-  const Scene s = fig10(static_cast<int>(st.range(0)), names[I]);
-  st.SetLabel(names[I]);
+void BM_mpm_fig10(benchmark::State& st, const std::string& integrator, int cells) {
+  const Scene s = fig10(cells, integrator);
+  st.SetLabel(integrator);
   double updates = 0, cpu = 0;
   for (auto _ : st) {
     const RodResult r = run_mpm(s);
     report(st, r, updates, cpu);
   }
 }
+
+// Registered over the registries, by name: BM_mpm_elastic/<shape>/<particles> for every MPM shape
+// (gimp, the default, first), BM_mpm_fig10/<point integrator>/<cells> for every point integrator:
 // cells (x 2 particles per cell), to 0.3 ms. Targets (issue [mpm]): 2000 cells under 1 s with
 // return-map and under 15 s with arkode-dirk.
-BENCHMARK_TEMPLATE(BM_mpm_fig10, 0)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK_TEMPLATE(BM_mpm_fig10, 1)->Arg(500)->Arg(2000)->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK_TEMPLATE(BM_mpm_fig10, 2)->Arg(500)->Arg(2000)->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK_TEMPLATE(BM_mpm_fig10, 3)->Arg(500)->Arg(2000)->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK_TEMPLATE(BM_mpm_fig10, 4)->Arg(500)->Arg(2000)->Unit(benchmark::kSecond)->Iterations(1);
+const int registered = [] {
+  std::vector<MpmShape> shapes = {MpmShape::gimp};
+  for (const auto& e : mpm_shapes())
+    if (e.id != MpmShape::gimp) shapes.push_back(e.id);
+  for (MpmShape shape : shapes)
+    for (int n : {1000, 4000, 16000, 64000})
+      benchmark::RegisterBenchmark(("BM_mpm_elastic/" + name_of(shape) + "/" + std::to_string(n)).c_str(),
+                                   BM_mpm_elastic, shape, n)
+          ->Unit(benchmark::kMillisecond);
+  for (const auto& e : point_integrators()) {
+    const std::string name(e.name);
+    const std::vector<int> cells =
+        e.id == PointMethod::return_map ? std::vector<int>{250, 500, 1000, 2000} : std::vector<int>{500, 2000};
+    for (int c : cells)
+      benchmark::RegisterBenchmark(("BM_mpm_fig10/" + name + "/" + std::to_string(c)).c_str(), BM_mpm_fig10, name, c)
+          ->Unit(benchmark::kSecond)
+          ->Iterations(1);
+  }
+  return 0;
+}();
 
 }  // namespace
 

@@ -102,10 +102,11 @@ void bench_batch(benchmark::State& st, std::string name, bool batch, int n) {
 }
 
 const int registered = [] {
-  for (const auto& name : point_integrator_names())
+  for (const auto& e : point_integrators())
     for (int n : {1, 64, 1024})
       for (bool batch : {false, true}) {
-        if (batch && (name == "semi-implicit" || name == "return-map")) continue;
+        if (batch && !e.traits.batchable) continue;
+        const std::string name(e.name);
         benchmark::RegisterBenchmark(
             ("batch/" + name + (batch ? "/batched/" : "/per-point/") + std::to_string(n)).c_str(),
             bench_batch, name, batch, n);
