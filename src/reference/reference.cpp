@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "smawave/core/sampling.hpp"
 #include "smawave/core/clock.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/core/units.hpp"
@@ -132,21 +133,18 @@ RodResult run_reference(const Scene& sc) {
 
 namespace {
 
-// The reference's output times: the profiles, the gauges (T k / 1000, k = 0..1000) and the x-t
-// rows (T k / (n - 1): n = 201, or floor(T / xt_interval) + 1 rows, at least 2). Not the rod
-// solvers' rule (core/sampling.hpp): on it the x-t rows would be 301 (k T / 300) and the gauge
-// times k (T / 1000), which changes the reference's outputs (docs/architecture.md).
+// The reference's output times: the profiles, and the gauges and x-t rows on the rod solvers'
+// rule (core/sampling.hpp): x-t every output.xt_interval (auto: T / 300, 301 rows), gauges every
+// min(x-t interval, T / 1000).
 struct SampleTimes {
   std::vector<double> gauge, xt, all;  // all: every time above, sorted and unique
 };
 SampleTimes sample_times(const Scene& sc) {
   const double T = sc.output.end_time;
   SampleTimes st;
-  for (int k = 0; k <= 1000; ++k) st.gauge.push_back(T * k / 1000.0);
-  const int nxt = sc.output.xt_interval > 0.0
-                      ? std::max(2, static_cast<int>(std::floor(T / sc.output.xt_interval)) + 1)
-                      : 201;
-  for (int k = 0; k < nxt; ++k) st.xt.push_back(T * k / (nxt - 1));
+  const double xt_dt = xt_interval(sc.output.xt_interval, T);
+  st.gauge = uniform_times(gauge_interval(xt_dt, T), T);
+  st.xt = uniform_times(xt_dt, T);
   st.all = sc.output.profile_times;
   st.all.insert(st.all.end(), st.gauge.begin(), st.gauge.end());
   st.all.insert(st.all.end(), st.xt.begin(), st.xt.end());

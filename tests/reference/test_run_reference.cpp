@@ -7,6 +7,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "smawave/core/sampling.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/material/params.hpp"
 #include "smawave/reference/reference.hpp"
@@ -92,15 +93,17 @@ BOOST_AUTO_TEST_CASE(fig12_elastic_wave_and_doubling) {
   BOOST_TEST(r.profiles[0].stress.front() == 0.0);
   BOOST_TEST(r.profiles[0].velocity.back() == 150e6 / (sc.rod.density * C1), tt::tolerance(1e-12));
   BOOST_TEST(r.profiles[0].strain.back() == 150e6 / sc.material.E_A, tt::tolerance(1e-12));
-  // Gauges every end_time / 1000; x-t field ~200 x 200.
+  // Gauges every end_time / 1000; x-t field 200 columns x 301 rows, on the rod solvers' rule
+  // (core/sampling.hpp: every end_time / 300; 201 rows before issue #16 was closed).
   BOOST_TEST_REQUIRE(r.gauges.size() == 3u);
   BOOST_TEST(r.gauges[1].t.size() == 1001u);
   BOOST_TEST(r.gauges[1].t[1] == sc.output.end_time / 1000, tt::tolerance(1e-12));
   BOOST_TEST(r.gauges[0].stress.back() == 300e6, tt::tolerance(1e-12));
   BOOST_TEST(r.xt.x.size() == 200u);
-  BOOST_TEST(r.xt.t.size() == 201u);
-  BOOST_TEST(r.xt.stress.size() == 200u * 201u);
-  BOOST_TEST(r.xt.at(200, 0) == 300e6, tt::tolerance(1e-12));
+  BOOST_TEST(r.xt.t == smawave::uniform_times(smawave::xt_interval(0.0, sc.output.end_time), sc.output.end_time));
+  BOOST_TEST(r.xt.t.size() == 301u);
+  BOOST_TEST(r.xt.stress.size() == 200u * 301u);
+  BOOST_TEST(r.xt.at(300, 0) == 300e6, tt::tolerance(1e-12));
 }
 
 BOOST_AUTO_TEST_CASE(fig13_three_stage_waves_and_eq74) {

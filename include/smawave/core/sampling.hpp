@@ -1,7 +1,8 @@
 #pragma once
 // One rule for the times at which a rod solver samples its outputs at fixed times: the x-t
-// snapshots (MPM, MOL), the gauges (MOL) and the full-field snapshots (FieldSchedule, MPM and
-// MOL) are the multiples of an interval from t = 0 to the end time T:
+// snapshots (MPM, MOL, the reference), the gauges (MOL, the reference) and the full-field
+// snapshots (FieldSchedule, MPM and MOL) are the multiples of an interval from t = 0 to the end
+// time T:
 //
 //     uniform_times(dt, T) = { min(k dt, T) : k = 0, 1, ..., k dt <= T (1 + 1e-12) }
 //
@@ -10,8 +11,8 @@
 // min(x-t interval, T / 1000) (gauge_interval()).
 //
 // Not on this rule (docs/architecture.md says why): the MPM gauges, which sample at step ends
-// (every step up to 20 000 rows, and at every output time), and the exact reference, which
-// samples T k / n (201 x-t rows, 1001 gauge rows by default) from its front-tracking snapshots.
+// (every step up to 20 000 rows, and at every output time); the gauge cross-correlation of the
+// validation measures MPM's waves on those rows.
 #include <algorithm>
 #include <vector>
 
@@ -31,7 +32,7 @@ inline std::vector<double> uniform_times(double dt, double T) {
 // output.xt_interval (s): the x-t snapshot interval; 0 (automatic) is T / 300.
 inline double xt_interval(double interval, double T) { return interval > 0.0 ? interval : T / 300.0; }
 
-// The gauge interval of a solver that samples its gauges at fixed times (MOL).
+// The gauge interval of a solver that samples its gauges at fixed times (MOL, the reference).
 inline double gauge_interval(double xt_dt, double T) { return std::min(xt_dt, T / 1000.0); }
 
 }  // namespace smawave
