@@ -29,6 +29,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "smawave/core/clock.hpp"
 #include "smawave/calibrate/calibrate.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/core/progress.hpp"
@@ -219,11 +220,11 @@ void add_keys(CLI::App& app, Args& a) {
 // What every command that writes a folder does last: figures, manifest, commit, notes.
 struct Finish {
   io::RunInfo& info;
-  std::chrono::steady_clock::time_point t0;
+  double t0 = 0.0;  // wall_seconds() at the start (core/clock.hpp)
   int operator()(const io::LoadedCase& lc, io::OutputStage& stage, const std::vector<std::string>& notes,
                  bool strict_plots) const {
     if (figures_failed(strict_plots)) return 6;
-    info.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    info.wall_s = wall_seconds() - t0;
     io::write_manifest(stage.file("manifest.json"), lc, info);
     stage.commit();
     std::fflush(stdout);  // the tables printed so far come before the notes when both go to one file
@@ -292,7 +293,7 @@ int cmd_validate(const Args& a, const Finish& finish) {
   for (const auto& r : rep.rows)
     if (r.pass && !*r.pass)
       std::printf("  FAIL %s %s: %s (%s)\n", r.scene.c_str(), r.quantity.c_str(), r.band.c_str(), r.note.c_str());
-  info.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - finish.t0).count();
+  info.wall_s = wall_seconds() - finish.t0;
   io::LoadedCase suite_case;
   suite_case.scene.name = "validate";
   suite_case.scene.source = suite_file;
@@ -487,6 +488,6 @@ int main(int argc, char** argv) {
   io::RunInfo info;
   info.start = std::chrono::system_clock::now();
   for (int i = 0; i < argc; ++i) info.argv.emplace_back(argv[i]);
-  const Finish finish{info, std::chrono::steady_clock::now()};
+  const Finish finish{info, wall_seconds()};
   return run_command(a, finish);
 }

@@ -10,9 +10,8 @@ namespace smawave {
 namespace {
 
 RodResult run_reference_rod(const Scene& scene, FieldSink* fields) {
-  if (fields)  // the case loader refuses this; a scene built in code may still ask
-    throw InputError(scene.source, "output.fields", "\"hdf5\"",
-                     "the exact reference has no cells or particles to write (full fields: mpm or mol)");
+  if (fields)  // the case load refuses output.fields = "hdf5" for the reference (has_fields = false)
+    throw InternalError("run_rod: a field sink for the exact reference, which has no cells or particles to write");
   return run_reference(scene);
 }
 

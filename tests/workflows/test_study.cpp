@@ -14,6 +14,7 @@
 
 #include <boost/test/unit_test.hpp>
 
+#include "smawave/core/error.hpp"
 #include "smawave/io/case.hpp"
 #include "smawave/io/output.hpp"
 #include "smawave/workflows/study.hpp"
@@ -137,4 +138,28 @@ BOOST_AUTO_TEST_CASE(explicit_integrator_fails_on_stiff_scene) {
   }
   BOOST_TEST(seen == 2);
   BOOST_TEST(rows.size() == 4u);
+}
+
+// A study's own setting that is bad input for a scene (MOL with 1 cell) is refused while the
+// study plans, as the case load would refuse it: an InputError naming the case, the study and
+// the key, before any run (it was an InternalError of the MOL rod inside the run).
+BOOST_AUTO_TEST_CASE(bad_study_cells_are_input_errors) {
+  const auto lc = io::load_case(case_path("verify_elastic"),
+                                {"rod.cells=20", "output.end_time_ms=0.1", "output.profile_times_ms=[0.1]"});
+  auto o = tiny();
+  o.level = "rod";
+  o.rod_tolerances = std::vector<double>{1e-4};
+  o.rod_cells = std::vector<int>{1};
+  o.base_cells = 20;
+  io::OutputStage stage(temp_out("bad_cells"));
+  std::vector<std::string> notes;
+  try {
+    workflows::study_work_precision(lc, o, stage, notes);
+    BOOST_ERROR("no error for a MOL study at 1 cell");
+  } catch (const InputError& e) {
+    BOOST_TEST(e.key() == "rod.cells");
+    BOOST_TEST(std::string(e.what()).find("verify_elastic.toml (study)") != std::string::npos, e.what());
+    BOOST_TEST(std::string(e.what()).find("at least 2 cells") != std::string::npos, e.what());
+  }
+  BOOST_TEST(!fs::exists(stage.file("work_precision.csv")));
 }

@@ -23,6 +23,7 @@
 #include "cell_newton.hpp"
 #include "fast_nvector.hpp"
 #include "smawave/core/progress.hpp"
+#include "smawave/rod/registry.hpp"
 #include "smawave/sundials/arkode.hpp"
 #include "smawave/sundials/callback.hpp"
 #include "smawave/sundials/check.hpp"
@@ -151,8 +152,10 @@ inline void implicit_stats(void* m, const BlockSolver& bs, std::map<std::string,
 // Shared pieces: tolerances, the callback data, the step budget, and the evolve loop.
 class Base : public Stepper {
  protected:
-  Base(RodSystem& sys, SUNContext ctx, std::string name)
-      : sys_(sys), name_(std::move(name)), atol_(fast_vector(sys.layout().size(), ctx)), bs_(sys) {
+  // The stepper of the scene's solver.mol_integrator: its name and traits from the registry.
+  Base(RodSystem& sys, SUNContext ctx)
+      : sys_(sys), name_(name_of(sys.scene().solver.mol_integrator)),
+        explicit_(!mol_integrator_entry(sys.scene().solver.mol_integrator).traits.implicit), atol_(fast_vector(sys.layout().size(), ctx)), bs_(sys) {
     sys.fill_atol(atol_.data());
     cb_.sys = &sys;
     cb_.bs = &bs_;
@@ -226,7 +229,7 @@ class Base : public Stepper {
     if (flag == ARK_UNREC_RHSFUNC_ERR || flag == ARK_RHSFUNC_FAIL || flag == CV_RHSFUNC_FAIL ||
         flag == CV_UNREC_RHSFUNC_ERR)
       detail = "the right-hand side became non-finite (an unstable step)" +
-               std::string(name_ == "erk" ? ": the constitutive relaxation is stiff for an explicit "
+               std::string(explicit_ ? ": the constitutive relaxation is stiff for an explicit "
                                             "method; use mol_integrator = \"imex\" or \"bdf\""
                                           : "");
     if (flag < 0 && !solver_diagnosis().empty())
@@ -243,13 +246,14 @@ class Base : public Stepper {
     return "step budget " + std::to_string(budget_) + " (solver.mol_max_steps; 0 = 20 or 100 x the CFL step count " +
            std::to_string(long(std::ceil(sys_.scene().output.end_time / sys_.stable_step()))) +
            ") exhausted after " + std::to_string(used) + " steps" + s +
-           (name_ == "erk" ? ": the constitutive relaxation is stiff for an explicit method; "
+           (explicit_ ? ": the constitutive relaxation is stiff for an explicit method; "
                              "use mol_integrator = \"imex\" or \"bdf\""
                            : "");
   }
 
   RodSystem& sys_;
   std::string name_;
+  bool explicit_ = false;  // no implicit relaxation (erk, ssp): a stiff scene's failure says so
   sundials::NVector atol_;
   BlockSolver bs_;
   Callback cb_;

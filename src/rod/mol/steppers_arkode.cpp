@@ -9,7 +9,7 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 class Erk final : public Base {
  public:
-  Erk(RodSystem& sys, SUNContext ctx, N_Vector y0) : Base(sys, ctx, "erk") {
+  Erk(RodSystem& sys, SUNContext ctx, N_Vector y0) : Base(sys, ctx) {
     mem_ = sundials::ErkMem(check_ptr(ERKStepCreate(rhs_cb<&RodSystem::rhs_full>, 0.0, y0, ctx),
                                "mol-erk", "ERKStepCreate"));
     void* m = mem_.get();
@@ -49,7 +49,7 @@ class Erk final : public Base {
 class Imex final : public Base {
  public:
   Imex(RodSystem& sys, SUNContext ctx, N_Vector y0)
-      : Base(sys, ctx, "imex"),
+      : Base(sys, ctx),
         ls_(check_ptr(make_block_linear_solver(ctx), "mol-imex", "SUNLinSolNewEmpty")) {
     mem_ = sundials::ArkMem(check_ptr(ARKStepCreate(rhs_cb<&RodSystem::rhs_wave>,
                                              rhs_cb<&RodSystem::rhs_relax>, 0.0, y0, ctx),
@@ -129,7 +129,7 @@ int rhs_zero(realtype, N_Vector, N_Vector ydot, void*) {
 class Mri final : public Base {
  public:
   Mri(RodSystem& sys, SUNContext ctx, N_Vector y0)
-      : Base(sys, ctx, "mri"),
+      : Base(sys, ctx),
         ls_(check_ptr(make_block_linear_solver(ctx), "mol-mri", "SUNLinSolNewEmpty")) {
     const auto F = Family::arkstep;
     // MRIStep forces the inner ARKStep with the slow tendencies; ARKStep adds that forcing to its

@@ -11,7 +11,7 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 class Bdf final : public Base {
  public:
-  Bdf(RodSystem& sys, SUNContext ctx, N_Vector y0) : Base(sys, ctx, "bdf") {
+  Bdf(RodSystem& sys, SUNContext ctx, N_Vector y0) : Base(sys, ctx) {
     const auto C = Family::cvode;
     ls_ = sundials::LinSol(check_ptr(SUNLinSol_SPGMR(y0, inelastic_ ? SUN_PREC_LEFT : SUN_PREC_NONE, 10, ctx),
                                  "mol-bdf", "SUNLinSol_SPGMR"));

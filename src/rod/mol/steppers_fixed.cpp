@@ -31,7 +31,7 @@ int relax_stage_cb(realtype t, N_Vector y, void* ud);
 class FixedStep final : public Base {
  public:
   FixedStep(RodSystem& sys, SUNContext ctx, N_Vector y0, Mode mode)
-      : Base(sys, ctx, mode == Mode::ssp ? "ssp" : mode == Mode::split ? "split" : "local"),
+      : Base(sys, ctx),
         split_(mode == Mode::split), local_(mode == Mode::local && sys.layout().inelastic()),
         split_limit_(split_ ? split_cfl_limit(sys.scene()) : 0.0),
         table_(ssp_table(resolve_ssp_table(sys.scene()))), ycur_(fast_vector(sys.layout().size(), ctx)),
