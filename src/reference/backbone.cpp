@@ -7,6 +7,7 @@
 
 #include "smawave/core/error.hpp"
 #include "smawave/point/driver.hpp"
+#include "smawave/reference/reference.hpp"
 
 namespace smawave::reference {
 
@@ -261,22 +262,38 @@ Curve driven_backbone(const Model1D& model, const PointIntegratorOptions& opts, 
   return c;
 }
 
-Curve scene_backbone(const Scene& scene, double sigma_cap, double eps_cap, double sigma_need) {
+namespace {
+
+Curve make_rate_independent(const Scene& scene, double sigma_cap, double eps_cap, double /*sigma_need*/) {
   const Model1D model(scene.material, scene.physics);
   const Thresholds th = model.thresholds(std::abs(scene.material.nominal_strain_rate));
-  if (scene.solver.backbone == Backbone::rate_independent)
-    return rate_independent_backbone(scene.material, scene.physics, th, sigma_cap, eps_cap);
-  if (scene.solver.backbone == Backbone::driven) {
-    // Drive to eps = 0.15 first; if that stays below the stress the scene needs, go further.
-    double eps_max = std::min(eps_cap, 0.15);
-    for (;;) {
-      Curve c = driven_backbone(model, scene.solver.point, scene.material.nominal_strain_rate,
-                                sigma_cap, eps_max, static_cast<int>(20000 * eps_max));
-      if (c.sigma.back() >= sigma_need || eps_max >= eps_cap) return c;
-      eps_max = std::min(2.0 * eps_max, eps_cap);
-    }
+  return rate_independent_backbone(scene.material, scene.physics, th, sigma_cap, eps_cap);
+}
+
+Curve make_driven(const Scene& scene, double sigma_cap, double eps_cap, double sigma_need) {
+  const Model1D model(scene.material, scene.physics);
+  // Drive to eps = 0.15 first; if that stays below the stress the scene needs, go further.
+  double eps_max = std::min(eps_cap, 0.15);
+  for (;;) {
+    Curve c = driven_backbone(model, scene.solver.point, scene.material.nominal_strain_rate, sigma_cap, eps_max,
+                              static_cast<int>(20000 * eps_max));
+    if (c.sigma.back() >= sigma_need || eps_max >= eps_cap) return c;
+    eps_max = std::min(2.0 * eps_max, eps_cap);
   }
-  throw InternalError("scene_backbone: a backbone without a branch");
+}
+
+// The backbones: {id, name, make}.
+constexpr BackboneEntry kBackbones[] = {{Backbone::driven, "driven", make_driven},
+                                        {Backbone::rate_independent, "rate_independent", make_rate_independent}};
+
+}  // namespace
+
+Curve scene_backbone(const Scene& scene, double sigma_cap, double eps_cap, double sigma_need) {
+  return entry_of(backbones(), scene.solver.backbone).make(scene, sigma_cap, eps_cap, sigma_need);
 }
 
 }  // namespace smawave::reference
+
+namespace smawave {
+std::span<const BackboneEntry> backbones() { return reference::kBackbones; }
+}  // namespace smawave

@@ -1,14 +1,9 @@
-// The registry of the reference's backbones (include/smawave/reference/reference.hpp).
+// Names of the reference's backbones (include/smawave/reference/reference.hpp); the table, with
+// its make column, is in backbone.cpp beside the builders.
 #include "smawave/reference/reference.hpp"
 
 namespace smawave {
 
-namespace {
-constexpr NamedChoice<Backbone> kBackbones[] = {{Backbone::driven, "driven"},
-                                                {Backbone::rate_independent, "rate_independent"}};
-}  // namespace
-
-std::span<const NamedChoice<Backbone>> backbones() { return kBackbones; }
 std::string name_of(Backbone b) { return name_of(backbones(), b); }
 
 }  // namespace smawave

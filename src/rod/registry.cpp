@@ -1,15 +1,13 @@
 // The registries of the rod families (include/smawave/rod/registry.hpp). Names are listed in
 // the order `smawave keys` prints them. The tables with a make or kernel column live with what
 // they make: the MOL integrators in src/rod/mol/steppers.cpp, the limiters in
-// src/rod/mol/rod_system.cpp, the MPM shapes in src/rod/mpm/mpm.cpp.
+// src/rod/mol/rod_system.cpp, the SSP tables in src/rod/mol/ssp.cpp, the MPM shapes in src/rod/mpm/mpm.cpp.
 #include "smawave/rod/registry.hpp"
 
 namespace smawave {
 
 namespace {
 constexpr NamedChoice<MolScheme> kSchemes[] = {{MolScheme::godunov, "godunov"}, {MolScheme::muscl, "muscl"}};
-constexpr NamedChoice<MolSsp> kSsp[] = {
-    {MolSsp::automatic, "auto"}, {MolSsp::ssprk104, "ssprk104"}, {MolSsp::ssprk33, "ssprk33"}};
 constexpr NamedChoice<MpmUpdate> kUpdates[] = {
     {MpmUpdate::usl, "usl"}, {MpmUpdate::usf, "usf"}, {MpmUpdate::musl, "musl"}};
 constexpr NamedChoice<MpmTraction> kTractions[] = {
@@ -23,7 +21,6 @@ const std::vector<std::string>& mol_integrator_names() {
   return names;
 }
 std::span<const NamedChoice<MolScheme>> mol_schemes() { return kSchemes; }
-std::span<const NamedChoice<MolSsp>> mol_ssp_tables() { return kSsp; }
 std::span<const NamedChoice<MpmUpdate>> mpm_updates() { return kUpdates; }
 std::span<const NamedChoice<MpmTraction>> mpm_tractions() { return kTractions; }
 std::span<const NamedChoice<MpmStrain>> mpm_strains() { return kStrains; }

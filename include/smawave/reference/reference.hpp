@@ -17,10 +17,16 @@
 
 namespace smawave {
 
-// The registry of backbones (solver.backbone): driven, rate_independent.
-std::span<const NamedChoice<Backbone>> backbones();
+// The registry of backbones (solver.backbone): driven, rate_independent, each with what builds
+// its curve (reference::scene_backbone calls it; src/reference/backbone.cpp).
+struct BackboneEntry {
+  Backbone id;
+  std::string_view name;
+  reference::Curve (*make)(const Scene& scene, double sigma_cap, double eps_cap, double sigma_need);
+};
+std::span<const BackboneEntry> backbones();
 std::string name_of(Backbone b);
-inline std::span<const NamedChoice<Backbone>> registry_of(Backbone) { return backbones(); }
+inline std::span<const BackboneEntry> registry_of(Backbone) { return backbones(); }
 
 // Solve the scene exactly (front tracking on a piecewise-linear backbone) and sample it at the
 // scene's output times and gauges. Fills, with solver = "reference":

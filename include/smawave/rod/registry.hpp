@@ -20,6 +20,7 @@ namespace smawave::mol {
 class Stepper;
 class RodSystem;
 struct LimiterKernels;
+struct SspTable;
 }  // namespace smawave::mol
 
 namespace smawave {
@@ -45,6 +46,13 @@ struct MolLimiterEntry {
   std::string_view name;
   const mol::LimiterKernels* kernels;
 };
+// An SSP Runge-Kutta table of the fixed-step MOL integrators: what builds it (null for "auto",
+// which resolves to another entry).
+struct MolSspEntry {
+  MolSsp id;
+  std::string_view name;
+  mol::SspTable (*make)();
+};
 // An MPM shape family: the whole MPM run with that shape (the kernel is a template on it).
 struct MpmShapeEntry {
   MpmShape id;
@@ -57,7 +65,7 @@ const std::vector<std::string>& mol_integrator_names();
 
 std::span<const NamedChoice<MolScheme>> mol_schemes();
 std::span<const MolLimiterEntry> mol_limiters();  // src/rod/mol/rod_system.cpp
-std::span<const NamedChoice<MolSsp>> mol_ssp_tables();
+std::span<const MolSspEntry> mol_ssp_tables();  // src/rod/mol/ssp.cpp
 std::span<const NamedChoice<MpmUpdate>> mpm_updates();
 std::span<const MpmShapeEntry> mpm_shapes();  // src/rod/mpm/mpm.cpp
 std::span<const NamedChoice<MpmTraction>> mpm_tractions();
@@ -77,7 +85,7 @@ std::string name_of(MpmStrain v);
 inline std::span<const MolIntegratorEntry> registry_of(MolIntegrator) { return mol_integrators(); }
 inline std::span<const NamedChoice<MolScheme>> registry_of(MolScheme) { return mol_schemes(); }
 inline std::span<const MolLimiterEntry> registry_of(MolLimiter) { return mol_limiters(); }
-inline std::span<const NamedChoice<MolSsp>> registry_of(MolSsp) { return mol_ssp_tables(); }
+inline std::span<const MolSspEntry> registry_of(MolSsp) { return mol_ssp_tables(); }
 inline std::span<const NamedChoice<MpmUpdate>> registry_of(MpmUpdate) { return mpm_updates(); }
 inline std::span<const MpmShapeEntry> registry_of(MpmShape) { return mpm_shapes(); }
 inline std::span<const NamedChoice<MpmTraction>> registry_of(MpmTraction) { return mpm_tractions(); }

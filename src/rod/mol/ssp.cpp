@@ -53,11 +53,14 @@ SspTable ssprk33() {
   return {"ssprk33", 3, 3, 1.0, {0, 0, 0, 1, 0, 0, 0.25, 0.25, 0}, {1.0 / 6, 1.0 / 6, 2.0 / 3}, {}};
 }
 
+// The SSP tables: {id, name, make}; "auto" resolves to one of them (resolve_ssp_table).
+constexpr MolSspEntry kSsp[] = {
+    {MolSsp::automatic, "auto", nullptr}, {MolSsp::ssprk104, "ssprk104", ssprk104}, {MolSsp::ssprk33, "ssprk33", ssprk33}};
+
 }  // namespace
 
 const std::vector<std::string>& ssp_table_names() {
-  static const std::vector<std::string> n =
-      names_where(mol_ssp_tables(), [](const auto& e) { return e.id != MolSsp::automatic; });
+  static const std::vector<std::string> n = names_where(mol_ssp_tables(), [](const auto& e) { return e.make != nullptr; });
   return n;
 }
 
@@ -65,7 +68,7 @@ std::string resolve_ssp_table(const Scene& scene) {
   const SolverOptions& solver = scene.solver;
   if (solver.mol_ssp != MolSsp::automatic) return name_of(solver.mol_ssp);
   const bool limited = solver.mol_integrator == MolIntegrator::split && solver.mol_split_cfl > 0.0;
-  return limited && !scene.physics.elastic() ? "ssprk33" : "ssprk104";
+  return name_of(limited && !scene.physics.elastic() ? MolSsp::ssprk33 : MolSsp::ssprk104);
 }
 
 double split_cfl_limit(const Scene& scene) {
@@ -76,10 +79,9 @@ double split_cfl_limit(const Scene& scene) {
 }
 
 SspTable ssp_table(const std::string& name) {
-  SspTable t;
-  if (name == "ssprk104") t = ssprk104();
-  else if (name == "ssprk33") t = ssprk33();
-  else throw InternalError("unknown SSP table " + name);
+  const MolSspEntry* e = find_entry(mol_ssp_tables(), name);
+  if (!e || !e->make) throw InternalError("unknown SSP table " + name);
+  SspTable t = e->make();
   t.c.assign(static_cast<std::size_t>(t.stages), 0.0);
   for (int i = 0; i < t.stages; ++i)
     for (int j = 0; j < t.stages; ++j) t.c[i] += t.A[i * t.stages + j];
@@ -87,3 +89,7 @@ SspTable ssp_table(const std::string& name) {
 }
 
 }  // namespace smawave::mol
+
+namespace smawave {
+std::span<const MolSspEntry> mol_ssp_tables() { return mol::kSsp; }
+}  // namespace smawave
