@@ -15,10 +15,6 @@ namespace {
 
 enum { S = 0, TR = 1, A = 2, P = 3, B = 4, R = 5 };
 
-Scheme parse_scheme(const Scene& s) {
-  return s.solver.mol_scheme == MolScheme::godunov ? Scheme::godunov : Scheme::muscl;
-}
-
 // "auto" (the default): superbee on an elastic scene, van Leer as soon as a flow is switched on
 // (docs/mol.md, "Limiter").
 MolLimiter resolved_limiter(const Scene& s) {
@@ -35,7 +31,7 @@ RodSystem::RodSystem(const Scene& scene)
   // built in code that skipped it is a programming error.
   if (g.cells < 2 || !(g.length > 0.0) || !(g.density > 0.0) || !(g.cfl > 0.0) || !(scene.output.end_time > 0.0))
     throw InternalError("RodSystem: the scene's rod or end time was not checked (io::load_case checks them)");
-  scheme_ = parse_scheme(scene);
+  scheme_ = scene.solver.mol_scheme;
   limiter_ = entry_of(mol_limiters(), resolved_limiter(scene)).kernels;
   traction_ = scene.loading.kind == LoadKind::traction;
   ramp_ = scene.loading.history.ramp();
@@ -89,8 +85,8 @@ RodSystem::RodSystem(const Scene& scene)
 }
 
 std::string RodSystem::method_tag() const {
-  if (scheme_ == Scheme::godunov) return "godunov";
-  return "muscl-" + name_of(resolved_limiter(scene_));
+  if (scheme_ == Scheme::godunov) return name_of(scheme_);
+  return name_of(scheme_) + "-" + name_of(resolved_limiter(scene_));  // "muscl-vanleer", ...
 }
 
 void RodSystem::set_segment(double t_begin, double t_end) {

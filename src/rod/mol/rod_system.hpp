@@ -33,7 +33,7 @@
 
 namespace smawave::mol {
 
-enum class Scheme { godunov, muscl };
+using Scheme = MolScheme;  // solver.mol_scheme: godunov (1st order) or muscl
 class RodSystem;
 // A MUSCL limiter's two kernels, the kernels column of its registry entry (mol_limiters(),
 // rod_system.cpp): the face states of every cell, and the elastic scene's face invariants.
