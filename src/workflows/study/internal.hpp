@@ -11,6 +11,7 @@
 #include "smawave/config/case.hpp"
 #include "smawave/core/result.hpp"
 #include "smawave/point/integrator.hpp"
+#include "smawave/rod/run.hpp"
 #include "smawave/workflows/study.hpp"
 
 namespace smawave::workflows::study {
@@ -32,8 +33,7 @@ std::vector<std::string> or_all(const std::vector<std::string>& given, const std
 std::string failure_message(const std::exception_ptr& ep);
 std::string short_status(bool failed, const std::string& message);
 
-// Traits of the point integrators the studies need. TODO(#16): from the point registry's table
-// once it carries them; until then the one place that knows them by name.
+// Traits of the point integrators the studies need, read from the point registry's table.
 bool is_fixed_step(const std::string& method);
 bool is_arkode(const std::string& method);
 
@@ -88,8 +88,9 @@ struct RodOut {
 };
 RodOut run_rod_safely(const Scene& s);
 double stat(const RodResult& r, const std::string& key);
-double rod_rhs(const RodResult& r);
-double rod_updates(const RodResult& r);
+// The right-hand sides and the point or cell updates of a rod run, from the statistics of its solver.
+double rod_rhs(const RodResult& r, RodSolver solver);
+double rod_updates(const RodResult& r, RodSolver solver);
 // analysis::rod_error(run, ref, s).total(); NaN when either failed.
 double rod_error_total(const RodOut& run, const RodOut& ref, const Scene& s);
 

@@ -45,12 +45,12 @@ double stat(const RodResult& r, const std::string& key) {
   return it == r.stats.end() || !std::isfinite(it->second) ? 0.0 : it->second;
 }
 
-double rod_rhs(const RodResult& r) {
-  if (r.solver == "mpm") return stat(r, "point_rhs_evals");
+double rod_rhs(const RodResult& r, RodSolver solver) {
+  if (solver == RodSolver::mpm) return stat(r, "point_rhs_evals");
   return stat(r, "rhs_explicit") + stat(r, "rhs_implicit");
 }
-double rod_updates(const RodResult& r) {
-  return r.solver == "mpm" ? stat(r, "particle_updates") : stat(r, "cell_updates");
+double rod_updates(const RodResult& r, RodSolver solver) {
+  return solver == RodSolver::mpm ? stat(r, "particle_updates") : stat(r, "cell_updates");
 }
 
 double rod_error_total(const RodOut& run, const RodOut& ref, const Scene& s) {

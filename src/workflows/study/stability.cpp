@@ -61,7 +61,8 @@ struct PJob {
   PathOut out;
 };
 struct RJob {
-  std::string solver, method, parameter;
+  RodSolver solver;
+  std::string method, parameter;
   double value;
   std::size_t variant;  // physics variant (MOL); MPM: 0
   Scene scene;
@@ -132,7 +133,7 @@ void plan_rod(Plan& p, const StudyOptions& opt) {
       e.rod.cfl = c;
       e.solver.force_dt = true;
     });
-    p.rjobs.push_back({"mpm", name_of(base.solver.point_integrator), "cfl", c, 0, s, {}});
+    p.rjobs.push_back({RodSolver::mpm, name_of(base.solver.point_integrator), "cfl", c, 0, s, {}});
   }
   for (const auto& m : p.w.mmethods) {
     for (const auto& sw : p.physics_sweeps) {
@@ -140,11 +141,11 @@ void plan_rod(Plan& p, const StudyOptions& opt) {
         e.material = p.variants[sw.variant].mat;
         e.solver.mol_max_steps = opt.mol_step_budget;
       });
-      p.rjobs.push_back({"mol", m, sw.parameter, sw.value, sw.variant, s, {}});
+      p.rjobs.push_back({RodSolver::mol, m, sw.parameter, sw.value, sw.variant, s, {}});
     }
     for (double tol : p.w.stols) {
       Scene s = with_mol(base, m, p.w.cells, tol, [&](Scene& e) { e.solver.mol_max_steps = opt.mol_step_budget; });
-      p.rjobs.push_back({"mol", m, "rtol", tol, 0, s, {}});
+      p.rjobs.push_back({RodSolver::mol, m, "rtol", tol, 0, s, {}});
     }
   }
 }
@@ -190,7 +191,7 @@ void rod_tasks(Plan& p, std::vector<Task>& tasks) {
                      return short_status(p.mpm_ref.failed, p.mpm_ref.message);
                    }});
   for (auto& j : p.rjobs)
-    tasks.push_back({fmt::format("rod {} {} {}={:g}", j.solver, j.method, j.parameter, j.value), [rj = &j] {
+    tasks.push_back({fmt::format("rod {} {} {}={:g}", name_of(j.solver), j.method, j.parameter, j.value), [rj = &j] {
                        rj->out = run_rod_safely(rj->scene);
                        return short_status(rj->out.failed, rj->out.message);
                      }});
@@ -231,18 +232,18 @@ StabilityRow point_row(const Plan& p, const PJob& j, double band) {
 StabilityRow rod_row(const Plan& p, const RJob& j, double band) {
   StabilityRow r;
   r.level = "rod";
-  r.solver = j.solver;
+  r.solver = name_of(j.solver);
   r.method = j.method;
   r.parameter = j.parameter;
   r.value = j.value;
-  const RodOut& ref = j.solver == "mpm" ? p.mpm_ref : p.mol_ref[j.variant];
-  const std::string what = j.solver == "mpm" ? (p.mpm_ref.failed ? "mpm cfl 0.1 failed: " + p.mpm_ref.message
+  const RodOut& ref = j.solver == RodSolver::mpm ? p.mpm_ref : p.mol_ref[j.variant];
+  const std::string what = j.solver == RodSolver::mpm ? (p.mpm_ref.failed ? "mpm cfl 0.1 failed: " + p.mpm_ref.message
                                                                  : fmt::format("mpm cfl 0.1, {} cells", p.w.cells))
                                              : p.mol_ref_what[j.variant];
   classify(r, j.out.failed, j.out.message, rod_error_total(j.out, ref, j.scene), !ref.failed, what, band);
   r.cpu_s = j.out.cpu;
   if (!j.out.failed) {
-    r.rhs_evals = rod_rhs(j.out.r);
+    r.rhs_evals = rod_rhs(j.out.r, j.solver);
     r.steps = stat(j.out.r, "steps");
   }
   return r;

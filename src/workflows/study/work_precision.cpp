@@ -57,7 +57,8 @@ struct PointJob {
   PathOut out;
 };
 struct RodJob {
-  std::string solver, method;
+  RodSolver solver;
+  std::string method;
   int cells;
   double rtol;
   Scene scene;  // made and checked at planning: a bad setting is an InputError before any run
@@ -82,14 +83,14 @@ struct Plan {
   std::vector<RodJob> rjobs;  // deduplicated: the base point is shared by the two MOL sweeps
   std::vector<RodRowSpec> rrows;
 
-  void add_rod(const std::string& solver, const std::string& method, int c, double rtol, const std::string& sweep) {
+  void add_rod(RodSolver solver, const std::string& method, int c, double rtol, const std::string& sweep) {
     std::size_t k = 0;
     while (k < rjobs.size() &&
            !(rjobs[k].solver == solver && rjobs[k].method == method && rjobs[k].cells == c && rjobs[k].rtol == rtol))
       ++k;
     if (k == rjobs.size())
       rjobs.push_back({solver, method, c, rtol,
-                       solver == "mol" ? with_mol(base, method, c, rtol) : with_mpm(base, method, c), {}});
+                       solver == RodSolver::mol ? with_mol(base, method, c, rtol) : with_mpm(base, method, c), {}});
     rrows.push_back({k, sweep});
   }
 };
@@ -125,11 +126,11 @@ void plan_runs(Plan& p, bool do_rod) {
                                                           })
                                              : with_mol(p.base, "imex", w.ref_cells, 1e-8);
   for (const auto& m : w.mmethods) {
-    for (double tol : w.rtols) p.add_rod("mol", m, w.base_cells, tol, "tolerance");
-    for (int c : w.cells) p.add_rod("mol", m, c, w.base_rtol, "resolution");
+    for (double tol : w.rtols) p.add_rod(RodSolver::mol, m, w.base_cells, tol, "tolerance");
+    for (int c : w.cells) p.add_rod(RodSolver::mol, m, c, w.base_rtol, "resolution");
   }
   for (const auto& m : w.pmethods)
-    for (int c : w.cells) p.add_rod("mpm", m, c, 0.0, "resolution");
+    for (int c : w.cells) p.add_rod(RodSolver::mpm, m, c, 0.0, "resolution");
 }
 
 // The tasks: the references first (the longest runs start first), then every run.
@@ -155,7 +156,7 @@ std::vector<Task> tasks_of(Plan& p, bool do_rod) {
                        return short_status(pj->out.failed, pj->out.message);
                      }});
   for (auto& j : p.rjobs)
-    tasks.push_back({j.solver == "mol" ? fmt::format("rod mol {} cells={} {}", j.method, j.cells, tol_label(j.rtol))
+    tasks.push_back({j.solver == RodSolver::mol ? fmt::format("rod mol {} cells={} {}", j.method, j.cells, tol_label(j.rtol))
                                        : fmt::format("rod mpm {} cells={}", j.method, j.cells),
                      [rj = &j] {
                        rj->out = run_rod_safely(rj->scene);
@@ -195,19 +196,19 @@ WorkPrecisionRow rod_row(const Plan& p, const RodRowSpec& spec) {
   WorkPrecisionRow r;
   r.level = "rod";
   r.problem = p.base.name;
-  r.solver = j.solver;
+  r.solver = name_of(j.solver);
   r.method = j.method;
   r.sweep = spec.sweep;
   r.cells = j.cells;
   r.setting = spec.sweep == "tolerance" ? tol_label(j.rtol) : fmt::format("cells={}", j.cells);
-  r.tolerance = j.solver == "mol" ? j.rtol : kNaN;
+  r.tolerance = j.solver == RodSolver::mol ? j.rtol : kNaN;
   r.failed = j.out.failed;
   r.message = j.out.message;
   r.reference = p.rod_ref.failed ? "none: " + p.rod_ref.message : p.rod_ref_what;
   r.cpu_s = j.out.cpu;
   if (r.failed) return r;
   const auto& res = j.out.r;
-  r.dt = j.solver == "mpm" ? stat(res, "dt_s") : kNaN;
+  r.dt = j.solver == RodSolver::mpm ? stat(res, "dt_s") : kNaN;
   if (!p.rod_ref.failed) {
     const analysis::RodError e = analysis::rod_error(res, p.rod_ref.r, p.base);
     r.error_arrival = e.arrival;
@@ -216,9 +217,9 @@ WorkPrecisionRow rod_row(const Plan& p, const RodRowSpec& spec) {
   } else {
     r.error = r.error_arrival = r.error_profile = kNaN;
   }
-  r.updates = rod_updates(res);
+  r.updates = rod_updates(res, j.solver);
   r.cpu_per_update = r.updates > 0 ? r.cpu_s / r.updates : kNaN;
-  r.rhs_evals = rod_rhs(res);
+  r.rhs_evals = rod_rhs(res, j.solver);
   r.steps = stat(res, "steps");
   r.failures = stat(res, "err_test_fails") + stat(res, "nonlin_conv_fails") + stat(res, "point_error_test_fails") +
                stat(res, "point_conv_fails") + stat(res, "point_not_converged");
