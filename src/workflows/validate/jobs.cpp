@@ -91,10 +91,14 @@ void write_outputs(const Suite& suite, const ValidateOptions& opt, const io::Out
 
 }  // namespace
 
+// Whose waves key a scene's rows (docs/validation.md): the exact reference where it ran, else the
+// MOL rod, else the MPM rod.
+constexpr RodSolver kKeyPreference[] = {RodSolver::reference, RodSolver::mol, RodSolver::mpm};
+
 std::string key_solver(const std::vector<const JobResult*>& scene_jobs) {
-  for (const auto& s : {"reference", "mol", "mpm"})
+  for (const RodSolver id : kKeyPreference)
     for (const JobResult* j : scene_jobs)
-      if (j->solver == s && j->status == "ok") return s;
+      if (j->solver == name_of(id) && j->status == "ok") return j->solver;
   return "";
 }
 
