@@ -92,20 +92,26 @@ struct PointLaw {
   std::vector<PointHint*> queue_h{};
   std::vector<double> queue_rate{}, queue_etr{}, queue_ep{};
   std::vector<std::size_t> queue_p{};
-  void operator()(std::size_t p, double eps_dot, double dt) {
-    State1D& y = state[p];
-    if (batch) {
-      queue_p.push_back(p);
-      queue_y.push_back(&y);
-      queue_h.push_back(&hint[p]);
-      queue_rate.push_back(eps_dot);
-      queue_etr.push_back(y.eps_tr);
-      queue_ep.push_back(y.eps_p);
+  // Inlined into the kernel's stress pass (the queueing is out of line): a call per point cost
+  // ~20 instructions of register saves (callgrind, Fig. 10 at 500 cells).
+  [[gnu::always_inline]] void operator()(std::size_t p, double eps_dot, double dt) {
+    if (batch) [[unlikely]] {
+      enqueue(p, eps_dot);
       return;
     }
+    State1D& y = state[p];
     const double etr = y.eps_tr, ep = y.eps_p;
     integ.advance(y, eps_dot, dt, &hint[p]);
     record(p, eps_dot, dt, etr, ep);
+  }
+  [[gnu::noinline]] void enqueue(std::size_t p, double eps_dot) {
+    State1D& y = state[p];
+    queue_p.push_back(p);
+    queue_y.push_back(&y);
+    queue_h.push_back(&hint[p]);
+    queue_rate.push_back(eps_dot);
+    queue_etr.push_back(y.eps_tr);
+    queue_ep.push_back(y.eps_p);
   }
   void finish(double dt) {
     if (queue_p.empty()) return;
@@ -134,7 +140,9 @@ struct PointLaw {
     D_prev[p] = D;
     H_prev[p] = H;
     P.sigma[p] = y.stress;
-    E_max = std::max(E_max, model.modulus(y));
+    // The modulus depends on eps_tr only: every point's initial modulus is in E_max (all start
+    // alike), so only a point whose eps_tr moved can raise it.
+    if (y.eps_tr != etr) E_max = std::max(E_max, model.modulus(y));
   }
 };
 
@@ -266,6 +274,7 @@ class MpmRun {
                 field_due_.every_step() ? static_cast<std::size_t>(steps_est_) + events_.size()
                                         : field_due_.times().size() + 1) {
     kernel_.set_pic_fraction(s.solver.mpm_pic);
+    kernel_.set_hourglass(s.solver.mpm_hourglass);
     kernel_.set_viscosity(rule_.cL, rule_.cQ, units::bar_speed(E_stiff, s.rod.density), rule_.cE);
     for (double t : s.output.profile_times)
       if (t >= 0.0 && t <= T_ * (1.0 + 1e-12)) prof_t_.push_back(std::min(t, T_));
