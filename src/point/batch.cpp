@@ -1,9 +1,10 @@
 // Batched SUNDIALS integration of the inelastic points of one rod step: see batch.hpp.
 //
-// Vectors have room for `cap` blocks (a power of two >= 8); the m active points fill the first
-// m blocks, the rest are inert padding (zero rates, zero error). The solver memory is rebuilt
-// only when m exceeds cap or falls below cap / 4, so a rod whose active set changes slowly
-// rebuilds a few times per run, never per call at a steady size.
+// Vectors have room for `cap` blocks (m rounded up to a multiple of an eighth of the power of
+// two above it, at least 8); the m active points fill the first m blocks, the rest are inert
+// padding (zero rates, zero error) that every vector operation still pays for. The solver memory
+// is rebuilt only when m exceeds cap or falls below 3/4 of it, so a set of points whose size
+// changes slowly rebuilds now and then, never per call at a steady size.
 #include "batch.hpp"
 
 #include <arkode/arkode_arkstep.h>
@@ -28,6 +29,11 @@ constexpr int B = State1D::size;  // block size
 
 class Engine;
 thread_local std::vector<double>* tl_block_norms = nullptr;  // the solving engine's record
+// Work since the last norm: +2 per nonlinear solve, +1 per right-hand side. ARKODE and CVODE
+// also take the norm of the solution itself once per step ("too much accuracy" check), right
+// after the previous step's error test; an error test follows the stages (a nonlinear solve, or
+// two or more explicit stages), so only a norm after work >= 2 is recorded.
+thread_local int tl_work = 0;
 
 // Worst block's weighted RMS norm: max over blocks of sqrt(sum_6 (x w)^2 / 6), over the
 // components with id > 0 when a mask is given.
@@ -37,17 +43,17 @@ realtype block_max_wrms_masked(N_Vector x, N_Vector w, N_Vector id) {
   const double* md = id ? NV_DATA_S(id) : nullptr;
   const sunindextype n = NV_LENGTH_S(x);
   double worst = 0.0;
-  // Each block's norm is kept for the per-point step estimate (the last call of a step is
-  // ARKODE's error test).
-  double* rec = (tl_block_norms && !md && tl_block_norms->size() * B >= static_cast<std::size_t>(n))
+  // Each block's largest norm over the call's error tests is kept for the per-point step estimate.
+  double* rec = (tl_block_norms && !md && tl_work >= 2 && tl_block_norms->size() * B >= static_cast<std::size_t>(n))
                     ? tl_block_norms->data() : nullptr;
+  tl_work = 0;
   for (sunindextype k = 0; k < n; k += B) {
     double s = 0.0;
     for (int i = 0; i < B; ++i) {
       const double v = (!md || md[k + i] > 0.0) ? xd[k + i] * wd[k + i] : 0.0;
       s += v * v;
     }
-    if (rec) rec[k / B] = s;
+    if (rec) rec[k / B] = std::max(rec[k / B], s);
     worst = std::max(worst, s);
   }
   return std::sqrt(worst / B);
@@ -62,7 +68,7 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
   void solve(State1D* const* y, const double* eps_dot, std::size_t m, double dt, double& h_hint,
              double* h_point, PointStats& stats) override {
     if (m == 0) return;
-    if (m > cap_ || (cap_ > kMinCap && 4 * m < cap_)) build(std::max<std::size_t>(kMinCap, std::bit_ceil(m)));
+    if (m > cap_ || (cap_ > kMinCap && 4 * m < 3 * cap_)) build(capacity(m));
     m_ = m;
     double* v = NV_DATA_S(y_.get());
     for (std::size_t i = 0; i < m; ++i) {
@@ -76,8 +82,9 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
     double t = 0.0;
     const long nls_rhs0 = nls_rhs_, nls_jac0 = nls_jac_, nls_it0 = nls_iters_;
     int flag = 0;
-    std::fill(norms_.begin(), norms_.end(), -1.0);
+    std::fill(norms_.begin(), norms_.end(), 0.0);
     tl_block_norms = &norms_;
+    tl_work = 0;
     while (t < dt) {
       flag = evolve(dt, t);
       if (flag < 0) break;
@@ -106,15 +113,18 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
       *y[i] = s;
     }
     if (c.hcur > 0.0) h_hint = c.hcur;
-    double hl = 0.0;
-    if (kind_ == BatchKind::dirk) ARKStepGetLastStep(ark_.get(), &hl);
-    if (kind_ == BatchKind::erk) ERKStepGetLastStep(erk_.get(), &hl);
+    // Each point's own next step: the mean step of the call scaled by the point's worst error
+    // over the call's error tests (the last step, cut by the stop time, would understate it), as
+    // ARKODE's controller scales it (safety 0.96, error bias 1.5, exponent -1/(p+1) for an
+    // embedding of order p), within [0.1, 10] times the mean step.
+    const double h_mean = c.nst > 0 ? dt / static_cast<double>(c.nst) : 0.0;
     for (std::size_t i = 0; i < m; ++i) {
-      const double e = norms_[i];  // squared mean block norm times B
-      if (hl > 0.0 && opts_.fixed_step <= 0.0 && e >= 0.0) {
-        const double err = std::sqrt(e / B);
-        const double f = err > 0.0 ? 0.9 * std::cbrt(1.0 / err) : 10.0;
-        h_point[i] = hl * std::clamp(f, 0.1, 10.0);
+      const double e = norms_[i];  // squared block norm times B
+      // (Not after SUNDIALS' own initial-step estimate, h0 = 0, whose trial norms are recorded too.)
+      if (kind_ != BatchKind::bdf && h0 > 0.0 && h_mean > 0.0 && opts_.fixed_step <= 0.0) {
+        const double err = 1.5 * std::sqrt(e / B);
+        const double f = err > 0.0 ? 0.96 * std::pow(err, -1.0 / (embedding_order_ + 1)) : 10.0;
+        h_point[i] = h_mean * std::clamp(f, 0.1, 10.0);
       } else {
         h_point[i] = h_hint;
       }
@@ -123,6 +133,10 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
 
  private:
   static constexpr std::size_t kMinCap = 8;
+  static std::size_t capacity(std::size_t m) noexcept {
+    const std::size_t q = std::max<std::size_t>(kMinCap, std::bit_ceil(m) / 8);
+    return (m + q - 1) / q * q;
+  }
 
   struct Block {
     double A[B * B];  // LU of I - gamma J
@@ -195,6 +209,12 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
       check(CVodeSetErrFile(m, nullptr), "CVodeSetErrFile");
     }
     base_ = {};
+    embedding_order_ = 2;
+    ARKodeButcherTable Bi = nullptr, Be = nullptr;
+    if (kind_ == BatchKind::dirk && ARKStepGetCurrentButcherTables(ark_.get(), &Bi, &Be) == ARK_SUCCESS && Bi)
+      embedding_order_ = Bi->p;
+    if (kind_ == BatchKind::erk && ERKStepGetCurrentButcherTable(erk_.get(), &Be) == ARK_SUCCESS && Be)
+      embedding_order_ = Be->p;
   }
 
   void make_nls() { nls_ = std::make_unique<TaskLocalNls>(ctx_.get(), static_cast<TaskLocalSolver&>(*this)); }
@@ -265,6 +285,7 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
 
   static int rhs(sunrealtype, N_Vector yv, N_Vector ydot, void* user) {
     auto* self = static_cast<Engine*>(user);
+    ++tl_work;
     return self->guard_([&] {
       const double* y = NV_DATA_S(yv);
       double* f = NV_DATA_S(ydot);
@@ -287,6 +308,7 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
   }
 
   int newton(N_Vector ycor, N_Vector w, double tol, void* mem) {
+    tl_work += 2;
     StageSystem sys;
     if (!stage_system(kind_ == BatchKind::dirk ? StageOwner::arkstep : StageOwner::cvode, mem, sys))
       return SUN_NLS_MEM_NULL;
@@ -376,6 +398,7 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
   std::vector<Block> blocks_;
   Counters base_;
   long nls_rhs_ = 0, nls_jac_ = 0, nls_iters_ = 0;
+  int embedding_order_ = 2;  // of the ARKODE table: the exponent of the per-point step estimate
 };
 
 }  // namespace

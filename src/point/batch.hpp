@@ -24,8 +24,9 @@ class BatchEngine {
   // Integrates the m points y[i] (inelastic at the start: the elastic trial has been done) with
   // strain rates eps_dot[i] over dt. h_hint: in, the initial step (0: SUNDIALS' estimate); out,
   // the step the controller wants next. Stats are added to `stats` per point (steps = point
-  // steps). h_point (size m): out, each point's own next step estimated from its block of the
-  // last error test (ARKODE: h_last 0.9 err_b^(-1/3), within [0.1, 10] h_last); CVODE and fixed
+  // steps). h_point (size m): out, each point's own next step estimated from its block's worst
+  // error test of the call (ARKODE: h_mean 0.9 err_b^(-1/3) within [0.1, 10] h_mean, h_mean = dt
+  // over the call's steps; not after an initial step of 0); CVODE and fixed
   // steps: the batch's next step. Throws SolverError (states unchanged) on failure.
   virtual void solve(State1D* const* y, const double* eps_dot, std::size_t m, double dt,
                      double& h_hint, double* h_point, PointStats& stats) = 0;

@@ -79,42 +79,82 @@ class SundialsBase : public PointIntegrator {
     if (hint) hint->h_last = last_step_;
   }
 
- void advance_batch(State1D* const* y, const double* eps_dot, PointHint* const* hint,
+  void advance_batch(State1D* const* y, const double* eps_dot, PointHint* const* hint,
                      std::size_t n, double dt, PointHint* batch_hint) final {
     if (!opts_.batch) {
       PointIntegrator::advance_batch(y, eps_dot, hint, n, dt, batch_hint);
       return;
     }
-    active_.clear();
-    rates_.clear();
-    active_hint_.clear();
+    for (auto& g : groups_) g.clear();
     for (std::size_t i = 0; i < n; ++i) {
       if (elastic_trial(model_, stats_, *y[i], eps_dot[i], dt, tangent_)) continue;
-      // A point whose own step (its hint) is shorter than the call goes alone too: it would
-      // set the step of the whole batch.
-      if (!smooth(*y[i], eps_dot[i], dt) || (hint && hint[i] && hint[i]->h_last < dt)) {
-        // A flow may switch within the step: one solve of its own with rootfinding, so that
-        // the kink does not cut the step of the whole batch.
+      const double h = hint && hint[i] ? hint[i]->h_last : 0.0;
+      const int g = group_of(h, dt, batch_kind() == BatchKind::erk ? kGroupsExplicit : kGroups);
+      if (!smooth(*y[i], eps_dot[i], dt) || g < 0) {
+        // A flow may switch within the step (or the point wants a step far below the call's):
+        // one solve of its own with rootfinding, so that it does not cut the step of a batch.
         --stats_.calls;  // advance() counts the call again
         advance(*y[i], eps_dot[i], dt, hint ? hint[i] : nullptr);
         continue;
       }
-      active_.push_back(y[i]);
-      rates_.push_back(eps_dot[i]);
-      active_hint_.push_back(hint ? hint[i] : nullptr);
+      groups_[static_cast<std::size_t>(g)].add(y[i], eps_dot[i], hint ? hint[i] : nullptr, h);
     }
-    if (active_.empty()) return;
-    if (!batch_) batch_ = make_batch_engine(batch_kind(), std::string(name()), model_, opts_);
-    double h = batch_hint ? batch_hint->h_last : 0.0;
-    h_point_.resize(active_.size());
-    batch_->solve(active_.data(), rates_.data(), active_.size(), dt, h, h_point_.data(), stats_);
-    tangent_ = model_.modulus(*active_.back());
-    if (batch_hint) batch_hint->h_last = h;
-    for (std::size_t k = 0; k < active_.size(); ++k)
-      if (active_hint_[k]) active_hint_[k]->h_last = h_point_[k];
+    for (std::size_t g = 0; g < kGroups; ++g) solve_group(g, dt, batch_hint);
   }
 
  protected:
+  // The batch's points in groups by their own step (the hint carried from their last call):
+  // group 0 wants the whole call (h >= dt, or unknown), group g a step in [dt 2^-g, dt 2^(1-g)).
+  // Each group is one SUNDIALS solve; group 0 starts from one step of dt (or the batch's hint
+  // when no point has one), group g from dt 2^-g, a step every point of it accepts, so that a
+  // transient point does not set the step of all (worst-point error control) and a settled point
+  // takes one step per call. Points below the last group go alone.
+  static constexpr std::size_t kGroups = 4;
+  struct Group {
+    std::vector<State1D*> y;
+    std::vector<double> rate, h_point;
+    std::vector<PointHint*> hint;
+    double h_min = 0.0;
+    std::unique_ptr<BatchEngine> engine;
+    void clear() {
+      y.clear();
+      rate.clear();
+      hint.clear();
+      h_min = 0.0;
+    }
+    void add(State1D* s, double r, PointHint* h, double hl) {
+      y.push_back(s);
+      rate.push_back(r);
+      hint.push_back(h);
+      if (hl > 0.0) h_min = h_min > 0.0 ? std::min(h_min, hl) : hl;
+    }
+  };
+  // arkode-erk uses groups 0 and 1 only: below dt / 2 its points are limited by stability, where
+  // equal steps for a group cost more steps and a larger error than each point's own controller
+  // (docs/perf/point.md).
+  static constexpr std::size_t kGroupsExplicit = 2;
+  static int group_of(double h, double dt, std::size_t groups) noexcept {
+    if (h <= 0.0 || h >= dt) return 0;
+    const int g = static_cast<int>(std::ceil(std::log2(dt / h) - 1e-12));
+    return g < static_cast<int>(groups) ? std::max(g, 1) : -1;
+  }
+  void solve_group(std::size_t g, double dt, PointHint* batch_hint) {
+    Group& G = groups_[g];
+    if (G.y.empty()) return;
+    if (!G.engine) G.engine = make_batch_engine(batch_kind(), std::string(name()), model_, opts_);
+    double h = g > 0 ? dt / static_cast<double>(1u << g) : G.h_min > 0.0 ? G.h_min : (batch_hint ? batch_hint->h_last : 0.0);
+    G.h_point.resize(G.y.size());
+    G.engine->solve(G.y.data(), G.rate.data(), G.y.size(), dt, h, G.h_point.data(), stats_);
+    tangent_ = model_.modulus(*G.y.back());
+    if (batch_hint && g == 0) batch_hint->h_last = h;
+    // CVODE's points all get the batch's next step (it restarts at order 1 every call): kept
+    // within the groups, so that they stay batched.
+    const double h_floor = batch_kind() == BatchKind::bdf ? dt / static_cast<double>(1u << (kGroups - 1)) : 0.0;
+    for (std::size_t k = 0; k < G.y.size(); ++k)
+      if (G.hint[k]) G.hint[k]->h_last = std::max(G.h_point[k], h_floor);
+  }
+  Group groups_[kGroups];
+
   // True when no flow is expected to switch on or off within the step: the flows active at the
   // start are those active at the end of the elastic trial, and the transformation cannot reach
   // n = 1 within |eps_dot| dt. (A heuristic that sorts the points; it never changes a result's
@@ -129,10 +169,6 @@ class SundialsBase : public PointIntegrator {
     return !(tr0 && std::abs(y.eps_tr) + std::abs(eps_dot) * dt >= model_.params().eps_m);
   }
   virtual BatchKind batch_kind() const noexcept = 0;
-  std::unique_ptr<BatchEngine> batch_;
-  std::vector<State1D*> active_;
-  std::vector<double> rates_, h_point_;
-  std::vector<PointHint*> active_hint_;
 
   static int rhs(sunrealtype, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<SundialsBase*>(user);

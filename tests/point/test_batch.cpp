@@ -85,6 +85,7 @@ void compare(const Path& p, bool rate_dependence) {
     const char* table;
   };
   for (auto [name, table] : {Setting{"arkode-dirk", ""}, Setting{"arkode-dirk", "ARKODE_ESDIRK324L2SA_4_2_3"},
+                             Setting{"arkode-dirk", "ARKODE_ESDIRK325L2SA_5_2_3"},
                              Setting{"arkode-erk", ""}, Setting{"cvode-bdf", ""}}) {
     const auto per = run(m, name, opts(1e-6, false, table), false, p, n, calls);
     const auto bat = run(m, name, opts(1e-6, true, table), true, p, n, calls);
