@@ -76,7 +76,7 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
       eps_[i] = eps_dot[i];
     }
     std::fill(v + B * m, v + B * cap_, 0.0);
-    for (auto& blk : blocks_) blk.valid = false;  // new points in the slots
+    ++epoch_;  // new points in the slots: no block's LU is valid (without touching every block)
     const double h0 = (opts_.fixed_step <= 0.0 && h_hint > 0.0) ? std::min(h_hint, dt) : 0.0;
     reinit(h0, dt);
     double t = 0.0;
@@ -143,6 +143,8 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
     int piv[B];
     double gamma = 0.0;
     bool valid = false;
+    unsigned long epoch = 0;  // the solve() whose point it factored
+    double crate = 1.0;       // Newton's convergence rate with this LU (NewtonTest)
   };
   struct Counters {
     long nst = 0, nfe = 0, netf = 0, ncf = 0;
@@ -334,6 +336,8 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
       for (int j = 0; j < B; ++j)
         blk.A[i * B + j] = (i == j ? 1.0 : 0.0) - gamma * J[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
     blk.valid = linalg::lu_factor<B>(blk.A, blk.piv);
+    blk.epoch = epoch_;
+    blk.crate = 1.0;
     blk.gamma = gamma;
     ++nls_jac_;
   }
@@ -345,14 +349,18 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
     std::copy(c, c + B, c0);
     for (int attempt = 0; attempt < 2; ++attempt) {
       bool fresh = false;
-      if (!blk.valid || std::abs(gamma / blk.gamma - 1.0) > 0.2 || attempt > 0) {
+      if (!blk.valid || blk.epoch != epoch_ || std::abs(gamma / blk.gamma - 1.0) > 0.2 || attempt > 0) {
         double x[B];
         for (int i = 0; i < B; ++i) x[i] = pred[i] + c[i];
         factor(blk, x, eps_[k], gamma);
         if (!blk.valid) return SUN_NLS_CONV_RECVR;
         fresh = true;
       }
-      NewtonTest test;
+      // The rate carried from the block's earlier stages with this LU (as SUNDIALS carries its
+      // own), floored at 0.1: after a fresh Jacobian Newton contracts so fast that the carried
+      // rate would accept an unconverged first update (the default 5-stage table's Fig. 8 error
+      // grew 8x without the floor; test_point_batch).
+      NewtonTest test(std::max(blk.crate, 0.1));
       bool ok = false;
       for (int it = 0; it < max_iters; ++it) {
         double x[B], d[B];
@@ -374,7 +382,10 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
         if (r == NewtonTest::converged) { ok = true; break; }
         if (r == NewtonTest::diverged) break;
       }
-      if (ok) return SUN_NLS_SUCCESS;
+      if (ok) {
+        blk.crate = test.crate();
+        return SUN_NLS_SUCCESS;
+      }
       std::copy(c0, c0 + B, c);
       if (fresh) break;  // a fresh Jacobian did not help: let the integrator cut the step
     }
@@ -398,6 +409,7 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
   std::vector<Block> blocks_;
   Counters base_;
   long nls_rhs_ = 0, nls_jac_ = 0, nls_iters_ = 0;
+  unsigned long epoch_ = 1;
   int embedding_order_ = 2;  // of the ARKODE table: the exponent of the per-point step estimate
 };
 
