@@ -18,6 +18,7 @@
 
 #include "common.hpp"
 #include "smawave/core/small_lu.hpp"
+#include "smawave/sundials/serial_ops.hpp"
 #include "smawave/sundials/task_local_nls.hpp"
 #include "arkode_options.hpp"
 
@@ -167,6 +168,7 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
     // Clones (every internal vector of the integrator) copy these operations.
     y_.get()->ops->nvwrmsnorm = block_max_wrms;
     y_.get()->ops->nvwrmsnormmask = block_max_wrms_masked;
+    sundials::use_compiled_serial_ops(y_.get());
     atol_ = NVector(N_VClone(y_.get()));
     if (!atol_) throw SolverError(name_, "N_VClone", -1, "SUN_ERR_MEM", 0.0);
     double* a = NV_DATA_S(atol_.get());

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "batch.hpp"
+#include "smawave/sundials/serial_ops.hpp"
 #include "common.hpp"
 #include "arkode_options.hpp"
 
@@ -39,6 +40,7 @@ class SundialsBase : public PointIntegrator {
     y_ = NVector(N_VNew_Serial(State1D::size, ctx_.get()));
     atol_ = NVector(N_VNew_Serial(State1D::size, ctx_.get()));
     if (!y_ || !atol_) throw SolverError("sundials", "N_VNew_Serial", -1, "SUN_ERR_MEM", 0.0);
+    sundials::use_compiled_serial_ops(y_.get());  // the solver's vectors are clones of y_
     double* a = N_VGetArrayPointer(atol_.get());
     for (int i = 0; i < State1D::size; ++i) a[i] = opts_.atol[static_cast<std::size_t>(i)];
   }
