@@ -166,9 +166,9 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
     y_ = NVector(N_VNew_Serial(n, ctx_.get()));
     if (!y_) throw SolverError(name_, "N_VNew_Serial", -1, "SUN_ERR_MEM", 0.0);
     // Clones (every internal vector of the integrator) copy these operations.
+    sundials::use_compiled_serial_ops(y_.get());
     y_.get()->ops->nvwrmsnorm = block_max_wrms;
     y_.get()->ops->nvwrmsnormmask = block_max_wrms_masked;
-    sundials::use_compiled_serial_ops(y_.get());
     atol_ = NVector(N_VClone(y_.get()));
     if (!atol_) throw SolverError(name_, "N_VClone", -1, "SUN_ERR_MEM", 0.0);
     double* a = NV_DATA_S(atol_.get());

@@ -3,6 +3,9 @@
 
 #include <nvector/nvector_serial.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace smawave::sundials {
 
 namespace {
@@ -58,6 +61,15 @@ void linear_sum(Real a, N_Vector x, Real b, N_Vector y, N_Vector z) noexcept {
   }
 }
 
+// z = a x + b y, the one formula for every a and b (the MOL rod's historical form: it rounds
+// differently from SUNDIALS' only where a = +-b, a != +-1).
+void linear_sum_plain(Real a, N_Vector x, Real b, N_Vector y, N_Vector z) noexcept {
+  const Real* xd = data(x);
+  const Real* yd = data(y);
+  Real* zd = data(z);
+  for (Index i = 0, n = len(x); i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
+}
+
 void scale(Real c, N_Vector x, N_Vector z) noexcept {
   const Index n = len(x);
   Real* zd = data(z);
@@ -98,12 +110,93 @@ Real minimum(N_Vector x) noexcept {
   return m;
 }
 
-// z = sum c_i X_i: SUNDIALS' generic fallback (N_VLinearCombination without a fused operation):
-// scale by c_0, then add c_i X_i one by one.
-int linear_combination(int nvec, Real* c, N_Vector* X, N_Vector z) noexcept {
-  scale(c[0], X[0], z);
-  for (int k = 1; k < nvec; ++k) linear_sum(c[k], X[k], 1.0, z, z);
+// z = sum_k c[k] X[k] in SUNDIALS' fallback order (N_VLinearCombination without a fused
+// operation: z = c0 X0, z = z + c1 X1, ..., as N_VScale and N_VLinearSum(c, X, 1, z, z) compute
+// them); the vectors after the first two four at a time, one pass over z per four vectors, the
+// additions in the same order, so bit-identical. z may be X[0].
+int linear_combination(int nv, Real* c, N_Vector* X, N_Vector z) noexcept {
+  if (nv < 1) return -1;
+  if (nv == 1) {
+    scale(c[0], X[0], z);
+    return 0;
+  }
+  Real* zd = data(z);
+  const Index n = len(z);
+  {
+    const Real* x0 = data(X[0]);
+    const Real* x1 = data(X[1]);
+    const Real c0 = c[0], c1 = c[1];
+    for (Index i = 0; i < n; ++i) zd[i] = c0 * x0[i] + c1 * x1[i];
+  }
+  int k = 2;
+  for (; k + 4 <= nv; k += 4) {
+    const Real* x0 = data(X[k]);
+    const Real* x1 = data(X[k + 1]);
+    const Real* x2 = data(X[k + 2]);
+    const Real* x3 = data(X[k + 3]);
+    const Real c0 = c[k], c1 = c[k + 1], c2 = c[k + 2], c3 = c[k + 3];
+    for (Index i = 0; i < n; ++i) zd[i] = (((zd[i] + c0 * x0[i]) + c1 * x1[i]) + c2 * x2[i]) + c3 * x3[i];
+  }
+  for (; k < nv; ++k) {
+    const Real* xk = data(X[k]);
+    const Real ck = c[k];
+    for (Index i = 0; i < n; ++i) zd[i] = zd[i] + ck * xk[i];
+  }
   return 0;
+}
+
+void prod(N_Vector x, N_Vector y, N_Vector z) noexcept {
+  const Real* xd = data(x);
+  const Real* yd = data(y);
+  Real* zd = data(z);
+  for (Index i = 0, n = len(x); i < n; ++i) zd[i] = xd[i] * yd[i];
+}
+
+void divide(N_Vector x, N_Vector y, N_Vector z) noexcept {
+  const Real* xd = data(x);
+  const Real* yd = data(y);
+  Real* zd = data(z);
+  for (Index i = 0, n = len(x); i < n; ++i) zd[i] = xd[i] / yd[i];
+}
+
+void add_const(N_Vector x, Real b, N_Vector z) noexcept {
+  const Real* xd = data(x);
+  Real* zd = data(z);
+  for (Index i = 0, n = len(x); i < n; ++i) zd[i] = xd[i] + b;
+}
+
+Real dot(N_Vector x, N_Vector y) noexcept {
+  const Real* xd = data(x);
+  const Real* yd = data(y);
+  Real s = 0.0;
+  for (Index i = 0, n = len(x); i < n; ++i) s += xd[i] * yd[i];
+  return s;
+}
+
+Real max_norm(N_Vector x) noexcept {
+  const Real* xd = data(x);
+  Real m = 0.0;
+  for (Index i = 0, n = len(x); i < n; ++i) m = std::max(m, std::abs(xd[i]));
+  return m;
+}
+
+Real wsqrsum(N_Vector x, N_Vector w) noexcept {
+  const Real* xd = data(x);
+  const Real* wd = data(w);
+  Real s = 0.0;
+  for (Index i = 0, n = len(x); i < n; ++i) {
+    const Real p = xd[i] * wd[i];
+    s += p * p;
+  }
+  return s;
+}
+
+Real wrms_norm(N_Vector x, N_Vector w) noexcept { return std::sqrt(wsqrsum(x, w) / static_cast<Real>(len(x))); }
+
+void compare(Real c, N_Vector x, N_Vector z) noexcept {
+  const Real* xd = data(x);
+  Real* zd = data(z);
+  for (Index i = 0, n = len(x); i < n; ++i) zd[i] = std::abs(xd[i]) >= c ? 1.0 : 0.0;
 }
 
 // Z_i = a_i x + Y_i (the generic fallback too)
@@ -114,9 +207,10 @@ int scale_add_multi(int nvec, Real* a, N_Vector x, N_Vector* Y, N_Vector* Z) noe
 
 }  // namespace
 
-void use_compiled_serial_ops(N_Vector v) noexcept {
+void use_compiled_serial_ops(N_Vector v, LinearSum form) noexcept {
+  if (!v || N_VGetVectorID(v) != SUNDIALS_NVEC_SERIAL) return;
   N_Vector_Ops o = v->ops;
-  o->nvlinearsum = linear_sum;
+  o->nvlinearsum = form == LinearSum::sundials ? linear_sum : linear_sum_plain;
   o->nvscale = scale;
   o->nvconst = constant;
   o->nvabs = absolute;
@@ -124,6 +218,16 @@ void use_compiled_serial_ops(N_Vector v) noexcept {
   o->nvmin = minimum;
   o->nvlinearcombination = linear_combination;
   o->nvscaleaddmulti = scale_add_multi;
+  o->nvprod = prod;
+  o->nvdiv = divide;
+  o->nvaddconst = add_const;
+  o->nvdotprod = dot;
+  o->nvdotprodlocal = dot;
+  o->nvmaxnorm = max_norm;
+  o->nvmaxnormlocal = max_norm;
+  o->nvwrmsnorm = wrms_norm;
+  o->nvwsqrsumlocal = wsqrsum;
+  o->nvcompare = compare;
 }
 
 }  // namespace smawave::sundials
