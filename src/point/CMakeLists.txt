@@ -1,5 +1,5 @@
 smawave_layer(point
-  SOURCES registry.cpp sundials_integrators.cpp batch.cpp stage_newton.cpp implicit_euler.cpp driver.cpp
+  SOURCES registry.cpp sundials_integrators.cpp batch.cpp stage_newton.cpp stage_nls.cpp implicit_euler.cpp driver.cpp
   DEPENDS material sundials
   LIBS SUNDIALS::arkode_shared SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
        SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared

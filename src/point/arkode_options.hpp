@@ -20,6 +20,7 @@ using sundials::Family;
 using sundials::LinSol;
 using sundials::Matrix;
 using sundials::NVector;
+using sundials::NonlinSol;
 using sundials::make_context;
 
 // Options shared by the per-point and the batched ARKODE integrators; check(flag, fn) throws.

@@ -16,12 +16,15 @@
 #include <cvode/cvode.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_newton.h>
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <vector>
 
 #include "batch.hpp"
+#include "stage_nls.hpp"
 #include "smawave/sundials/serial_ops.hpp"
 #include "common.hpp"
 #include "arkode_options.hpp"
@@ -49,33 +52,23 @@ class SundialsBase : public PointIntegrator {
 
   void advance(State1D& y, double eps_dot, double dt, PointHint* hint) final {
     if (elastic_trial(model_, stats_, y, eps_dot, dt, tangent_)) return;
-    State1D w = y;
+    const State1D w = y;
     eps_dot_ = eps_dot;
-    w.store(N_VGetArrayPointer(y_.get()));
     double h0 = 0.0;
     if (opts_.fixed_step <= 0.0 && hint && hint->h_last > 0.0) h0 = std::min(hint->h_last, dt);
-    const bool roots = opts_.rootfinding;
-    set_roots(roots);
-    reinit(0.0, h0, dt);
-    int restarts = 0;
-    double t = 0.0;
-    for (;;) {
-      const int flag = evolve(dt, t);
-      guard_.rethrow_if_any();
-      collect();
-      if (flag < 0) sundials::check(flag, family(), std::string(name()), evolve_name(), t);
-      if (flag != root_flag() || t >= dt) break;
-      // Restart at the switch: the right-hand side changes its form here.
-      double* v = N_VGetArrayPointer(y_.get());
-      State1D s = State1D::unpack(v);
-      snap_saturation(model_, s);
-      s.store(v);
-      if (++restarts >= kMaxRestarts) set_roots(false);
-      reinit(t, 0.0, dt);
+    State1D out;
+    try {
+      out = integrate(w, dt, h0);
+    } catch (const SolverError&) {
+      const bool fixed = opts_.fixed_step > 0.0 && set_fixed_step(opts_.fixed_step);
+      if (!has_globalisation() && !fixed) throw;
+      const std::exception_ptr first = std::current_exception();
+      try {
+        out = rescue(w, dt, h0, fixed);
+      } catch (const SolverError&) {
+        std::rethrow_exception(first);  // the solver's own diagnosis of the call, not the rescue's
+      }
     }
-    State1D out = State1D::unpack(N_VGetArrayPointer(y_.get()));
-    snap_saturation(model_, out);
-    require_finite(out, name(), t);
     tangent_ = model_.modulus(out);
     y = out;
     if (hint) hint->h_last = last_step_;
@@ -172,6 +165,88 @@ class SundialsBase : public PointIntegrator {
   }
   virtual BatchKind batch_kind() const noexcept = 0;
 
+  // One call's integration from w over dt (restarts at the roots); throws SolverError.
+  State1D integrate(const State1D& w, double dt, double h0) {
+    w.store(N_VGetArrayPointer(y_.get()));
+    set_roots(opts_.rootfinding);
+    reinit(0.0, h0, dt);
+    int restarts = 0;
+    double t = 0.0;
+    for (;;) {
+      const int flag = evolve(dt, t);
+      guard_.rethrow_if_any();
+      collect();
+      if (flag < 0) sundials::check(flag, family(), std::string(name()), evolve_name(), t);
+      if (flag != root_flag() || t >= dt) break;
+      // Restart at the switch: the right-hand side changes its form here.
+      double* v = N_VGetArrayPointer(y_.get());
+      State1D s = State1D::unpack(v);
+      snap_saturation(model_, s);
+      s.store(v);
+      if (++restarts >= kMaxRestarts) set_roots(false);
+      reinit(t, 0.0, dt);
+    }
+    State1D out = State1D::unpack(N_VGetArrayPointer(y_.get()));
+    snap_saturation(model_, out);
+    require_finite(out, name(), t);
+    return out;
+  }
+  // The rescue of a call whose SUNDIALS Newton failed (the call is counted in
+  // stats().not_converged, point_not_converged in summary.json): again from its start with the
+  // globalised stage solver (StageNls: the return map's solution as Newton's initial iterate and
+  // a line search; arkode-dirk, cvode-bdf); in fixed-step mode (ARKODE, where a failed step
+  // cannot shrink) then with the step halved, up to kMaxHalvings times (fixed_step / 2^10). The
+  // last failure is thrown when that is spent; the call after it starts with SUNDIALS' Newton
+  // and the case's step again.
+  static constexpr int kMaxHalvings = 10;
+  State1D rescue(const State1D& w, double dt, double h0, bool fixed) {
+    ++stats_.not_converged;
+    struct Restore {
+      SundialsBase& s;
+      bool glob;
+      ~Restore() {
+        if (glob) s.set_globalised(false);
+        if (s.opts_.fixed_step > 0.0) s.set_fixed_step(s.opts_.fixed_step);
+      }
+    } restore{*this, has_globalisation() && set_globalised(true)};
+    if (restore.glob) {
+      try {
+        return integrate(w, dt, h0);
+      } catch (const SolverError&) {
+        if (!fixed) throw;
+      }
+    }
+    double h = opts_.fixed_step;
+    for (int k = 1;; ++k) {
+      h *= 0.5;
+      set_fixed_step(h);
+      try {
+        return integrate(w, dt, 0.0);
+      } catch (const SolverError&) {
+        if (k >= kMaxHalvings) throw;
+      }
+    }
+  }
+  // Switches the stage solver between SUNDIALS' Newton (false) and StageNls (true); integrators
+  // without one (arkode-erk) return false.
+  virtual bool has_globalisation() const noexcept { return false; }
+  virtual bool set_globalised(bool) { return false; }
+  // SUNDIALS' Newton, owned here so that a rescued call can switch back to it (the same solver
+  // ARKODE and CVODE make themselves when none is attached).
+  SUNNonlinearSolver own_newton() {
+    newton_ = NonlinSol(SUNNonlinSol_Newton(y_.get(), ctx_.get()));
+    if (!newton_) throw SolverError(std::string(name()), "SUNNonlinSol_Newton", -1, "SUN_ERR_MEM", 0.0);
+    return newton_.get();
+  }
+  // The stage solver to attach: StageNls (made on first use) or SUNDIALS' Newton.
+  SUNNonlinearSolver stage_solver(bool globalised, StageOwner owner) {
+    if (globalised && !stage_nls_) stage_nls_ = std::make_unique<StageNls>(ctx_.get(), owner, model_, opts_, eps_dot_);
+    globalised_ = globalised;
+    return globalised ? stage_nls_->get() : newton_.get();
+  }
+  // Sets ARKODE's fixed step; false for CVODE (no fixed-step mode).
+  virtual bool set_fixed_step(double h) = 0;
+
   static int rhs(sunrealtype, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<SundialsBase*>(user);
     return self->guard_([&] {
@@ -255,6 +330,11 @@ class SundialsBase : public PointIntegrator {
   PointIntegratorOptions opts_;
   Context ctx_;
   NVector y_, atol_;
+  // After the context and vectors they use (destroyed before them); the integrator memories of
+  // the derived classes, which refer to them, are destroyed first.
+  NonlinSol newton_;
+  std::unique_ptr<StageNls> stage_nls_;
+  bool globalised_ = false;
   CallbackGuard guard_;
   double eps_dot_ = 0.0;
   double tangent_ = 0.0;
@@ -281,9 +361,15 @@ class ArkodeDirk final : public SundialsBase {
     // A fixed step cannot shrink after a Newton failure: let Newton iterate to convergence.
     if (opts_.fixed_step > 0.0)
       check(ARKStepSetMaxNonlinIters(a, std::max(opts_.max_iters, 3)), "ARKStepSetMaxNonlinIters");
+    check(ARKStepSetNonlinearSolver(a, own_newton()), "ARKStepSetNonlinearSolver");
   }
   std::string_view name() const noexcept override { return "arkode-dirk"; }
   BatchKind batch_kind() const noexcept override { return BatchKind::dirk; }
+  bool has_globalisation() const noexcept override { return true; }
+  bool set_fixed_step(double h) override {
+    check(ARKStepSetFixedStep(mem_.get(), h), "ARKStepSetFixedStep");
+    return true;
+  }
 
  private:
   void reinit(double t0, double h0, double tstop) override {
@@ -296,7 +382,9 @@ class ArkodeDirk final : public SundialsBase {
     check(ARKStepSetStopTime(a, tstop), "ARKStepSetStopTime");
   }
   int evolve(double tout, double& t) override {
-    return ARKStepEvolve(mem_.get(), tout, y_.get(), &t, ARK_NORMAL);
+    const int flag = ARKStepEvolve(mem_.get(), tout, y_.get(), &t, ARK_NORMAL);
+    if (globalised_) stage_nls_->rethrow_if_any();
+    return flag;
   }
   void collect() override {
     void* a = mem_.get();
@@ -320,6 +408,11 @@ class ArkodeDirk final : public SundialsBase {
   const char* evolve_name() const noexcept override { return "ARKStepEvolve"; }
   int root_flag() const noexcept override { return ARK_ROOT_RETURN; }
 
+  bool set_globalised(bool on) override {
+    check(ARKStepSetNonlinearSolver(mem_.get(), stage_solver(on, StageOwner::arkstep)), "ARKStepSetNonlinearSolver");
+    return true;
+  }
+
   ArkMem mem_;
   Matrix A_;
   LinSol LS_;
@@ -337,6 +430,10 @@ class ArkodeErk final : public SundialsBase {
   }
   std::string_view name() const noexcept override { return "arkode-erk"; }
   BatchKind batch_kind() const noexcept override { return BatchKind::erk; }
+  bool set_fixed_step(double h) override {
+    check(ERKStepSetFixedStep(mem_.get(), h), "ERKStepSetFixedStep");
+    return true;
+  }
 
  private:
   void reinit(double t0, double h0, double tstop) override {
@@ -390,9 +487,16 @@ class CvodeBdf final : public SundialsBase {
     if (opts_.order > 0) check(CVodeSetMaxOrd(c, std::min(opts_.order, 5)), "CVodeSetMaxOrd");
     check(CVodeSetMaxNumSteps(c, opts_.max_steps), "CVodeSetMaxNumSteps");
     check(CVodeSetErrFile(c, nullptr), "CVodeSetErrFile");
+    check(CVodeSetNonlinearSolver(c, own_newton()), "CVodeSetNonlinearSolver");
   }
   std::string_view name() const noexcept override { return "cvode-bdf"; }
   BatchKind batch_kind() const noexcept override { return BatchKind::bdf; }
+  bool set_fixed_step(double) override { return false; }
+  bool has_globalisation() const noexcept override { return true; }
+  bool set_globalised(bool on) override {
+    check(CVodeSetNonlinearSolver(mem_.get(), stage_solver(on, StageOwner::cvode)), "CVodeSetNonlinearSolver");
+    return true;
+  }
 
  private:
   void reinit(double t0, double h0, double tstop) override {
@@ -403,7 +507,9 @@ class CvodeBdf final : public SundialsBase {
     check(CVodeSetStopTime(c, tstop), "CVodeSetStopTime");
   }
   int evolve(double tout, double& t) override {
-    return CVode(mem_.get(), tout, y_.get(), &t, CV_NORMAL);
+    const int flag = CVode(mem_.get(), tout, y_.get(), &t, CV_NORMAL);
+    if (globalised_) stage_nls_->rethrow_if_any();
+    return flag;
   }
   void collect() override {
     void* c = mem_.get();

@@ -138,3 +138,26 @@ BOOST_AUTO_TEST_CASE(explicit_integrator_fails_on_stiff_scene) {
   BOOST_TEST(seen == 2);
   BOOST_TEST(rows.size() == 4u);
 }
+
+BOOST_AUTO_TEST_CASE(fixed_step_arkode_dirk_is_rescued_on_stiff_scene) {
+  // Issue [point-speed]: fixed-step arkode-dirk failed at every step on this scene
+  // (ARK_CONV_FAILURE: a fixed step cannot shrink after SUNDIALS' Newton fails at the flow onset);
+  // a failed call is now retried with the globalised stage solver (the return map's solution as
+  // Newton's start) and then with halved steps, so the return map's ok cells are ok or inaccurate.
+  const auto lc = io::load_case(case_path("stiff_mol"));
+  auto o = tiny();
+  o.level = "point";
+  o.point_methods = {"arkode-dirk"};
+  o.stab_steps = std::vector<double>{1e-7, 1e-6};
+  o.stab_z_scales = std::vector<double>{};
+  o.stab_n = std::vector<double>{};
+  o.stab_tolerances = std::vector<double>{};
+  io::OutputStage stage(temp_out("stab_dirk"));
+  std::vector<std::string> notes;
+  const auto rows = workflows::study_stability(lc, o, stage, notes);
+  BOOST_TEST(rows.size() == 2u);
+  for (const auto& r : rows)
+    BOOST_TEST_CONTEXT(r.method << " " << r.parameter << "=" << r.value << ": " << r.outcome << " " << r.message) {
+      BOOST_TEST((r.outcome == "ok" || r.outcome == "inaccurate"));
+    }
+}
