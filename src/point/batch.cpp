@@ -145,7 +145,6 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
     double gamma = 0.0;
     bool valid = false;
     unsigned long epoch = 0;  // the solve() whose point it factored
-    double crate = 1.0;       // Newton's convergence rate with this LU (NewtonTest)
   };
   struct Counters {
     long nst = 0, nfe = 0, netf = 0, ncf = 0;
@@ -339,7 +338,6 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
         blk.A[i * B + j] = (i == j ? 1.0 : 0.0) - gamma * J[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
     blk.valid = linalg::lu_factor<B>(blk.A, blk.piv);
     blk.epoch = epoch_;
-    blk.crate = 1.0;
     blk.gamma = gamma;
     ++nls_jac_;
   }
@@ -358,11 +356,7 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
         if (!blk.valid) return SUN_NLS_CONV_RECVR;
         fresh = true;
       }
-      // The rate carried from the block's earlier stages with this LU (as SUNDIALS carries its
-      // own), floored at 0.1: after a fresh Jacobian Newton contracts so fast that the carried
-      // rate would accept an unconverged first update (the default 5-stage table's Fig. 8 error
-      // grew 8x without the floor; test_point_batch).
-      NewtonTest test(std::max(blk.crate, 0.1));
+      NewtonTest test;
       bool ok = false;
       for (int it = 0; it < max_iters; ++it) {
         double x[B], d[B];
@@ -384,10 +378,7 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
         if (r == NewtonTest::converged) { ok = true; break; }
         if (r == NewtonTest::diverged) break;
       }
-      if (ok) {
-        blk.crate = test.crate();
-        return SUN_NLS_SUCCESS;
-      }
+      if (ok) return SUN_NLS_SUCCESS;
       std::copy(c0, c0 + B, c);
       if (fresh) break;  // a fresh Jacobian did not help: let the integrator cut the step
     }

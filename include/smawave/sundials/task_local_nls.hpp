@@ -29,14 +29,9 @@ bool stage_system(StageOwner owner, void* mem, StageSystem& out);
 // SUNDIALS' Newton convergence test for one block: with del the weighted RMS norm of the
 // iteration's update, converged when del min(1, crate) <= tol (crate the estimated rate of
 // convergence, at least 0.3 of the previous one), diverged when del > 2 del_previous.
-// crate0: the rate carried from the block's previous solves with the same Jacobian (SUNDIALS'
-// ARKODE and CVODE keep it across stages and steps and reset it to 1 at a new Jacobian), so that
-// a first update already below tol / crate0 converges; crate() gives it back.
 class NewtonTest {
  public:
   enum Result { next, converged, diverged };
-  explicit NewtonTest(double crate0 = 1.0) noexcept : crate_(crate0) {}
-  double crate() const noexcept { return crate_; }
   Result operator()(double del, double tol) noexcept {
     if (!(del == del) || del > 1e300) return diverged;
     if (it_ > 0) crate_ = crate_ * 0.3 > del / delp_ ? crate_ * 0.3 : del / delp_;
