@@ -86,8 +86,9 @@ void add_point_integrator_keys(std::vector<Key>& k) {
   k.push_back(boolean("solver", "rootfinding", "locate flow switching and n = 1 by rootfinding",
                       [](S& s) -> bool& { return s.solver.point.rootfinding; }));
   k.push_back(boolean("solver", "point_batch",
-                      "MPM with " + batchable_integrators() + ": the inelastic points of a step in one SUNDIALS solve "
-                      "(task-local Newton, worst-point error control, no rootfinding; default false: one solve per point)",
+                      "MPM with " + batchable_integrators() + ": the inelastic points of a step in a few SUNDIALS "
+                      "solves, one per group of similar own steps (task-local Newton, worst-point error control, "
+                      "no rootfinding; default false: one solve per point)",
                       [](S& s) -> bool& { return s.solver.point.batch; }));
 }
 

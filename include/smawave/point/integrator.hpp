@@ -49,10 +49,11 @@ struct PointIntegratorOptions {
   double iter_tol = 1e-10;    // semi-implicit eq. (46) err / return-map Newton tolerance
   bool rootfinding = true;    // locate flow switching and n = 1 instead of grinding through
   // arkode-dirk / arkode-erk / cvode-bdf: advance_batch() integrates the inelastic points of the
-  // call whose flows do not switch within the step and whose own step is not shorter than the
-  // call in one SUNDIALS solve (task-local Newton, worst-point error control, no rootfinding);
-  // the others alone. false: advance_batch() calls advance() for each point. Off by default:
-  // it pays only for arkode-dirk on fine rods (docs/perf/point.md).
+  // call whose flows do not switch within the step in a few SUNDIALS solves, one per group of
+  // points with similar own steps (task-local Newton, worst-point error control, no
+  // rootfinding); the others alone. false: advance_batch() calls advance() for each point. Off
+  // by default: on the Fig. 10 rod (200 cells, rtol 1e-6) batched arkode-dirk's error is 16 %
+  // above the per-point error, which the criterion does not allow (docs/perf/point.md).
   bool batch = false;
 };
 
