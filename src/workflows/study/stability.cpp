@@ -61,7 +61,8 @@ struct PJob {
   PathOut out;
 };
 struct RJob {
-  std::string solver, method, parameter;
+  RodSolver solver;
+  std::string method, parameter;
   double value;
   std::size_t variant;  // physics variant (MOL); MPM: 0
   Scene scene;
@@ -128,22 +129,23 @@ void plan_rod(Plan& p, const StudyOptions& opt) {
   p.mol_ref.resize(p.w.mmethods.empty() ? 0 : p.variants.size());
   p.mol_ref_what.resize(p.mol_ref.size());
   for (double c : p.w.cfls) {
-    Scene s = with_mpm(base, name_of(base.solver.point_integrator), p.w.cells);
-    s.rod.cfl = c;
-    s.solver.force_dt = true;
-    p.rjobs.push_back({"mpm", name_of(base.solver.point_integrator), "cfl", c, 0, s, {}});
+    Scene s = with_mpm(base, name_of(base.solver.point_integrator), p.w.cells, [c](Scene& e) {
+      e.rod.cfl = c;
+      e.solver.force_dt = true;
+    });
+    p.rjobs.push_back({RodSolver::mpm, name_of(base.solver.point_integrator), "cfl", c, 0, s, {}});
   }
   for (const auto& m : p.w.mmethods) {
     for (const auto& sw : p.physics_sweeps) {
-      Scene s = with_mol(base, m, p.w.cells, base.solver.rtol);
-      s.material = p.variants[sw.variant].mat;
-      s.solver.mol_max_steps = opt.mol_step_budget;
-      p.rjobs.push_back({"mol", m, sw.parameter, sw.value, sw.variant, s, {}});
+      Scene s = with_mol(base, m, p.w.cells, base.solver.rtol, [&](Scene& e) {
+        e.material = p.variants[sw.variant].mat;
+        e.solver.mol_max_steps = opt.mol_step_budget;
+      });
+      p.rjobs.push_back({RodSolver::mol, m, sw.parameter, sw.value, sw.variant, s, {}});
     }
     for (double tol : p.w.stols) {
-      Scene s = with_mol(base, m, p.w.cells, tol);
-      s.solver.mol_max_steps = opt.mol_step_budget;
-      p.rjobs.push_back({"mol", m, "rtol", tol, 0, s, {}});
+      Scene s = with_mol(base, m, p.w.cells, tol, [&](Scene& e) { e.solver.mol_max_steps = opt.mol_step_budget; });
+      p.rjobs.push_back({RodSolver::mol, m, "rtol", tol, 0, s, {}});
     }
   }
 }
@@ -170,8 +172,8 @@ void rod_tasks(Plan& p, std::vector<Task>& tasks) {
     tasks.push_back({fmt::format("rod mol reference {}={:g}", p.variants[v].parameter, p.variants[v].value), [&p, v] {
                        std::string fails;
                        for (const char* m : {"bdf", "imex"}) {
-                         Scene s = with_mol(p.base, m, p.w.cells, 1e-8);
-                         s.material = p.variants[v].mat;
+                         const Scene s = with_mol(p.base, m, p.w.cells, 1e-8,
+                                                  [&](Scene& e) { e.material = p.variants[v].mat; });
                          p.mol_ref[v] = run_rod_safely(s);
                          if (!p.mol_ref[v].failed) {
                            p.mol_ref_what[v] = fmt::format("mol {} rtol 1e-8, {} cells", m, p.w.cells);
@@ -183,13 +185,13 @@ void rod_tasks(Plan& p, std::vector<Task>& tasks) {
                        return "failed: " + p.mol_ref_what[v];
                      }});
   tasks.push_back({"rod mpm reference cfl=0.1", [&p] {
-                     Scene s = with_mpm(p.base, name_of(p.base.solver.point_integrator), p.w.cells);
-                     s.rod.cfl = 0.1;
+                     const Scene s = with_mpm(p.base, name_of(p.base.solver.point_integrator), p.w.cells,
+                                              [](Scene& e) { e.rod.cfl = 0.1; });
                      p.mpm_ref = run_rod_safely(s);
                      return short_status(p.mpm_ref.failed, p.mpm_ref.message);
                    }});
   for (auto& j : p.rjobs)
-    tasks.push_back({fmt::format("rod {} {} {}={:g}", j.solver, j.method, j.parameter, j.value), [rj = &j] {
+    tasks.push_back({fmt::format("rod {} {} {}={:g}", name_of(j.solver), j.method, j.parameter, j.value), [rj = &j] {
                        rj->out = run_rod_safely(rj->scene);
                        return short_status(rj->out.failed, rj->out.message);
                      }});
@@ -230,18 +232,18 @@ StabilityRow point_row(const Plan& p, const PJob& j, double band) {
 StabilityRow rod_row(const Plan& p, const RJob& j, double band) {
   StabilityRow r;
   r.level = "rod";
-  r.solver = j.solver;
+  r.solver = name_of(j.solver);
   r.method = j.method;
   r.parameter = j.parameter;
   r.value = j.value;
-  const RodOut& ref = j.solver == "mpm" ? p.mpm_ref : p.mol_ref[j.variant];
-  const std::string what = j.solver == "mpm" ? (p.mpm_ref.failed ? "mpm cfl 0.1 failed: " + p.mpm_ref.message
+  const RodOut& ref = j.solver == RodSolver::mpm ? p.mpm_ref : p.mol_ref[j.variant];
+  const std::string what = j.solver == RodSolver::mpm ? (p.mpm_ref.failed ? "mpm cfl 0.1 failed: " + p.mpm_ref.message
                                                                  : fmt::format("mpm cfl 0.1, {} cells", p.w.cells))
                                              : p.mol_ref_what[j.variant];
   classify(r, j.out.failed, j.out.message, rod_error_total(j.out, ref, j.scene), !ref.failed, what, band);
   r.cpu_s = j.out.cpu;
   if (!j.out.failed) {
-    r.rhs_evals = rod_rhs(j.out.r);
+    r.rhs_evals = rod_rhs(j.out.r, j.solver);
     r.steps = stat(j.out.r, "steps");
   }
   return r;

@@ -57,9 +57,11 @@ struct PointJob {
   PathOut out;
 };
 struct RodJob {
-  std::string solver, method;
+  RodSolver solver;
+  std::string method;
   int cells;
   double rtol;
+  Scene scene;  // made and checked at planning: a bad setting is an InputError before any run
   RodOut out;
 };
 struct RodRowSpec {
@@ -74,19 +76,21 @@ struct Plan {
   std::vector<PointProblem> problems;
   std::vector<PathOut> point_ref;
   std::vector<std::string> point_ref_what;
-  Scene base;
+  Scene base, rod_ref_scene;
   RodOut rod_ref;
   std::string rod_ref_what;
   std::vector<PointJob> pjobs;
   std::vector<RodJob> rjobs;  // deduplicated: the base point is shared by the two MOL sweeps
   std::vector<RodRowSpec> rrows;
 
-  void add_rod(const std::string& solver, const std::string& method, int c, double rtol, const std::string& sweep) {
+  void add_rod(RodSolver solver, const std::string& method, int c, double rtol, const std::string& sweep) {
     std::size_t k = 0;
     while (k < rjobs.size() &&
            !(rjobs[k].solver == solver && rjobs[k].method == method && rjobs[k].cells == c && rjobs[k].rtol == rtol))
       ++k;
-    if (k == rjobs.size()) rjobs.push_back({solver, method, c, rtol, {}});
+    if (k == rjobs.size())
+      rjobs.push_back({solver, method, c, rtol,
+                       solver == RodSolver::mol ? with_mol(base, method, c, rtol) : with_mpm(base, method, c), {}});
     rrows.push_back({k, sweep});
   }
 };
@@ -114,12 +118,19 @@ void plan_runs(Plan& p, bool do_rod) {
       }
     }
   if (!do_rod) return;
+  p.rod_ref_scene = p.base.physics.elastic() ? study_edit(p.base,
+                                                          [](Scene& e) {
+                                                            e.solver.rod = RodSolver::reference;
+                                                            // elastic: the backbone is a line
+                                                            e.solver.backbone = Backbone::rate_independent;
+                                                          })
+                                             : with_mol(p.base, "imex", w.ref_cells, 1e-8);
   for (const auto& m : w.mmethods) {
-    for (double tol : w.rtols) p.add_rod("mol", m, w.base_cells, tol, "tolerance");
-    for (int c : w.cells) p.add_rod("mol", m, c, w.base_rtol, "resolution");
+    for (double tol : w.rtols) p.add_rod(RodSolver::mol, m, w.base_cells, tol, "tolerance");
+    for (int c : w.cells) p.add_rod(RodSolver::mol, m, c, w.base_rtol, "resolution");
   }
   for (const auto& m : w.pmethods)
-    for (int c : w.cells) p.add_rod("mpm", m, c, 0.0, "resolution");
+    for (int c : w.cells) p.add_rod(RodSolver::mpm, m, c, 0.0, "resolution");
 }
 
 // The tasks: the references first (the longest runs start first), then every run.
@@ -132,16 +143,10 @@ std::vector<Task> tasks_of(Plan& p, bool do_rod) {
                      }});
   if (do_rod)
     tasks.push_back({"rod " + p.base.name + " reference", [&p] {
-                       if (p.base.physics.elastic()) {
-                         Scene s = p.base;
-                         s.solver.rod = RodSolver::reference;
-                         s.solver.backbone = Backbone::rate_independent;  // elastic: the backbone is a line
-                         p.rod_ref = run_rod_safely(s);
-                         p.rod_ref_what = "exact reference (run_reference)";
-                       } else {
-                         p.rod_ref = run_rod_safely(with_mol(p.base, "imex", p.w.ref_cells, 1e-8));
-                         p.rod_ref_what = fmt::format("converged MOL (imex, {} cells, rtol 1e-8)", p.w.ref_cells);
-                       }
+                       p.rod_ref = run_rod_safely(p.rod_ref_scene);
+                       p.rod_ref_what = p.base.physics.elastic()
+                                            ? std::string("exact reference (run_reference)")
+                                            : fmt::format("converged MOL (imex, {} cells, rtol 1e-8)", p.w.ref_cells);
                        return short_status(p.rod_ref.failed, p.rod_ref.message);
                      }});
   for (auto& j : p.pjobs)
@@ -151,11 +156,10 @@ std::vector<Task> tasks_of(Plan& p, bool do_rod) {
                        return short_status(pj->out.failed, pj->out.message);
                      }});
   for (auto& j : p.rjobs)
-    tasks.push_back({j.solver == "mol" ? fmt::format("rod mol {} cells={} {}", j.method, j.cells, tol_label(j.rtol))
+    tasks.push_back({j.solver == RodSolver::mol ? fmt::format("rod mol {} cells={} {}", j.method, j.cells, tol_label(j.rtol))
                                        : fmt::format("rod mpm {} cells={}", j.method, j.cells),
-                     [&p, rj = &j] {
-                       rj->out = run_rod_safely(rj->solver == "mol" ? with_mol(p.base, rj->method, rj->cells, rj->rtol)
-                                                                    : with_mpm(p.base, rj->method, rj->cells));
+                     [rj = &j] {
+                       rj->out = run_rod_safely(rj->scene);
                        return short_status(rj->out.failed, rj->out.message);
                      }});
   return tasks;
@@ -192,19 +196,19 @@ WorkPrecisionRow rod_row(const Plan& p, const RodRowSpec& spec) {
   WorkPrecisionRow r;
   r.level = "rod";
   r.problem = p.base.name;
-  r.solver = j.solver;
+  r.solver = name_of(j.solver);
   r.method = j.method;
   r.sweep = spec.sweep;
   r.cells = j.cells;
   r.setting = spec.sweep == "tolerance" ? tol_label(j.rtol) : fmt::format("cells={}", j.cells);
-  r.tolerance = j.solver == "mol" ? j.rtol : kNaN;
+  r.tolerance = j.solver == RodSolver::mol ? j.rtol : kNaN;
   r.failed = j.out.failed;
   r.message = j.out.message;
   r.reference = p.rod_ref.failed ? "none: " + p.rod_ref.message : p.rod_ref_what;
   r.cpu_s = j.out.cpu;
   if (r.failed) return r;
   const auto& res = j.out.r;
-  r.dt = j.solver == "mpm" ? stat(res, "dt_s") : kNaN;
+  r.dt = j.solver == RodSolver::mpm ? stat(res, "dt_s") : kNaN;
   if (!p.rod_ref.failed) {
     const analysis::RodError e = analysis::rod_error(res, p.rod_ref.r, p.base);
     r.error_arrival = e.arrival;
@@ -213,9 +217,9 @@ WorkPrecisionRow rod_row(const Plan& p, const RodRowSpec& spec) {
   } else {
     r.error = r.error_arrival = r.error_profile = kNaN;
   }
-  r.updates = rod_updates(res);
+  r.updates = rod_updates(res, j.solver);
   r.cpu_per_update = r.updates > 0 ? r.cpu_s / r.updates : kNaN;
-  r.rhs_evals = rod_rhs(res);
+  r.rhs_evals = rod_rhs(res, j.solver);
   r.steps = stat(res, "steps");
   r.failures = stat(res, "err_test_fails") + stat(res, "nonlin_conv_fails") + stat(res, "point_error_test_fails") +
                stat(res, "point_conv_fails") + stat(res, "point_not_converged");
