@@ -16,12 +16,16 @@
 #include <cvode/cvode.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_newton.h>
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <vector>
 
 #include "batch.hpp"
+#include "stage_nls.hpp"
+#include "smawave/sundials/serial_ops.hpp"
 #include "common.hpp"
 #include "arkode_options.hpp"
 
@@ -39,6 +43,7 @@ class SundialsBase : public PointIntegrator {
     y_ = NVector(N_VNew_Serial(State1D::size, ctx_.get()));
     atol_ = NVector(N_VNew_Serial(State1D::size, ctx_.get()));
     if (!y_ || !atol_) throw SolverError("sundials", "N_VNew_Serial", -1, "SUN_ERR_MEM", 0.0);
+    sundials::use_compiled_serial_ops(y_.get());  // the solver's vectors are clones of y_
     double* a = N_VGetArrayPointer(atol_.get());
     for (int i = 0; i < State1D::size; ++i) a[i] = opts_.atol[static_cast<std::size_t>(i)];
   }
@@ -47,13 +52,123 @@ class SundialsBase : public PointIntegrator {
 
   void advance(State1D& y, double eps_dot, double dt, PointHint* hint) final {
     if (elastic_trial(model_, stats_, y, eps_dot, dt, tangent_)) return;
-    State1D w = y;
+    const State1D w = y;
     eps_dot_ = eps_dot;
-    w.store(N_VGetArrayPointer(y_.get()));
     double h0 = 0.0;
     if (opts_.fixed_step <= 0.0 && hint && hint->h_last > 0.0) h0 = std::min(hint->h_last, dt);
-    const bool roots = opts_.rootfinding;
-    set_roots(roots);
+    State1D out;
+    try {
+      out = integrate(w, dt, h0);
+    } catch (const SolverError&) {
+      const bool fixed = opts_.fixed_step > 0.0 && set_fixed_step(opts_.fixed_step);
+      if (!has_globalisation() && !fixed) throw;
+      const std::exception_ptr first = std::current_exception();
+      try {
+        out = rescue(w, dt, h0, fixed);
+      } catch (const SolverError&) {
+        std::rethrow_exception(first);  // the solver's own diagnosis of the call, not the rescue's
+      }
+    }
+    tangent_ = model_.modulus(out);
+    y = out;
+    if (hint) hint->h_last = last_step_;
+  }
+
+  void advance_batch(State1D* const* y, const double* eps_dot, PointHint* const* hint,
+                     std::size_t n, double dt, PointHint* batch_hint) final {
+    if (!opts_.batch) {
+      PointIntegrator::advance_batch(y, eps_dot, hint, n, dt, batch_hint);
+      return;
+    }
+    for (auto& g : groups_) g.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (elastic_trial(model_, stats_, *y[i], eps_dot[i], dt, tangent_)) continue;
+      const double h = hint && hint[i] ? hint[i]->h_last : 0.0;
+      const int g = group_of(h, dt, batch_kind() == BatchKind::erk ? kGroupsExplicit : kGroups);
+      if (!smooth(*y[i], eps_dot[i], dt) || g < 0) {
+        // A flow may switch within the step (or the point wants a step far below the call's):
+        // one solve of its own with rootfinding, so that it does not cut the step of a batch.
+        --stats_.calls;  // advance() counts the call again
+        advance(*y[i], eps_dot[i], dt, hint ? hint[i] : nullptr);
+        continue;
+      }
+      groups_[static_cast<std::size_t>(g)].add(y[i], eps_dot[i], hint ? hint[i] : nullptr, h);
+    }
+    for (std::size_t g = 0; g < kGroups; ++g) solve_group(g, dt, batch_hint);
+  }
+
+ protected:
+  // The batch's points in groups by their own step (the hint carried from their last call):
+  // group 0 wants the whole call (h >= dt, or unknown), group g a step in [dt 2^-g, dt 2^(1-g)).
+  // Each group is one SUNDIALS solve; group 0 starts from one step of dt (or the batch's hint
+  // when no point has one), group g from dt 2^-g, a step every point of it accepts, so that a
+  // transient point does not set the step of all (worst-point error control) and a settled point
+  // takes one step per call. Points below the last group go alone.
+  static constexpr std::size_t kGroups = 4;
+  struct Group {
+    std::vector<State1D*> y;
+    std::vector<double> rate, h_point;
+    std::vector<PointHint*> hint;
+    double h_min = 0.0;
+    std::unique_ptr<BatchEngine> engine;
+    void clear() {
+      y.clear();
+      rate.clear();
+      hint.clear();
+      h_min = 0.0;
+    }
+    void add(State1D* s, double r, PointHint* h, double hl) {
+      y.push_back(s);
+      rate.push_back(r);
+      hint.push_back(h);
+      if (hl > 0.0) h_min = h_min > 0.0 ? std::min(h_min, hl) : hl;
+    }
+  };
+  // arkode-erk uses groups 0 and 1 only: below dt / 2 its points are limited by stability, where
+  // equal steps for a group cost more steps and a larger error than each point's own controller
+  // (docs/perf/point.md).
+  static constexpr std::size_t kGroupsExplicit = 2;
+  static int group_of(double h, double dt, std::size_t groups) noexcept {
+    if (h <= 0.0 || h >= dt) return 0;
+    const int g = static_cast<int>(std::ceil(std::log2(dt / h) - 1e-12));
+    return g < static_cast<int>(groups) ? std::max(g, 1) : -1;
+  }
+  void solve_group(std::size_t g, double dt, PointHint* batch_hint) {
+    Group& G = groups_[g];
+    if (G.y.empty()) return;
+    if (!G.engine) G.engine = make_batch_engine(batch_kind(), std::string(name()), model_, opts_);
+    double h = g > 0 ? dt / static_cast<double>(1u << g) : G.h_min > 0.0 ? G.h_min : (batch_hint ? batch_hint->h_last : 0.0);
+    G.h_point.resize(G.y.size());
+    G.engine->solve(G.y.data(), G.rate.data(), G.y.size(), dt, h, G.h_point.data(), stats_);
+    tangent_ = model_.modulus(*G.y.back());
+    if (batch_hint && g == 0) batch_hint->h_last = h;
+    // CVODE's points all get the batch's next step (it restarts at order 1 every call): kept
+    // within the groups, so that they stay batched.
+    const double h_floor = batch_kind() == BatchKind::bdf ? dt / static_cast<double>(1u << (kGroups - 1)) : 0.0;
+    for (std::size_t k = 0; k < G.y.size(); ++k)
+      if (G.hint[k]) G.hint[k]->h_last = std::max(G.h_point[k], h_floor);
+  }
+  Group groups_[kGroups];
+
+  // True when no flow is expected to switch on or off within the step: the flows active at the
+  // start are those active at the end of the elastic trial, and the transformation cannot reach
+  // n = 1 within |eps_dot| dt. (A heuristic that sorts the points; it never changes a result's
+  // accuracy, only which solve integrates the point.)
+  bool smooth(const State1D& y, double eps_dot, double dt) const noexcept {
+    const Thresholds th = model_.thresholds_for(eps_dot);
+    State1D e = y;
+    e.stress += model_.modulus(y) * eps_dot * dt;
+    const bool tr0 = model_.flow_tr(y, th).lambda > 0.0, tr1 = model_.flow_tr(e, th).lambda > 0.0;
+    const bool p0 = model_.flow_p(y, th).lambda > 0.0, p1 = model_.flow_p(e, th).lambda > 0.0;
+    if (tr0 != tr1 || p0 != p1) return false;
+    return !(tr0 && std::abs(y.eps_tr) + std::abs(eps_dot) * dt >= model_.params().eps_m);
+  }
+  virtual BatchKind batch_kind() const noexcept = 0;
+
+  // One call's integration from w over dt (restarts at the roots); throws SolverError.
+  State1D integrate(const State1D& w, double dt, double h0) {
+    w.store(N_VGetArrayPointer(y_.get()));
+    set_roots(opts_.rootfinding);
     reinit(0.0, h0, dt);
     int restarts = 0;
     double t = 0.0;
@@ -74,65 +189,63 @@ class SundialsBase : public PointIntegrator {
     State1D out = State1D::unpack(N_VGetArrayPointer(y_.get()));
     snap_saturation(model_, out);
     require_finite(out, name(), t);
-    tangent_ = model_.modulus(out);
-    y = out;
-    if (hint) hint->h_last = last_step_;
+    return out;
   }
-
- void advance_batch(State1D* const* y, const double* eps_dot, PointHint* const* hint,
-                     std::size_t n, double dt, PointHint* batch_hint) final {
-    if (!opts_.batch) {
-      PointIntegrator::advance_batch(y, eps_dot, hint, n, dt, batch_hint);
-      return;
-    }
-    active_.clear();
-    rates_.clear();
-    active_hint_.clear();
-    for (std::size_t i = 0; i < n; ++i) {
-      if (elastic_trial(model_, stats_, *y[i], eps_dot[i], dt, tangent_)) continue;
-      // A point whose own step (its hint) is shorter than the call goes alone too: it would
-      // set the step of the whole batch.
-      if (!smooth(*y[i], eps_dot[i], dt) || (hint && hint[i] && hint[i]->h_last < dt)) {
-        // A flow may switch within the step: one solve of its own with rootfinding, so that
-        // the kink does not cut the step of the whole batch.
-        --stats_.calls;  // advance() counts the call again
-        advance(*y[i], eps_dot[i], dt, hint ? hint[i] : nullptr);
-        continue;
+  // The rescue of a call whose SUNDIALS Newton failed (the call is counted in
+  // stats().not_converged, point_not_converged in summary.json): again from its start with the
+  // globalised stage solver (StageNls: the return map's solution as Newton's initial iterate and
+  // a line search; arkode-dirk, cvode-bdf); in fixed-step mode (ARKODE, where a failed step
+  // cannot shrink) then with the step halved, up to kMaxHalvings times (fixed_step / 2^10). The
+  // last failure is thrown when that is spent; the call after it starts with SUNDIALS' Newton
+  // and the case's step again.
+  static constexpr int kMaxHalvings = 10;
+  State1D rescue(const State1D& w, double dt, double h0, bool fixed) {
+    ++stats_.not_converged;
+    struct Restore {
+      SundialsBase& s;
+      bool glob;
+      ~Restore() {
+        if (glob) s.set_globalised(false);
+        if (s.opts_.fixed_step > 0.0) s.set_fixed_step(s.opts_.fixed_step);
       }
-      active_.push_back(y[i]);
-      rates_.push_back(eps_dot[i]);
-      active_hint_.push_back(hint ? hint[i] : nullptr);
+    } restore{*this, has_globalisation() && set_globalised(true)};
+    if (restore.glob) {
+      try {
+        return integrate(w, dt, h0);
+      } catch (const SolverError&) {
+        if (!fixed) throw;
+      }
     }
-    if (active_.empty()) return;
-    if (!batch_) batch_ = make_batch_engine(batch_kind(), std::string(name()), model_, opts_);
-    double h = batch_hint ? batch_hint->h_last : 0.0;
-    h_point_.resize(active_.size());
-    batch_->solve(active_.data(), rates_.data(), active_.size(), dt, h, h_point_.data(), stats_);
-    tangent_ = model_.modulus(*active_.back());
-    if (batch_hint) batch_hint->h_last = h;
-    for (std::size_t k = 0; k < active_.size(); ++k)
-      if (active_hint_[k]) active_hint_[k]->h_last = h_point_[k];
+    double h = opts_.fixed_step;
+    for (int k = 1;; ++k) {
+      h *= 0.5;
+      set_fixed_step(h);
+      try {
+        return integrate(w, dt, 0.0);
+      } catch (const SolverError&) {
+        if (k >= kMaxHalvings) throw;
+      }
+    }
   }
-
- protected:
-  // True when no flow is expected to switch on or off within the step: the flows active at the
-  // start are those active at the end of the elastic trial, and the transformation cannot reach
-  // n = 1 within |eps_dot| dt. (A heuristic that sorts the points; it never changes a result's
-  // accuracy, only which solve integrates the point.)
-  bool smooth(const State1D& y, double eps_dot, double dt) const noexcept {
-    const Thresholds th = model_.thresholds_for(eps_dot);
-    State1D e = y;
-    e.stress += model_.modulus(y) * eps_dot * dt;
-    const bool tr0 = model_.flow_tr(y, th).lambda > 0.0, tr1 = model_.flow_tr(e, th).lambda > 0.0;
-    const bool p0 = model_.flow_p(y, th).lambda > 0.0, p1 = model_.flow_p(e, th).lambda > 0.0;
-    if (tr0 != tr1 || p0 != p1) return false;
-    return !(tr0 && std::abs(y.eps_tr) + std::abs(eps_dot) * dt >= model_.params().eps_m);
+  // Switches the stage solver between SUNDIALS' Newton (false) and StageNls (true); integrators
+  // without one (arkode-erk) return false.
+  virtual bool has_globalisation() const noexcept { return false; }
+  virtual bool set_globalised(bool) { return false; }
+  // SUNDIALS' Newton, owned here so that a rescued call can switch back to it (the same solver
+  // ARKODE and CVODE make themselves when none is attached).
+  SUNNonlinearSolver own_newton() {
+    newton_ = NonlinSol(SUNNonlinSol_Newton(y_.get(), ctx_.get()));
+    if (!newton_) throw SolverError(std::string(name()), "SUNNonlinSol_Newton", -1, "SUN_ERR_MEM", 0.0);
+    return newton_.get();
   }
-  virtual BatchKind batch_kind() const noexcept = 0;
-  std::unique_ptr<BatchEngine> batch_;
-  std::vector<State1D*> active_;
-  std::vector<double> rates_, h_point_;
-  std::vector<PointHint*> active_hint_;
+  // The stage solver to attach: StageNls (made on first use) or SUNDIALS' Newton.
+  SUNNonlinearSolver stage_solver(bool globalised, StageOwner owner) {
+    if (globalised && !stage_nls_) stage_nls_ = std::make_unique<StageNls>(ctx_.get(), owner, model_, opts_, eps_dot_);
+    globalised_ = globalised;
+    return globalised ? stage_nls_->get() : newton_.get();
+  }
+  // Sets ARKODE's fixed step; false for CVODE (no fixed-step mode).
+  virtual bool set_fixed_step(double h) = 0;
 
   static int rhs(sunrealtype, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<SundialsBase*>(user);
@@ -217,6 +330,11 @@ class SundialsBase : public PointIntegrator {
   PointIntegratorOptions opts_;
   Context ctx_;
   NVector y_, atol_;
+  // After the context and vectors they use (destroyed before them); the integrator memories of
+  // the derived classes, which refer to them, are destroyed first.
+  NonlinSol newton_;
+  std::unique_ptr<StageNls> stage_nls_;
+  bool globalised_ = false;
   CallbackGuard guard_;
   double eps_dot_ = 0.0;
   double tangent_ = 0.0;
@@ -243,9 +361,15 @@ class ArkodeDirk final : public SundialsBase {
     // A fixed step cannot shrink after a Newton failure: let Newton iterate to convergence.
     if (opts_.fixed_step > 0.0)
       check(ARKStepSetMaxNonlinIters(a, std::max(opts_.max_iters, 3)), "ARKStepSetMaxNonlinIters");
+    check(ARKStepSetNonlinearSolver(a, own_newton()), "ARKStepSetNonlinearSolver");
   }
   std::string_view name() const noexcept override { return "arkode-dirk"; }
   BatchKind batch_kind() const noexcept override { return BatchKind::dirk; }
+  bool has_globalisation() const noexcept override { return true; }
+  bool set_fixed_step(double h) override {
+    check(ARKStepSetFixedStep(mem_.get(), h), "ARKStepSetFixedStep");
+    return true;
+  }
 
  private:
   void reinit(double t0, double h0, double tstop) override {
@@ -258,7 +382,9 @@ class ArkodeDirk final : public SundialsBase {
     check(ARKStepSetStopTime(a, tstop), "ARKStepSetStopTime");
   }
   int evolve(double tout, double& t) override {
-    return ARKStepEvolve(mem_.get(), tout, y_.get(), &t, ARK_NORMAL);
+    const int flag = ARKStepEvolve(mem_.get(), tout, y_.get(), &t, ARK_NORMAL);
+    if (globalised_) stage_nls_->rethrow_if_any();
+    return flag;
   }
   void collect() override {
     void* a = mem_.get();
@@ -282,6 +408,11 @@ class ArkodeDirk final : public SundialsBase {
   const char* evolve_name() const noexcept override { return "ARKStepEvolve"; }
   int root_flag() const noexcept override { return ARK_ROOT_RETURN; }
 
+  bool set_globalised(bool on) override {
+    check(ARKStepSetNonlinearSolver(mem_.get(), stage_solver(on, StageOwner::arkstep)), "ARKStepSetNonlinearSolver");
+    return true;
+  }
+
   ArkMem mem_;
   Matrix A_;
   LinSol LS_;
@@ -299,6 +430,10 @@ class ArkodeErk final : public SundialsBase {
   }
   std::string_view name() const noexcept override { return "arkode-erk"; }
   BatchKind batch_kind() const noexcept override { return BatchKind::erk; }
+  bool set_fixed_step(double h) override {
+    check(ERKStepSetFixedStep(mem_.get(), h), "ERKStepSetFixedStep");
+    return true;
+  }
 
  private:
   void reinit(double t0, double h0, double tstop) override {
@@ -352,9 +487,16 @@ class CvodeBdf final : public SundialsBase {
     if (opts_.order > 0) check(CVodeSetMaxOrd(c, std::min(opts_.order, 5)), "CVodeSetMaxOrd");
     check(CVodeSetMaxNumSteps(c, opts_.max_steps), "CVodeSetMaxNumSteps");
     check(CVodeSetErrFile(c, nullptr), "CVodeSetErrFile");
+    check(CVodeSetNonlinearSolver(c, own_newton()), "CVodeSetNonlinearSolver");
   }
   std::string_view name() const noexcept override { return "cvode-bdf"; }
   BatchKind batch_kind() const noexcept override { return BatchKind::bdf; }
+  bool set_fixed_step(double) override { return false; }
+  bool has_globalisation() const noexcept override { return true; }
+  bool set_globalised(bool on) override {
+    check(CVodeSetNonlinearSolver(mem_.get(), stage_solver(on, StageOwner::cvode)), "CVodeSetNonlinearSolver");
+    return true;
+  }
 
  private:
   void reinit(double t0, double h0, double tstop) override {
@@ -365,7 +507,9 @@ class CvodeBdf final : public SundialsBase {
     check(CVodeSetStopTime(c, tstop), "CVodeSetStopTime");
   }
   int evolve(double tout, double& t) override {
-    return CVode(mem_.get(), tout, y_.get(), &t, CV_NORMAL);
+    const int flag = CVode(mem_.get(), tout, y_.get(), &t, CV_NORMAL);
+    if (globalised_) stage_nls_->rethrow_if_any();
+    return flag;
   }
   void collect() override {
     void* c = mem_.get();
