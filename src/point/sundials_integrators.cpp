@@ -195,9 +195,9 @@ class SundialsBase : public PointIntegrator {
   // stats().not_converged, point_not_converged in summary.json): again from its start with the
   // globalised stage solver (StageNls: the return map's solution as Newton's initial iterate and
   // a line search; arkode-dirk, cvode-bdf); in fixed-step mode (ARKODE, where a failed step
-  // cannot shrink) then with the step halved, up to kMaxHalvings times (fixed_step / 2^10). The
-  // last failure is thrown when that is spent; the call after it starts with SUNDIALS' Newton
-  // and the case's step again.
+  // cannot shrink) then with the step halved, up to kMaxHalvings times (fixed_step / 2^10); last
+  // (arkode-dirk, cvode-bdf) relaxed(). The first failure is thrown when that is spent; the call
+  // after it starts with SUNDIALS' Newton and the case's step again.
   static constexpr int kMaxHalvings = 10;
   State1D rescue(const State1D& w, double dt, double h0, bool fixed) {
     ++stats_.not_converged;
@@ -213,7 +213,7 @@ class SundialsBase : public PointIntegrator {
       try {
         return integrate(w, dt, h0);
       } catch (const SolverError&) {
-        if (!fixed) throw;
+        if (!fixed) return relaxed(w, dt);
       }
     }
     double h = opts_.fixed_step;
@@ -223,9 +223,27 @@ class SundialsBase : public PointIntegrator {
       try {
         return integrate(w, dt, 0.0);
       } catch (const SolverError&) {
-        if (k >= kMaxHalvings) throw;
+        if (k >= kMaxHalvings && !restore.glob) throw;
+        if (k >= kMaxHalvings) break;
       }
     }
+    set_fixed_step(opts_.fixed_step);
+    return relaxed(w, dt);
+  }
+  // The last resort of the rescue: a call that starts far off the slow manifold of a stiff flow
+  // (stiff_mol.toml at z_scale 0.01: F_tr = 0.64 MPa with Z1 = 1 kPa, lambda_tr = 2.6e11 1/s, 1e-5
+  // below eps_m) has no stage solution below the kink it reaches within ~1e-16 s (at |eps_tr| =
+  // eps_m the rates jump to zero), so no step the controller can take converges. One
+  // backward-Euler step of the return map over dt / 2^kRelaxShift (which caps at eps_m as the
+  // return map does) carries the point onto the manifold or through the kink; the method
+  // integrates the rest of the call with the globalised stage solver.
+  static constexpr int kRelaxShift = 10;
+  State1D relaxed(const State1D& w, double dt) {
+    if (!relax_) relax_ = make_point_integrator("return-map", model_, opts_);
+    const double h = std::ldexp(dt, -kRelaxShift);
+    State1D s = w;
+    relax_->advance(s, eps_dot_, h);
+    return integrate(s, dt - h, 0.0);
   }
   // Switches the stage solver between SUNDIALS' Newton (false) and StageNls (true); integrators
   // without one (arkode-erk) return false.
@@ -334,6 +352,7 @@ class SundialsBase : public PointIntegrator {
   // the derived classes, which refer to them, are destroyed first.
   NonlinSol newton_;
   std::unique_ptr<StageNls> stage_nls_;
+  std::unique_ptr<PointIntegrator> relax_;  // relaxed(): the return map
   bool globalised_ = false;
   CallbackGuard guard_;
   double eps_dot_ = 0.0;
