@@ -113,6 +113,11 @@ void add_mpm_keys(std::vector<Key>& k) {
                      [](S& s) -> double& { return s.solver.mpm_viscosity_quadratic; }, 1.0, nonnegative));
   k.push_back(number("solver", "mpm_viscosity_extrema", "-, extra linear viscosity c_E of the MPM rod, only next to a local extremum of the grid velocity (ringing)",
                      [](S& s) -> double& { return s.solver.mpm_viscosity_extrema; }, 1.0, nonnegative));
+  k.push_back(number("solver", "mpm_cell_mix",
+                     "-, fraction of the intra-cell difference of the MPM particles' constitutive state removed per step "
+                     "(0: off, 1: one state per reference cell)",
+                     [](S& s) -> double& { return s.solver.mpm_cell_mix; }, 1.0,
+                     [](double v) { return v >= 0.0 && v <= 1.0 ? std::string{} : std::string{"must be in [0, 1]"}; }));
   k.push_back(boolean("solver", "force_dt", "allow a time step above the stable limit (studies)",
                       [](S& s) -> bool& { return s.solver.force_dt; }));
   k.push_back(number("solver", "dt_us", "us, MPM time step (0: from the CFL condition)",

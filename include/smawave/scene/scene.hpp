@@ -75,6 +75,10 @@ struct SolverOptions {
   double mpm_viscosity_linear = 0.1;          // c_L
   double mpm_viscosity_quadratic = 0.0;       // c_Q
   double mpm_viscosity_extrema = 0.5;         // c_E: extra linear viscosity next to a local extremum of the grid velocity (ringing; docs/mpm.md)
+  // Fraction a of the intra-cell difference of the constitutive state removed per step: after
+  // the update the particles of one reference cell move a of the way to their volume-weighted
+  // mean state (0 = off; docs/mpm.md, "Ringing behind a shock").
+  double mpm_cell_mix = 0.0;
   bool force_dt = false;                      // allow a step above the stable limit (studies)
   double dt = 0.0;                            // s; 0 = from CFL
   // MOL variants

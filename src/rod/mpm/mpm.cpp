@@ -19,6 +19,7 @@
 #include <string>
 
 #include "../field_buffers.hpp"
+#include "cell_mix.hpp"
 #include "kernel.hpp"
 #include "smawave/core/clock.hpp"
 #include "smawave/core/error.hpp"
@@ -84,6 +85,7 @@ struct PointLaw {
   double dissipated = 0.0;   // J
   double hypoelastic = 0.0;  // J
   double E_max = 0.0;        // Pa, over the points after the step
+  mpm::CellMix mix{};        // solver.mpm_cell_mix (cell_mix.hpp)
   // Batched (solver.point_batch): operator() only queues the point; finish() (called by the
   // kernel after its particle loop) advances the queue in one advance_batch() call.
   bool batch = false;
@@ -108,7 +110,11 @@ struct PointLaw {
     record(p, eps_dot, dt, etr, ep);
   }
   void finish(double dt) {
-    if (queue_p.empty()) return;
+    if (!queue_p.empty()) advance_queue(dt);
+    if (mix.on())
+      E_max = std::max(E_max, mix.apply(state, P.V, [this](std::size_t p) { return volume(p); }, P.sigma, model));
+  }
+  void advance_queue(double dt) {
     integ.advance_batch(queue_y.data(), queue_rate.data(), queue_h.data(), queue_y.size(), dt,
                         &batch_hint);
     for (std::size_t k = 0; k < queue_p.size(); ++k)
@@ -120,13 +126,14 @@ struct PointLaw {
     queue_etr.clear();
     queue_ep.clear();
   }
+  double volume(std::size_t p) const { return reference_volume ? P.V0[p] : P.V[p]; }
   void record(std::size_t p, double eps_dot, double dt, double etr, double ep) {
     const State1D& y = state[p];
     double D = 0.0, H = 0.0;
     if (y.eps_tr != etr || y.eps_p != ep) {
       // Trapezoidal rule; the start values are those of the end of the point's previous step
       // (the rates depend on eps_dot only through the thresholds, fixed at the nominal rate).
-      const double vol = reference_volume ? P.V0[p] : P.V[p];
+      const double vol = volume(p);
       model.energy_rates(y, eps_dot, D, H);
       dissipated += 0.5 * (D_prev[p] + D) * dt * vol;
       hypoelastic += 0.5 * (H_prev[p] + H) * dt * vol;
@@ -410,7 +417,7 @@ class MpmRun {
     e.kinetic = K;
     e.stored = stored_();
     if constexpr (requires { law_.dissipated; }) {
-      e.dissipated = law_.dissipated;
+      e.dissipated = law_.dissipated + law_.mix.dissipated;
       e.hypoelastic = law_.hypoelastic;
     }
     e.dissipated += kernel_.viscous_work();  // the artificial viscosity's share
@@ -488,6 +495,7 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
   PointLaw law{*integ, model, state, hint, P, ref_vol, std::vector<double>(P.size(), 0.0),
                std::vector<double>(P.size(), 0.0)};
   law.E_max = std::max(s.material.E_A, model.modulus(state[0]));
+  law.mix = {s.solver.mpm_cell_mix, static_cast<std::size_t>(s.rod.particles_per_cell)};
   // Batched point integration for the SUNDIALS integrators (the others gain nothing from it).
   law.batch = s.solver.point.batch && point_integrator_entry(s.solver.point_integrator).traits.batchable;
   auto stored = [&] {
@@ -499,6 +507,7 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
   const double E_stiff = std::max(s.material.E_A, s.material.E_M);
   res = run<Shape>(s, P, G, law, E_stiff, stored, [&law] { return law.E_max; }, std::move(res), fields);
   const PointStats& ps = integ->stats();
+  if (law.mix.on()) res.stats["cell_mix_dissipated_J_per_m2"] = law.mix.dissipated;
   res.stats["point_calls"] = static_cast<double>(ps.calls);
   res.stats["point_elastic_skips"] = static_cast<double>(ps.elastic_skips);
   res.stats["point_steps"] = static_cast<double>(ps.steps);

@@ -2,3 +2,4 @@ smawave_add_test(test_mpm_elastic SOURCES test_mpm_elastic.cpp LABELS verificati
 smawave_add_test(test_mpm_fig10 SOURCES test_mpm_fig10.cpp LABELS regression LIBS smawave_io)
 smawave_add_test(test_mpm_composite SOURCES test_mpm_composite.cpp LABELS verification LIBS smawave_io)
 smawave_add_test(test_mpm_loaded_end SOURCES test_mpm_loaded_end.cpp LABELS verification LIBS smawave_io)
+smawave_add_test(test_mpm_cell_mix SOURCES test_mpm_cell_mix.cpp LABELS verification LIBS smawave_io)

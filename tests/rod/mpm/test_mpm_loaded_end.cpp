@@ -57,6 +57,17 @@ BOOST_AUTO_TEST_CASE(the_last_cell_carries_the_traction_in_compression_and_tensi
   BOOST_TEST(end_error("fig15_compression", 2000) < 0.05);
 }
 
+BOOST_AUTO_TEST_CASE(cell_mix_loaded_end_behind_composite_shocks) {
+  // solver.mpm_cell_mix = 1 (docs/mpm.md, "Ringing behind a shock"). Compression (Fig. 15,
+  // -1700 MPa, 2000 cells): 3.9% without the mixing, 1.4% with it.
+  BOOST_TEST(end_error("fig15_compression", 2000, {"solver.mpm_cell_mix=1"}) < 0.02);
+  // Tension (the rate-independent scene, 700 MPa): at 2000 cells the first ~20% of the hold is
+  // the start-up of the shock born at the end (2.6%); at 4000 cells 0.14% with the mixing and
+  // 3.55% without it (the odd-even scatter behind the shock reaches the end).
+  BOOST_TEST(end_error("verify_rate_independent", 4000, {"solver.mpm_cell_mix=1"}) < 0.02);
+  BOOST_TEST(end_error("verify_rate_independent", 4000) > 0.02);
+}
+
 BOOST_AUTO_TEST_CASE(the_layer_traction_leaves_a_boundary_layer) {
   // What the test above would see with eq. (48) over one cell layer: the last particle reads a
   // fraction of the load.

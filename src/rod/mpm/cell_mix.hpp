@@ -1,0 +1,66 @@
+#pragma once
+// solver.mpm_cell_mix (docs/mpm.md, "Ringing behind a shock"): after the constitutive update the
+// particles of one reference cell (particles_per_cell consecutive points) move the fraction a of
+// the way to their volume-weighted mean constitutive state. The sum of V_p sigma_p over the cell
+// (what the grid sees of it) is kept; the odd-even difference of the particles' inelastic
+// histories, which the grid cannot see, is removed. The stored energy this takes away is counted
+// as dissipated.
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "smawave/material/model.hpp"
+
+namespace smawave::mpm {
+
+struct CellMix {
+  double fraction = 0.0;    // a: 0 = off, 1 = one state per reference cell
+  std::size_t group = 2;    // particles per reference cell
+  double dissipated = 0.0;  // J, stored energy removed so far
+
+  bool on() const noexcept { return fraction > 0.0; }
+
+  // Mixes state (weights V, the current volumes), writes the new stresses into sigma and returns
+  // the largest modulus of the mixed states; energy_volume(p) is the volume of the energy audit.
+  template <class EnergyVolume>
+  double apply(std::vector<State1D>& state, const std::vector<double>& V, EnergyVolume&& energy_volume,
+               std::vector<double>& sigma, const Model1D& model) {
+    const std::size_t n = state.size();
+    double E_max = 0.0;
+    for (std::size_t p0 = 0; p0 < n; p0 += group) {
+      const std::size_t p1 = std::min(n, p0 + group);
+      std::array<double, State1D::size> mean{};
+      std::array<bool, State1D::size> same;
+      same.fill(true);
+      const auto y0 = state[p0].pack();
+      double W = 0.0, U0 = 0.0, U1 = 0.0;
+      for (std::size_t p = p0; p < p1; ++p) {
+        const auto y = state[p].pack();
+        for (int k = 0; k < State1D::size; ++k) {
+          mean[k] += V[p] * y[k];
+          same[k] = same[k] && y[k] == y0[k];
+        }
+        W += V[p];
+        U0 += energy_volume(p) * model.stored_energy(state[p]);
+      }
+      for (double& v : mean) v /= W;
+      for (std::size_t p = p0; p < p1; ++p) {
+        auto y = state[p].pack();
+        // A component the group shares stays exact: a mean of equal values can round below them,
+        // and a saturated eps_tr = eps_m rounded down flows again (at Z = 0.1 MPa the audit's
+        // end-of-step dissipation rate of such a point was 1e18 W/m^3).
+        for (int k = 0; k < State1D::size; ++k)
+          if (!same[k]) y[k] += fraction * (mean[k] - y[k]);
+        state[p] = State1D::unpack(y.data());
+        sigma[p] = state[p].stress;
+        U1 += energy_volume(p) * model.stored_energy(state[p]);
+        E_max = std::max(E_max, model.modulus(state[p]));
+      }
+      dissipated += U0 - U1;
+    }
+    return E_max;
+  }
+};
+
+}  // namespace smawave::mpm
