@@ -79,6 +79,10 @@ struct SolverOptions {
   // the update the particles of one reference cell move a of the way to their volume-weighted
   // mean state (0 = off; docs/mpm.md, "Ringing behind a shock").
   double mpm_cell_mix = 0.0;
+  // Hourglass control of the GIMP domains (MUSL): each inner domain corner moves by this
+  // fraction of the shift that evens out the two particles' stresses beyond the local stress
+  // gradient; 0 = off. docs/mpm.md, "Odd-even mode".
+  double mpm_hourglass = 0.0;
   bool force_dt = false;                      // allow a step above the stable limit (studies)
   double dt = 0.0;                            // s; 0 = from CFL
   // MOL variants
