@@ -42,8 +42,12 @@ struct CellMix {
           same[k] = same[k] && y[k] == y0[k];
         }
         W += V[p];
-        U0 += energy_volume(p) * model.stored_energy(state[p]);
       }
+      if (std::all_of(same.begin(), same.end(), [](bool b) { return b; })) {
+        E_max = std::max(E_max, model.modulus(state[p0]));
+        continue;  // one state already (e.g. the rod ahead of the first wave)
+      }
+      for (std::size_t p = p0; p < p1; ++p) U0 += energy_volume(p) * model.stored_energy(state[p]);
       for (double& v : mean) v /= W;
       for (std::size_t p = p0; p < p1; ++p) {
         auto y = state[p].pack();
