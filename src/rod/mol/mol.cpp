@@ -238,7 +238,10 @@ void validity_notes(const Scene& scene, const mol::Layout& lay, RodResult& res) 
   // wave step loads a flowing cell with its elastic modulus, which smears and speeds up the
   // transformation and plastic fronts when the step is the CFL step, at Table 2's stiffness and
   // below; solver.mol_split_cfl (0.1 by default) limits the step while cells flow.
-  if (scene.solver.mol_integrator == MolIntegrator::split && lay.inelastic() && mol::split_cfl_limit(scene) == 0.0)
+  // The note is for a step above the default limit: a short SSP step (a small rod.cfl) needs none.
+  constexpr double kSplitAccurateCfl = 0.1;  // the default solver.mol_split_cfl (docs/mol.md)
+  if (scene.solver.mol_integrator == MolIntegrator::split && lay.inelastic() &&
+      mol::split_cfl_limit(scene) == 0.0 && mol::split_flow_cfl(scene) > kSplitAccurateCfl)
     res.notes.push_back("split: the fronts of a flowing material run fast at the CFL step (the wave step "
                         "loads flowing cells elastically between relaxations: +8.6 % on "
                         "cases/stiff_mol.toml, docs/mol.md); solver.mol_split_cfl = 0.1 (the default) "

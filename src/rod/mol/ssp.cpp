@@ -78,6 +78,12 @@ double split_cfl_limit(const Scene& scene) {
   return limit < ssp_cfl ? limit : 0.0;
 }
 
+double split_flow_cfl(const Scene& scene) {
+  if (scene.solver.mol_integrator != MolIntegrator::split) return 0.0;
+  const double limit = split_cfl_limit(scene);
+  return limit > 0.0 ? limit : ssp_table(resolve_ssp_table(scene)).ssp_coefficient * scene.rod.cfl;
+}
+
 SspTable ssp_table(const std::string& name) {
   const MolSspEntry* e = find_entry(mol_ssp_tables(), name);
   if (!e || !e->make) throw InternalError("unknown SSP table " + name);

@@ -39,6 +39,9 @@ std::string resolve_ssp_table(const Scene& scene);
 // (solver.mol_split_cfl), or 0 when nothing limits it: another integrator, an elastic scene,
 // mol_split_cfl = 0, or a limit at or above the SSP step C_ssp rod.cfl.
 double split_cfl_limit(const Scene& scene);
+// The Courant number of split's step between two relaxations while cells flow: the limit above
+// where it applies, else the SSP step C_ssp rod.cfl (0 for another integrator).
+double split_flow_cfl(const Scene& scene);
 const std::vector<std::string>& ssp_table_names();
 
 }  // namespace smawave::mol

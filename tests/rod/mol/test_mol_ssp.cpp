@@ -177,6 +177,11 @@ BOOST_AUTO_TEST_CASE(split_says_its_fronts_run_fast_on_flowing_material) {
   s.solver.mol_split_cfl = 0.1;  // the default
   BOOST_TEST(split_note(run_mol(s)).empty());
   s.solver.mol_split_cfl = 0.0;
+  s.rod.cfl = 0.05;  // SSPRK(10,4)'s step C rod.cfl = 0.3 dx / c: still above the accurate 0.1
+  BOOST_TEST(!split_note(run_mol(s)).empty());
+  s.rod.cfl = 0.01;  // 0.06 dx / c: a step short enough without the limit, so no note
+  BOOST_TEST(split_note(run_mol(s)).empty());
+  s.rod.cfl = 0.5;
   s.solver.mol_integrator = MolIntegrator::local;
   BOOST_TEST(split_note(run_mol(s)).empty());
   BOOST_TEST(split_note(run_mol(elastic_scene(100, "split"))).empty());  // nothing flows
