@@ -88,7 +88,13 @@ BOOST_AUTO_TEST_CASE(work_precision_csv_holds_every_method) {
     BOOST_TEST(mpm_methods.count(m) == 1u, "MPM rod level lacks " << m);
   }
   for (const auto& m : mol_integrator_names()) BOOST_TEST(mol_methods.count(m) == 1u, "MOL rod level lacks " << m);
-  BOOST_TEST(point_methods.size() == 5u);
+  // Beside the five integrators: each batchable adaptive one batched and per point on the
+  // multi-point problem, and arkode-dirk with the two cheap ESDIRK tables.
+  std::size_t variants = 0;
+  for (const auto& e : point_integrators()) variants += 1 + (e.traits.batchable && e.traits.adaptive ? 2 : 0);
+  BOOST_TEST(point_methods.size() == variants + 2u);
+  BOOST_TEST(point_methods.count("arkode-dirk ESDIRK325L2SA_5_2_3") == 1u);
+  BOOST_TEST(point_methods.count("arkode-dirk ESDIRK324L2SA_4_2_3") == 1u);
   BOOST_TEST(mol_methods.size() == mol_integrator_names().size());
 
   // Two points of physics: at rtol 1e-4 the adaptive point integrators are within 1e-3 of the
@@ -98,6 +104,48 @@ BOOST_AUTO_TEST_CASE(work_precision_csv_holds_every_method) {
     if (r.solver == "mol") BOOST_TEST(r.error < 0.2, r.method << " " << r.error);
     if (r.level == "rod") BOOST_TEST(r.reference.find("exact") != std::string::npos);
   }
+}
+
+// Issue [point-speed]: the point level compares the batched path with the per-point path on the
+// same 8-point problem (strain rates +-20 % around each path's), each point against its own
+// converged path: the rows exist for every batchable integrator on Fig. 8 and Fig. 16, and the
+// batched error is finite and within a factor of 10 of the per-point error at the same tolerance.
+BOOST_AUTO_TEST_CASE(point_level_compares_batched_with_per_point) {
+  const auto lc = io::load_case(case_path("fig08_backbone"));
+  auto o = tiny();
+  o.level = "point";
+  o.tolerances = std::vector<double>{1e-6};
+  o.point_methods = {"arkode-dirk", "arkode-erk", "cvode-bdf"};
+  io::OutputStage stage(temp_out("wp_batch"));
+  std::vector<std::string> notes;
+  const auto rows = workflows::study_work_precision(lc, o, stage, notes);
+  BOOST_TEST(notes.empty());
+  int pairs = 0;
+  for (const auto& e : point_integrators()) {
+    if (!e.traits.batchable) continue;
+    for (const std::string prob : {"fig08_backbone", "fig16_rate_3000"}) {
+      const workflows::WorkPrecisionRow *b = nullptr, *p = nullptr;
+      for (const auto& r : rows)
+        if (r.problem == prob && r.setting == "rtol=1e-06") {
+          if (r.method == std::string(e.name) + " (batched)") b = &r;
+          if (r.method == std::string(e.name) + " (per point)") p = &r;
+        }
+      BOOST_TEST_CONTEXT(e.name << " on " << prob) {
+        BOOST_REQUIRE(b != nullptr);
+        BOOST_REQUIRE(p != nullptr);
+        BOOST_TEST(!b->failed, b->message);
+        BOOST_TEST(!p->failed, p->message);
+        BOOST_TEST(std::isfinite(b->error));
+        BOOST_TEST(std::isfinite(p->error));
+        BOOST_TEST(b->error > 0.0);
+        BOOST_TEST(b->error <= 10.0 * p->error, b->error << " against " << p->error);
+        BOOST_TEST(b->updates == p->updates);  // the same 8 points, the same macro steps
+        BOOST_TEST(b->reference.find("8 points") != std::string::npos, b->reference);
+        ++pairs;
+      }
+    }
+  }
+  BOOST_TEST(pairs == 6);
 }
 
 BOOST_AUTO_TEST_CASE(explicit_integrator_fails_on_stiff_scene) {

@@ -36,6 +36,7 @@ std::string short_status(bool failed, const std::string& message);
 // Traits of the point integrators the studies need, read from the point registry's table.
 bool is_fixed_step(const std::string& method);
 bool is_arkode(const std::string& method);
+const PointTraits& traits(const std::string& method);
 
 // The runs of a study on the project's task pool (core/task_pool.hpp), with progress on stdout.
 struct Task {
@@ -62,19 +63,26 @@ struct PointProblem {
 PointProblem point_problem(const Scene& s, double strain_max_override);
 // base with rtol, atol scaled with it.
 PointIntegratorOptions point_options(const PointIntegratorOptions& base, double rtol);
+// A multi-point problem: n points of the path at strain rates spread +-20 % around its rate
+// (as tests/point/test_batch.cpp), over the path's duration; at_rate: the path of one of them.
+std::vector<double> batch_rates(const PointProblem& p, int n);
+PointProblem at_rate(const PointProblem& p, double eps_dot);
 
 struct PathOut {
   bool failed = false;
   std::string message;
   double dt = 0.0;
-  std::vector<double> stress;  // at the end of each macro step
+  int points = 1;               // > 1: a multi-point run (drive_path's rates)
+  std::vector<double> stress;  // at the end of each macro step, point-major
   PointStats stats;
   double cpu_best = 0.0;  // s, thread CPU of the whole path, best of the repeats
 };
 PathOut drive_path(const PointProblem& p, const std::string& method, const PointIntegratorOptions& o, double dt,
-                   int repeats, long step_budget);
-// analysis::path_error of two paths; NaN when either failed.
+                   int repeats, long step_budget, const std::vector<double>& rates = {});
+// analysis::path_error of two paths; NaN when either failed. With refs (one per point of a
+// multi-point run): the worst point against its own reference.
 double path_error(const PathOut& run, const PathOut& ref);
+double path_error(const PathOut& run, const std::vector<PathOut>& refs);
 // A tightly converged path (the chain of tight settings in point.cpp); `what` says which.
 PathOut converged_path(const PointProblem& p, double dt_ref, double rtol, std::string& what);
 double failures_of(const PointStats& s);

@@ -50,9 +50,47 @@ Sweeps sweeps_of(const StudyOptions& opt) {
   return w;
 }
 
+// A point method of the study: an integrator of the registry with its options, on the path
+// (points = 1) or on the multi-point problem of that path (batch_rates), batched or per point.
+struct PointVariant {
+  std::string integrator, label;  // label: the CSV's method ("arkode-dirk (batched)")
+  PointIntegratorOptions base;
+  int points = 1;
+};
+
+inline constexpr int kBatchPoints = 8;
+// The cheap L-stable ARKODE tables the study sets beside each DIRK integrator's default.
+const std::vector<std::string> kCheapTables = {"ARKODE_ESDIRK325L2SA_5_2_3", "ARKODE_ESDIRK324L2SA_4_2_3"};
+
+// Each method as it is; a batchable adaptive one also batched and per point on kBatchPoints
+// points; a DIRK one also with each cheap table the ARKODE table list holds.
+std::vector<PointVariant> point_variants(const std::vector<std::string>& methods) {
+  std::vector<PointVariant> out;
+  const auto& dirk_tables = arkode_table_names(true);
+  for (const auto& m : methods) {
+    out.push_back({m, m, {}, 1});
+    const PointTraits& t = traits(m);
+    if (t.batchable && t.adaptive && !t.fixed_step) {
+      PointIntegratorOptions b;
+      b.batch = true;
+      out.push_back({m, m + " (batched)", b, kBatchPoints});
+      out.push_back({m, m + " (per point)", {}, kBatchPoints});
+    }
+    if (t.tables != ButcherFamily::dirk) continue;
+    for (const auto& table : kCheapTables) {
+      if (std::find(dirk_tables.begin(), dirk_tables.end(), table) == dirk_tables.end()) continue;
+      PointIntegratorOptions b;
+      b.butcher_table = table;
+      out.push_back({m, fmt::format("{} {}", m, table.substr(table.find('_') + 1)), b, 1});
+    }
+  }
+  return out;
+}
+
 struct PointJob {
   std::size_t problem;
-  std::string method, sweep, setting;
+  std::size_t variant;
+  std::string sweep, setting;
   double tol, dt;
   PathOut out;
 };
@@ -74,8 +112,13 @@ struct RodRowSpec {
 struct Plan {
   Sweeps w;
   std::vector<PointProblem> problems;
+  std::vector<PointVariant> variants;
   std::vector<PathOut> point_ref;
   std::vector<std::string> point_ref_what;
+  // Per problem, the references of the kBatchPoints points of its multi-point problem (empty
+  // when no variant has more than one point).
+  std::vector<std::vector<PathOut>> batch_ref;
+  std::vector<std::vector<std::string>> batch_ref_what;
   Scene base, rod_ref_scene;
   RodOut rod_ref;
   std::string rod_ref_what;
@@ -108,13 +151,17 @@ std::vector<PointProblem> point_problems(const StudyOptions& opt) {
 
 void plan_runs(Plan& p, bool do_rod) {
   const Sweeps& w = p.w;
+  p.variants = point_variants(w.pmethods);
+  const bool multi = std::any_of(p.variants.begin(), p.variants.end(), [](const auto& v) { return v.points > 1; });
+  p.batch_ref.assign(p.problems.size(), std::vector<PathOut>(multi ? kBatchPoints : 0));
+  p.batch_ref_what.assign(p.problems.size(), std::vector<std::string>(multi ? kBatchPoints : 0));
   for (std::size_t ip = 0; ip < p.problems.size(); ++ip)
-    for (const auto& m : w.pmethods) {
-      if (is_fixed_step(m)) {
+    for (std::size_t iv = 0; iv < p.variants.size(); ++iv) {
+      if (is_fixed_step(p.variants[iv].integrator)) {
         for (double dt : w.steps)
-          p.pjobs.push_back({ip, m, "step", fmt::format("dt={:g}us", dt * 1e6), PointIntegratorOptions{}.rtol, dt, {}});
+          p.pjobs.push_back({ip, iv, "step", fmt::format("dt={:g}us", dt * 1e6), PointIntegratorOptions{}.rtol, dt, {}});
       } else {
-        for (double tol : w.tols) p.pjobs.push_back({ip, m, "tolerance", tol_label(tol), tol, w.macro_step, {}});
+        for (double tol : w.tols) p.pjobs.push_back({ip, iv, "tolerance", tol_label(tol), tol, w.macro_step, {}});
       }
     }
   if (!do_rod) return;
@@ -149,12 +196,24 @@ std::vector<Task> tasks_of(Plan& p, bool do_rod) {
                                             : fmt::format("converged MOL (imex, {} cells, rtol 1e-8)", p.w.ref_cells);
                        return short_status(p.rod_ref.failed, p.rod_ref.message);
                      }});
-  for (auto& j : p.pjobs)
-    tasks.push_back({fmt::format("point {} {} {}", p.problems[j.problem].name, j.method, j.setting), [&p, pj = &j] {
-                       const auto o = point_options({}, pj->tol);
-                       pj->out = drive_path(p.problems[pj->problem], pj->method, o, pj->dt, p.w.repeats, 0);
+  for (std::size_t ip = 0; ip < p.problems.size(); ++ip)
+    for (std::size_t k = 0; k < p.batch_ref[ip].size(); ++k)
+      tasks.push_back({fmt::format("point {} reference of point {}", p.problems[ip].name, k), [&p, ip, k] {
+                         const double rate = batch_rates(p.problems[ip], kBatchPoints)[k];
+                         p.batch_ref[ip][k] = converged_path(at_rate(p.problems[ip], rate), p.w.dt_ref, 1e-12,
+                                                             p.batch_ref_what[ip][k]);
+                         return short_status(p.batch_ref[ip][k].failed, p.batch_ref_what[ip][k]);
+                       }});
+  for (auto& j : p.pjobs) {
+    const PointVariant& v = p.variants[j.variant];
+    tasks.push_back({fmt::format("point {} {} {}", p.problems[j.problem].name, v.label, j.setting), [&p, &v, pj = &j] {
+                       const PointProblem& pr = p.problems[pj->problem];
+                       const auto o = point_options(v.base, pj->tol);
+                       const auto rates = v.points > 1 ? batch_rates(pr, v.points) : std::vector<double>{};
+                       pj->out = drive_path(pr, v.integrator, o, pj->dt, p.w.repeats, 0, rates);
                        return short_status(pj->out.failed, pj->out.message);
                      }});
+  }
   for (auto& j : p.rjobs)
     tasks.push_back({j.solver == RodSolver::mol ? fmt::format("rod mol {} cells={} {}", j.method, j.cells, tol_label(j.rtol))
                                        : fmt::format("rod mpm {} cells={}", j.method, j.cells),
@@ -170,23 +229,25 @@ WorkPrecisionRow point_row(const Plan& p, const PointJob& j) {
   r.level = "point";
   r.problem = p.problems[j.problem].name;
   r.solver = "point";
-  r.method = j.method;
+  const bool multi = p.variants[j.variant].points > 1;
+  r.method = p.variants[j.variant].label;
   r.sweep = j.sweep;
   r.setting = j.setting;
   r.tolerance = j.sweep == "tolerance" ? j.tol : kNaN;
   r.dt = j.dt;
   r.failed = j.out.failed;
   r.message = j.out.message;
-  r.reference = p.point_ref_what[j.problem];
+  r.reference = multi ? fmt::format("own path of each of {} points at rates +-20 %: {}", kBatchPoints, p.batch_ref_what[j.problem][0])
+                      : p.point_ref_what[j.problem];
   if (!r.failed) {
-    r.error = path_error(j.out, p.point_ref[j.problem]);
+    r.error = multi ? path_error(j.out, p.batch_ref[j.problem]) : path_error(j.out, p.point_ref[j.problem]);
     r.cpu_s = j.out.cpu_best;
     r.updates = static_cast<double>(j.out.stats.calls);
     r.cpu_per_update = r.updates > 0 ? r.cpu_s / r.updates : kNaN;
     r.rhs_evals = static_cast<double>(j.out.stats.rhs_evals);
     r.steps = static_cast<double>(j.out.stats.steps);
     r.failures = failures_of(j.out.stats);
-    if (std::isnan(r.error)) r.message = "no reference: " + p.point_ref_what[j.problem];
+    if (std::isnan(r.error)) r.message = "no reference: " + r.reference;
   }
   return r;
 }
@@ -246,7 +307,12 @@ std::vector<WorkPrecisionRow> study_work_precision(const io::LoadedCase& lc, con
   for (const auto& spec : p.rrows) rows.push_back(rod_row(p, spec));
   if (lv.rod && p.rod_ref.failed) notes.push_back("study: the rod reference failed: " + p.rod_ref.message);
   for (std::size_t ip = 0; ip < p.problems.size(); ++ip)
+  {
     if (p.point_ref[ip].failed) notes.push_back("study: the point reference failed: " + p.point_ref_what[ip]);
+    for (std::size_t k = 0; k < p.batch_ref[ip].size(); ++k)
+      if (p.batch_ref[ip][k].failed)
+        notes.push_back(fmt::format("study: the reference of point {} failed: {}", k, p.batch_ref_what[ip][k]));
+  }
 
   write_work_precision_csv(stage.file("work_precision.csv"), rows);
   plot(stage, "work-precision", opt);
