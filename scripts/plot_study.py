@@ -55,10 +55,10 @@ def line_series(rows, key_fields, x_field):
     return series
 
 
-def labelled_line(ax, xs, pts, style, label):
+def labelled_line(ax, xs, pts, style, label, **kw):
     """A log-log line whose markers carry their setting (tolerance, step or cells)."""
     ys = [p[1] for p in pts]
-    (ln,) = ax.loglog(xs, ys, style, label=label, ms=4)
+    (ln,) = ax.loglog(xs, ys, style, label=label, ms=4, **kw)
     for x, y, p in zip(xs, ys, pts):
         ax.annotate(p[2], (x, y), fontsize=6, color=ln.get_color(), xytext=(3, 2), textcoords="offset points")
 
@@ -106,8 +106,22 @@ def work_precision(d):
         for ax, prob in zip(axes[0], problems):
             ser = line_series([dict(r, per_macro=str(per_macro(r))) for r in point if r["problem"] == prob],
                               ["method"], "per_macro")
+            # Colour per integrator; line style: the path itself (solid), the 8-point problem
+            # batched (dashed) or per point (dotted); marker per Butcher table other than the default.
+            fams = sorted({m.split(" ")[0] for (m,) in ser})
+            colour = {f: f"C{i % 10}" for i, f in enumerate(fams)}
+
+            def variant(method):
+                rest = method.split(" ", 1)[1] if " " in method else ""
+                kind = "batched" if rest.endswith("(batched)") else "per" if rest.endswith("(per point)") else ""
+                return kind, rest.replace("(batched)", "").replace("(per point)", "").strip()
+
+            tables = sorted({variant(m)[1] for (m,) in ser} - {""})
             for (method,), pts in sorted(ser.items()):
-                labelled_line(ax, [p[0] * 1e6 for p in pts], pts, "o-", method)
+                kind, table = variant(method)
+                marker = "dvPX*"[tables.index(table) % 5] if table else {"batched": "s", "per": "^"}.get(kind, "o")
+                style = marker + {"batched": "--", "per": ":"}.get(kind, "-")
+                labelled_line(ax, [p[0] * 1e6 for p in pts], pts, style, method, color=colour[method.split(" ")[0]])
             ax.set_xlabel("CPU time per point update at dt = 0.1 us (us; = path CPU / path length x 0.1 us)")
             ax.set_ylabel("max |stress error| / max |stress|")
             ax.set_title(f"point level: {prob}")

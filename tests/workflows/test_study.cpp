@@ -89,10 +89,11 @@ BOOST_AUTO_TEST_CASE(work_precision_csv_holds_every_method) {
   }
   for (const auto& m : mol_integrator_names()) BOOST_TEST(mol_methods.count(m) == 1u, "MOL rod level lacks " << m);
   // Beside the five integrators: each batchable adaptive one batched and per point on the
-  // multi-point problem, and arkode-dirk with the two cheap ESDIRK tables.
+  // multi-point problem, and arkode-dirk with the two cheap ESDIRK tables, on the path and batched.
   std::size_t variants = 0;
   for (const auto& e : point_integrators()) variants += 1 + (e.traits.batchable && e.traits.adaptive ? 2 : 0);
-  BOOST_TEST(point_methods.size() == variants + 2u);
+  BOOST_TEST(point_methods.size() == variants + 4u);
+  BOOST_TEST(point_methods.count("arkode-dirk ESDIRK325L2SA_5_2_3 (batched)") == 1u);
   BOOST_TEST(point_methods.count("arkode-dirk ESDIRK325L2SA_5_2_3") == 1u);
   BOOST_TEST(point_methods.count("arkode-dirk ESDIRK324L2SA_4_2_3") == 1u);
   BOOST_TEST(mol_methods.size() == mol_integrator_names().size());

@@ -63,7 +63,8 @@ inline constexpr int kBatchPoints = 8;
 const std::vector<std::string> kCheapTables = {"ARKODE_ESDIRK325L2SA_5_2_3", "ARKODE_ESDIRK324L2SA_4_2_3"};
 
 // Each method as it is; a batchable adaptive one also batched and per point on kBatchPoints
-// points; a DIRK one also with each cheap table the ARKODE table list holds.
+// points; a DIRK one also with each cheap table the ARKODE table list holds, on the path and
+// batched on the multi-point problem.
 std::vector<PointVariant> point_variants(const std::vector<std::string>& methods) {
   std::vector<PointVariant> out;
   const auto& dirk_tables = arkode_table_names(true);
@@ -81,7 +82,11 @@ std::vector<PointVariant> point_variants(const std::vector<std::string>& methods
       if (std::find(dirk_tables.begin(), dirk_tables.end(), table) == dirk_tables.end()) continue;
       PointIntegratorOptions b;
       b.butcher_table = table;
-      out.push_back({m, fmt::format("{} {}", m, table.substr(table.find('_') + 1)), b, 1});
+      const std::string label = fmt::format("{} {}", m, table.substr(table.find('_') + 1));
+      out.push_back({m, label, b, 1});
+      if (!t.batchable) continue;
+      b.batch = true;  // the rod's use of a cheap table: batched, against the default table batched
+      out.push_back({m, label + " (batched)", b, kBatchPoints});
     }
   }
   return out;
