@@ -1,5 +1,6 @@
 #pragma once
 // Scenes and measurements shared by the MPM rod tests.
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -65,6 +66,34 @@ inline double composite_speed_of(const std::vector<Wave>& waves) {
   for (const auto& w : waves)
     if (w.kind == "composite" || w.kind == "martensite_elastic") return w.speed;
   return std::nan("");
+}
+
+// The ringing behind the composite shock of cases/verify_rate_independent.toml at 0.2 ms, as
+// scripts/mpm/ringing.py DIR 0.2 380 700 0.6 0.98 measures it (docs/mpm.md, "Ringing behind a
+// shock"): on the profile at 0.2 ms, between x = 0.6 and 0.98 m, from the first particle that
+// reaches 700 MPa after passing the mid level (540 MPa; the shock, 380 -> 700 MPa, runs toward
+// x = 0), the largest |sigma - median| over the jump (320 MPa). NaN without that profile or with
+// at most 10 particles in the zone.
+inline double composite_ringing(const RodResult& r) {
+  const auto pr = std::find_if(r.profiles.begin(), r.profiles.end(),
+                               [](const Profile& p) { return std::abs(p.t - 2e-4) < 1e-12; });
+  if (pr == r.profiles.end()) return std::nan("");
+  std::vector<double> zone;
+  bool past_mid = false, reached = false;
+  for (std::size_t k = 0; k < pr->x.size(); ++k) {
+    const double x = pr->x[k], s = pr->stress[k];
+    if (x < 0.6 || x > 0.98) continue;
+    past_mid = past_mid || s > 540e6;
+    reached = reached || (past_mid && s >= 700e6);
+    if (reached) zone.push_back(s);
+  }
+  if (zone.size() <= 10) return std::nan("");
+  std::vector<double> sorted = zone;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+  const double plateau = sorted[sorted.size() / 2];
+  double dev = 0.0;
+  for (double s : zone) dev = std::max(dev, std::abs(s - plateau));
+  return dev / 320e6;
 }
 
 }  // namespace smawave::test

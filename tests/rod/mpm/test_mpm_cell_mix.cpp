@@ -13,6 +13,7 @@
 #include "smawave/io/case.hpp"
 #include "smawave/rod/mpm.hpp"
 #include "smawave/scene/scene.hpp"
+#include "mpm_test_util.hpp"
 
 using namespace smawave;
 
@@ -24,27 +25,6 @@ Scene scene(const std::string& case_name, std::vector<std::string> sets) {
   return io::load_case(std::string(SMAWAVE_SOURCE_DIR) + "/cases/" + case_name + ".toml", sets).scene;
 }
 
-// scripts/mpm/ringing.py DIR 0.2 380 700 0.6 0.98: behind the composite shock (380 -> 700 MPa,
-// running toward the fixed end), from the first particle that reaches 700 MPa up to X = 0.98 m,
-// the largest |sigma - median| over the jump.
-double composite_ringing(const RodResult& r) {
-  const Profile& p = r.profiles.front();
-  BOOST_REQUIRE(std::abs(p.t - 2e-4) < 1e-12);
-  std::vector<double> s;
-  for (std::size_t k = 0; k < p.x.size(); ++k)
-    if (p.x[k] >= 0.6 && p.x[k] <= 0.98) s.push_back(p.stress[k]);
-  const auto mid = std::find_if(s.begin(), s.end(), [](double v) { return v > 540e6; });
-  const auto start = std::find_if(mid, s.end(), [](double v) { return v >= 700e6; });
-  BOOST_REQUIRE(std::distance(start, s.end()) > 10);
-  std::vector<double> z(start, s.end());
-  std::vector<double> sorted = z;
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  const double plateau = sorted[sorted.size() / 2];
-  double dev = 0.0;
-  for (double v : z) dev = std::max(dev, std::abs(v - plateau));
-  return dev / 320e6;
-}
-
 RodResult ringing_run(int cells, double mix) {
   return run_mpm(scene("verify_rate_independent",
                        {"rod.cells=" + std::to_string(cells), "output.end_time_ms=0.2", "output.profile_times_ms=[0.2]",
@@ -54,12 +34,14 @@ RodResult ringing_run(int cells, double mix) {
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(cell_mix_removes_the_odd_even_ringing_behind_the_composite_shock) {
-  const double off = composite_ringing(ringing_run(200, 0.0));
+  const double off = test::composite_ringing(ringing_run(200, 0.0));
+  BOOST_REQUIRE(std::isfinite(off));
   BOOST_TEST_MESSAGE("composite ringing, 200 cells, mix 0: " << off * 100 << "%");
   BOOST_TEST(off > 0.10);  // the odd-even mode (15.9% measured)
   for (int cells : {200, 800}) {
     const RodResult r = ringing_run(cells, 1.0);
-    const double on = composite_ringing(r);
+    const double on = test::composite_ringing(r);
+    BOOST_REQUIRE(std::isfinite(on));
     BOOST_TEST_MESSAGE("composite ringing, " << cells << " cells, mix 1: " << on * 100 << "%");
     BOOST_TEST(on < 0.02);  // 0.34% / 0.70% measured
     // The audit closes: the stored energy the mixing removes is counted as dissipated.

@@ -28,29 +28,6 @@ RodResult run_case(std::vector<std::string> sets) {
   return run_rod(lc.scene);
 }
 
-// scripts/mpm/ringing.py DIR 0.2 380 700 0.6 0.98 on the profile at 0.2 ms: the largest
-// deviation from the plateau (median) behind the shock (380 -> 700 MPa, running toward x = 0),
-// from where the stress first reaches 700 MPa to x = 0.98 m, over the jump.
-double ringing(const RodResult& r) {
-  const Profile& pr = r.profiles.at(0);
-  std::vector<double> zone;
-  bool past_mid = false, reached = false;
-  for (std::size_t k = 0; k < pr.x.size(); ++k) {
-    const double x = pr.x[k], s = pr.stress[k] * 1e-6;
-    if (x < 0.6 || x > 0.98) continue;
-    past_mid = past_mid || s > 540.0;
-    reached = reached || (past_mid && s >= 700.0);
-    if (reached) zone.push_back(s);
-  }
-  BOOST_REQUIRE(zone.size() > 10);
-  std::vector<double> sorted = zone;
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  const double plateau = sorted[sorted.size() / 2];
-  double dev = 0.0;
-  for (double s : zone) dev = std::max(dev, std::abs(s - plateau));
-  return dev / 320.0;
-}
-
 double composite_speed(const RodResult& r) {
   auto lc = io::load_case(std::string(SMAWAVE_SOURCE_DIR) + "/cases/verify_rate_independent.toml",
                           {"solver.rod=\"mpm\"", "rod.cells=400"});
@@ -62,7 +39,9 @@ double composite_speed(const RodResult& r) {
 BOOST_AUTO_TEST_CASE(hourglass_control_removes_the_odd_even_mode_behind_the_composite_shock) {
   const RodResult plain = run_case({"solver.rod=\"mpm\"", "rod.cells=400"});
   const RodResult hg = run_case({"solver.rod=\"mpm\"", "rod.cells=400", "solver.mpm_hourglass=0.35"});
-  const double r0 = ringing(plain), r1 = ringing(hg);
+  const double r0 = test::composite_ringing(plain), r1 = test::composite_ringing(hg);
+  BOOST_REQUIRE(std::isfinite(r0));
+  BOOST_REQUIRE(std::isfinite(r1));
   BOOST_TEST_MESSAGE("400 cells, ringing behind the composite shock: " << 100 * r0 << "% without, " << 100 * r1
                                                                        << "% with solver.mpm_hourglass = 0.35");
   BOOST_TEST(r0 > 0.10);  // the odd-even mode (17.9% at 400 cells, docs/mpm.md)
