@@ -9,6 +9,7 @@
 #include "smawave/rod/run.hpp"
 
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -35,21 +36,29 @@ profile_times_ms = [0.15, 0.3]
 
 // Expect load_case_text(text, overrides) to throw an InputError whose key is `key` and whose
 // message contains `needle`.
-void expect_error(const std::string& text, const std::vector<std::string>& sets, const std::string& key,
-                  const std::string& needle) {
+// f throws an InputError under key: one line, starting with prefix (where the value came from)
+// and holding needle.
+void expect_input_error(const std::function<void()>& f, const std::string& key, const std::string& prefix,
+                        const std::string& needle) {
   try {
-    io::load_case_text(text, "case.toml", sets);
+    f();
     BOOST_ERROR("no error for key " << key);
   } catch (const InputError& e) {
     BOOST_TEST(e.key() == key);
     BOOST_TEST(std::string(e.what()).find(needle) != std::string::npos, "message: " << e.what());
     BOOST_TEST(std::string(e.what()).find('\n') == std::string::npos);
-    // The message names where the value came from: --set for an override, else the file (with
-    // the line where the key stands in it).
-    bool from_set = false;
-    for (const auto& s : sets) from_set |= s.rfind(key + "=", 0) == 0;
-    BOOST_TEST(std::string(e.what()).rfind(from_set ? "--set: " : "case.toml", 0) == 0, "message: " << e.what());
+    BOOST_TEST(std::string(e.what()).rfind(prefix, 0) == 0, "message: " << e.what());
   }
+}
+
+void expect_error(const std::string& text, const std::vector<std::string>& sets, const std::string& key,
+                  const std::string& needle) {
+  // The message names where the value came from: --set for an override, else the file (with
+  // the line where the key stands in it).
+  bool from_set = false;
+  for (const auto& s : sets) from_set |= s.rfind(key + "=", 0) == 0;
+  expect_input_error([&] { io::load_case_text(text, "case.toml", sets); }, key, from_set ? "--set: " : "case.toml",
+                     needle);
 }
 
 }  // namespace
@@ -268,28 +277,15 @@ BOOST_AUTO_TEST_CASE(edited_scenes_are_checked_as_loaded_ones) {
   BOOST_TEST(ok.material.E_A == s.material.E_A);
   BOOST_TEST(ok.loading.history.values() == s.loading.history.values());
   auto expect_edit_error = [&](const config::SceneEdit& edit, const std::string& key, const std::string& needle) {
-    try {
-      config::edit_scene(s, edit, "study");
-      BOOST_ERROR("no error for key " << key);
-    } catch (const InputError& e) {
-      BOOST_TEST(e.key() == key);
-      BOOST_TEST(std::string(e.what()).rfind("case.toml (study)", 0) == 0, "message: " << e.what());
-      BOOST_TEST(std::string(e.what()).find(needle) != std::string::npos, "message: " << e.what());
-      BOOST_TEST(std::string(e.what()).find('\n') == std::string::npos);
-    }
+    expect_input_error([&] { config::edit_scene(s, edit, "study"); }, key, "case.toml (study)", needle);
   };
   expect_edit_error([](Scene& e) { e.rod.cells = 0; }, "rod.cells", "must be an integer in 1..");
   expect_edit_error([](Scene& e) { e.solver.rod = RodSolver::mol; e.rod.cells = 1; }, "rod.cells", "at least 2 cells");
   expect_edit_error([](Scene& e) { e.rod.cfl = 1.5; }, "rod.cfl", "must be at most 1");
   expect_edit_error([](Scene& e) { e.solver.rtol = -1.0; }, "solver.rtol", "must be positive");
   // The typed edit of load_case (the validation jobs' solver) gets the same key checks.
-  try {
-    io::load_case_text(base, "case.toml", {}, [](Scene& e) { e.rod.cells = 0; });
-    BOOST_ERROR("no error for an edited rod.cells = 0");
-  } catch (const InputError& e) {
-    BOOST_TEST(e.key() == "rod.cells");
-    BOOST_TEST(std::string(e.what()).rfind("case.toml (edited)", 0) == 0, "message: " << e.what());
-  }
+  expect_input_error([] { io::load_case_text(base, "case.toml", {}, [](Scene& e) { e.rod.cells = 0; }); }, "rod.cells",
+                     "case.toml (edited)", "must be an integer in 1..");
 }
 
 // Every case file's scene passes the edited-scene check unchanged (the round trip of its keys

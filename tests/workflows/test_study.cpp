@@ -49,6 +49,19 @@ workflows::StudyOptions tiny() {
   return o;
 }
 
+// The point level of the stability study swept over fixed steps only (no stiffness or
+// tolerance sweep), for `methods`.
+workflows::StudyOptions point_step_sweep(std::vector<std::string> methods, std::vector<double> steps) {
+  auto o = tiny();
+  o.level = "point";
+  o.point_methods = std::move(methods);
+  o.stab_steps = std::move(steps);
+  o.stab_z_scales = std::vector<double>{};
+  o.stab_n = std::vector<double>{};
+  o.stab_tolerances = std::vector<double>{};
+  return o;
+}
+
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(work_precision_csv_holds_every_method) {
@@ -153,13 +166,7 @@ BOOST_AUTO_TEST_CASE(explicit_integrator_fails_on_stiff_scene) {
   // Z1, Z2 100 times smaller than Table 2: E dlambda/dF ~ 1.6e9 1/s, so one explicit step of
   // 0.1 us has h lambda ~ 160, far outside any explicit stability region.
   const auto lc = io::load_case(case_path("stiff_mol"));
-  auto o = tiny();
-  o.level = "point";
-  o.point_methods = {"arkode-erk", "return-map"};
-  o.stab_steps = std::vector<double>{1e-7, 1e-3};  // 1 ms is longer than the path: bad input
-  o.stab_z_scales = std::vector<double>{};
-  o.stab_n = std::vector<double>{};
-  o.stab_tolerances = std::vector<double>{};
+  const auto o = point_step_sweep({"arkode-erk", "return-map"}, {1e-7, 1e-3});  // 1 ms is longer than the path: bad input
   io::OutputStage stage(temp_out("stab"));
   std::vector<std::string> notes;
   const auto rows = workflows::study_stability(lc, o, stage, notes);
@@ -195,13 +202,7 @@ BOOST_AUTO_TEST_CASE(fixed_step_arkode_dirk_is_rescued_on_stiff_scene) {
   // a failed call is now retried with the globalised stage solver (the return map's solution as
   // Newton's start) and then with halved steps, so the return map's ok cells are ok or inaccurate.
   const auto lc = io::load_case(case_path("stiff_mol"));
-  auto o = tiny();
-  o.level = "point";
-  o.point_methods = {"arkode-dirk"};
-  o.stab_steps = std::vector<double>{1e-7, 1e-6};
-  o.stab_z_scales = std::vector<double>{};
-  o.stab_n = std::vector<double>{};
-  o.stab_tolerances = std::vector<double>{};
+  const auto o = point_step_sweep({"arkode-dirk"}, {1e-7, 1e-6});
   io::OutputStage stage(temp_out("stab_dirk"));
   std::vector<std::string> notes;
   const auto rows = workflows::study_stability(lc, o, stage, notes);
