@@ -170,13 +170,16 @@ void plan_runs(Plan& p, bool do_rod) {
       }
     }
   if (!do_rod) return;
-  p.rod_ref_scene = p.base.physics.elastic() ? study_edit(p.base,
-                                                          [](Scene& e) {
-                                                            e.solver.rod = RodSolver::reference;
-                                                            // elastic: the backbone is a line
-                                                            e.solver.backbone = Backbone::rate_independent;
-                                                          })
-                                             : with_mol(p.base, "imex", w.ref_cells, 1e-8);
+  if (p.base.physics.elastic()) {
+    p.rod_ref_scene = study_edit(p.base, [](Scene& e) {
+      e.solver.rod = RodSolver::reference;
+      e.solver.backbone = Backbone::rate_independent;  // elastic: the backbone is a line
+    });
+    p.rod_ref_what = "exact reference (run_reference)";
+  } else {
+    p.rod_ref_scene = with_mol(p.base, "imex", w.ref_cells, 1e-8);
+    p.rod_ref_what = fmt::format("converged MOL (imex, {} cells, rtol 1e-8)", w.ref_cells);
+  }
   for (const auto& m : w.mmethods) {
     for (double tol : w.rtols) p.add_rod(RodSolver::mol, m, w.base_cells, tol, "tolerance");
     for (int c : w.cells) p.add_rod(RodSolver::mol, m, c, w.base_rtol, "resolution");
@@ -196,9 +199,6 @@ std::vector<Task> tasks_of(Plan& p, bool do_rod) {
   if (do_rod)
     tasks.push_back({"rod " + p.base.name + " reference", [&p] {
                        p.rod_ref = run_rod_safely(p.rod_ref_scene);
-                       p.rod_ref_what = p.base.physics.elastic()
-                                            ? std::string("exact reference (run_reference)")
-                                            : fmt::format("converged MOL (imex, {} cells, rtol 1e-8)", p.w.ref_cells);
                        return short_status(p.rod_ref.failed, p.rod_ref.message);
                      }});
   for (std::size_t ip = 0; ip < p.problems.size(); ++ip)
@@ -311,8 +311,7 @@ std::vector<WorkPrecisionRow> study_work_precision(const io::LoadedCase& lc, con
   for (const auto& j : p.pjobs) rows.push_back(point_row(p, j));
   for (const auto& spec : p.rrows) rows.push_back(rod_row(p, spec));
   if (lv.rod && p.rod_ref.failed) notes.push_back("study: the rod reference failed: " + p.rod_ref.message);
-  for (std::size_t ip = 0; ip < p.problems.size(); ++ip)
-  {
+  for (std::size_t ip = 0; ip < p.problems.size(); ++ip) {
     if (p.point_ref[ip].failed) notes.push_back("study: the point reference failed: " + p.point_ref_what[ip]);
     for (std::size_t k = 0; k < p.batch_ref[ip].size(); ++k)
       if (p.batch_ref[ip][k].failed)
