@@ -217,14 +217,13 @@ class SundialsBase : public PointIntegrator {
       }
     }
     double h = opts_.fixed_step;
-    for (int k = 1;; ++k) {
+    for (int k = 1; k <= kMaxHalvings; ++k) {
       h *= 0.5;
       set_fixed_step(h);
       try {
         return integrate(w, dt, 0.0);
       } catch (const SolverError&) {
-        if (k >= kMaxHalvings && !restore.glob) throw;
-        if (k >= kMaxHalvings) break;
+        if (k == kMaxHalvings && !restore.glob) throw;  // no relaxed() without a stage solver
       }
     }
     set_fixed_step(opts_.fixed_step);
