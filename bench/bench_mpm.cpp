@@ -41,57 +41,77 @@ Scene fig10(int cells, const std::string& integrator) {
       .scene;
 }
 
-void report(benchmark::State& st, const RodResult& r, double& updates, double& cpu) {
+// updates_per_s: per CPU second of all the run's threads; updates_per_wall_s: per wall second.
+void report(benchmark::State& st, const RodResult& r, double& updates, double& cpu, double& wall) {
   updates += r.stats.at("particle_updates");
   cpu += r.stats.at("cpu_s");
+  wall += r.stats.at("wall_s");
   st.counters["updates_per_s"] = updates / cpu;
+  st.counters["updates_per_wall_s"] = updates / wall;
+  st.counters["run_wall_s"] = r.stats.at("wall_s");
   st.counters["particles"] = r.stats.at("particles");
   st.counters["steps"] = r.stats.at("steps");
   st.counters["run_cpu_s"] = r.stats.at("cpu_s");
 }
 
-void BM_mpm_elastic(benchmark::State& st, MpmShape shape, int particles) {
+void BM_mpm_elastic(benchmark::State& st, MpmShape shape, int particles, int threads) {
   Scene s = elastic(particles);
   s.solver.mpm_shape = shape;
+  s.solver.threads = threads;
   st.SetLabel(name_of(shape));
-  double updates = 0, cpu = 0;
+  double updates = 0, cpu = 0, wall = 0;
   for (auto _ : st) {
     const RodResult r = run_mpm(s);
-    report(st, r, updates, cpu);
+    report(st, r, updates, cpu, wall);
   }
 }
 
-void BM_mpm_fig10(benchmark::State& st, const std::string& integrator, int cells) {
-  const Scene s = fig10(cells, integrator);
+void BM_mpm_fig10(benchmark::State& st, const std::string& integrator, int cells, int threads) {
+  Scene s = fig10(cells, integrator);
+  s.solver.threads = threads;
   st.SetLabel(integrator);
-  double updates = 0, cpu = 0;
+  double updates = 0, cpu = 0, wall = 0;
   for (auto _ : st) {
     const RodResult r = run_mpm(s);
-    report(st, r, updates, cpu);
+    report(st, r, updates, cpu, wall);
   }
 }
 
 // Registered over the registries, by name: BM_mpm_elastic/<shape>/<particles> for every MPM shape
 // (gimp, the default, first), BM_mpm_fig10/<point integrator>/<cells> for every point integrator:
 // cells (x 2 particles per cell), to 0.3 ms. Targets (issue [mpm]): 2000 cells under 1 s with
-// return-map and under 15 s with arkode-dirk.
+// return-map and under 15 s with arkode-dirk. .../threads:2: the same with solver.threads = 2
+// (wall time: updates_per_wall_s, run_wall_s), for the elastic GIMP rod and Fig. 10 at 2000 cells.
 const int registered = [] {
   std::vector<MpmShape> shapes = {MpmShape::gimp};
   for (const auto& e : mpm_shapes())
     if (e.id != MpmShape::gimp) shapes.push_back(e.id);
   for (MpmShape shape : shapes)
     for (int n : {1000, 4000, 16000, 64000})
-      benchmark::RegisterBenchmark(("BM_mpm_elastic/" + name_of(shape) + "/" + std::to_string(n)).c_str(),
-                                   BM_mpm_elastic, shape, n)
-          ->Unit(benchmark::kMillisecond);
+      for (int th : {1, 2}) {
+        if (th > 1 && shape != MpmShape::gimp) continue;
+        benchmark::RegisterBenchmark(("BM_mpm_elastic/" + name_of(shape) + "/" + std::to_string(n) +
+                                      (th > 1 ? "/threads:" + std::to_string(th) : std::string{}))
+                                         .c_str(),
+                                     BM_mpm_elastic, shape, n, th)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
+      }
   for (const auto& e : point_integrators()) {
     const std::string name(e.name);
     const std::vector<int> cells =
         e.id == PointMethod::return_map ? std::vector<int>{250, 500, 1000, 2000} : std::vector<int>{500, 2000};
     for (int c : cells)
-      benchmark::RegisterBenchmark(("BM_mpm_fig10/" + name + "/" + std::to_string(c)).c_str(), BM_mpm_fig10, name, c)
-          ->Unit(benchmark::kSecond)
-          ->Iterations(1);
+      for (int th : {1, 2}) {
+        if (th > 1 && c != 2000) continue;
+        benchmark::RegisterBenchmark(("BM_mpm_fig10/" + name + "/" + std::to_string(c) +
+                                      (th > 1 ? "/threads:" + std::to_string(th) : std::string{}))
+                                         .c_str(),
+                                     BM_mpm_fig10, name, c, th)
+            ->Unit(benchmark::kSecond)
+            ->Iterations(1)
+            ->UseRealTime();
+      }
   }
   return 0;
 }();

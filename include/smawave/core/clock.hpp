@@ -3,7 +3,8 @@
 // and wall time (wall_seconds, std::chrono::steady_clock). Every solver's statistics name them
 // the same way: stats "cpu_s" is the thread CPU time of the run, "wall_s" its wall time
 // (RunClock::write). A run executes on one thread (a task pool runs whole runs, never parts of
-// one), so the thread CPU time is the run's CPU time.
+// one), so the thread CPU time is the run's CPU time; the one exception, an MPM run with
+// solver.threads > 1, adds its other threads' CPU time to cpu_s (src/rod/mpm).
 #include <chrono>
 #include <ctime>
 #include <map>

@@ -1,1 +1,3 @@
 target_sources(smawave_rod PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/mpm.cpp)
+# The threads of the particle passes (solver.threads): OpenMP in kernel.hpp.
+target_link_libraries(smawave_rod PRIVATE OpenMP::OpenMP_CXX)

@@ -18,12 +18,17 @@
 // reference solution); "current" hands it dv/dx (eq. 61 literally, a logarithmic strain).
 // Stress is force per (constant) area in both cases.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
+#include <exception>
+#include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "shape.hpp"
+#include "team.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/scene/scene.hpp"
 
@@ -81,6 +86,8 @@ class Kernel {
   // Linear hats have no surface weights (point particles: the end lies beyond the last centre,
   // where a node can carry no mass at all): their surface mode is the layer rule of eq. (48).
   static constexpr bool has_surface = requires(double* w) { Shape::surface(0.0, 0.0, w); };
+  // B-splines fold the ghost node beyond the fixed end into node 1 (extra mass there).
+  static constexpr bool has_fold = requires(double* w, double* g) { Shape::fold_wall(w, g, w); };
 
   Kernel(Particles& P, Grid& G, Update order, TractionMode traction, double layer_X0,
          bool reference_strain)
@@ -96,6 +103,7 @@ class Kernel {
     rate_.resize(n);
     inv_V0_.resize(n);
     for (std::size_t p = 0; p < n; ++p) inv_V0_[p] = 1.0 / P_.V0[p];
+    if constexpr (has_fold) extra_.assign(n, 0.0);
     if constexpr (Shape::domains) {
       // Corner k is the left edge of particle k (k < n) and the loaded end (k = n).
       corner_.resize(n + 1);
@@ -135,68 +143,29 @@ class Kernel {
     return static_cast<std::size_t>(std::max(x_max_, end_position()) * G_.inv_h) + 4;
   }
 
-  // One step from t to t + dt. law(p, eps_dot, dt) updates P.sigma[p] (and any constitutive state) given the
-  // strain rate in the chosen measure.
+  // Threads of the particle passes (solver.threads): the same result for any number, bit for
+  // bit (team.hpp). 1: no parallel region.
+  void set_threads(int threads) { team_.set_threads(threads); }
+  int threads() const noexcept { return team_.threads(); }
+  // s, CPU time of the threads beyond the caller's, so far.
+  double worker_cpu() const noexcept { return team_.worker_cpu(); }
+
+  // One step from t to t + dt. law(p, eps_dot, dt, lane) updates P.sigma[p] (and any
+  // constitutive state) given the strain rate in the chosen measure; `lane` is the calling
+  // thread's index (law.lanes() of them, or one thread when the law has no lanes()).
   template <class Law>
   StepReport step(double t, double dt, const EndLoad& load, Law&& law) {
     require_in_range(t);
     const std::size_t nn = active_nodes();
     if (nn + 2 > G_.size()) G_.resize(nn + nn / 8 + 8);
-    std::fill_n(G_.m.begin(), nn, 0.0);
-    std::fill_n(G_.p.begin(), nn, 0.0);
-    std::fill_n(G_.f.begin(), nn, 0.0);
-    const bool usf = order_ == Update::usf;
-    if (usf)
-      particles_to_grid<true>(nn, load);
-    else
-      particles_to_grid<false>(nn, load);
-    if (usf) {
-      update_stress<false, false>(G_.v.data(), dt, law);
-      add_internal_force();
-    }
+    int T = 1;
+    if constexpr (requires { law.lanes(); }) T = std::min(team_.threads(), law.lanes());
+    // At least a block of the stress pass per lane.
+    T = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(T), std::max<std::size_t>(1, P_.size() / kBlock)));
     StepReport rep;
-    grid_update(nn, dt, load, rep);
-    // G2P: FLIP velocity, positions with the grid velocity; for MUSL the updated momenta are
-    // re-mapped with the same weights in the same pass.
-    const bool musl = order_ == Update::musl;
-    // The updated momenta are re-mapped for MUSL's strain rate and, with tracked domains, for
-    // the corner velocities of every update order.
-    const bool remap = musl || Shape::domains;
-    // With tracked domains the corners re-derive every centre and the extents after G2P, so
-    // G2P's positions are dead, except with a velocity end, whose constraint of the re-mapped
-    // velocities reads the end position and the extent in between.
-    const bool positions = !Shape::domains || load.velocity;
-    if (pic_ > 0.0) {
-      if (positions) grid_to_particles<true, true>(nn, dt, remap, rep);
-      else grid_to_particles<false, true>(nn, dt, remap, rep);
-    } else {
-      if (positions) grid_to_particles<true, false>(nn, dt, remap, rep);
-      else grid_to_particles<false, false>(nn, dt, remap, rep);
-    }
-    double* gv = G_.v.data();
-    if (remap) {
-      const double* gm = G_.m.data();
-      const double* gp = G_.p.data();
-      const double m_tiny = 1e-12 * P_.m[0];
-      for (std::size_t i = 0; i < nn; ++i) gv[i] = gm[i] > m_tiny ? gp[i] / gm[i] : 0.0;
-      gv[0] = 0.0;
-      if (load.velocity) constrain_end(gv, load.v_end, nullptr);
-    }
-    // The domain corners move with the re-mapped velocities (for MUSL those of the strain rate),
-    // not with v^L: at a node that the end of the rod has only just reached (mass ~ its overlap
-    // squared, force ~ its overlap) v^L is large, and the end corner would take its share of it.
-    // For MUSL the corners move in the stress pass (the same velocities, one pass fewer).
-    if (order_ == Update::usl) {
-      update_stress<false, false>(G_.vL.data(), dt, law);
-    } else if (musl) {
-      // Hourglass control needs the tracked domains (checked at load).
-      if (Shape::domains && hg_ > 0.0)
-        update_stress<Shape::domains, Shape::domains>(gv, dt, law);
-      else
-        update_stress<Shape::domains, false>(gv, dt, law);
-    }
+    team_.run(T, [&](int lane, int lanes) { passes(lane, lanes, nn, dt, load, law, rep); });
     if constexpr (Shape::domains)
-      if (!musl) move_corners(gv, dt);
+      if (order_ != Update::musl) move_corners(G_.v.data(), dt);
     return rep;
   }
 
@@ -236,61 +205,192 @@ class Kernel {
                             std::to_string(x_max_) + "): the run is unstable");
   }
 
-  // P2G: weights at the positions of the start of the step; mass, momentum (and, except
-  // for USF, the internal force with the stress of the start of the step); the grid velocity.
-  template <bool Usf>
-  void particles_to_grid(std::size_t nn, const EndLoad& load) {
-    const std::size_t n = P_.size();
-    double* gm = G_.m.data();
-    double* gp = G_.p.data();
-    double* gf = G_.f.data();
-    for (std::size_t p = 0; p < n; ++p) {
+  static void sync(int T) { Team::sync(T); }
+  // The particles of lane t of this step's lanes: a contiguous chunk.
+  std::pair<std::size_t, std::size_t> chunk(int t) const noexcept { return Team::range(t, team_.in_use(), P_.size()); }
+  void apply_deferred(int T) { team_.apply_deferred(T, G_.m.data(), G_.p.data(), G_.f.data()); }
+
+  // v_i = p_i / m_i on lane t's nodes of [0, nn).
+  void node_velocities(int t, int T, std::size_t nn, double* v) const noexcept {
+    const auto [a, b] = Team::range(t, T, nn);
+    const double* gm = G_.m.data();
+    const double* gp = G_.p.data();
+    const double m_tiny = 1e-12 * P_.m[0];
+    for (std::size_t i = a; i < b; ++i) v[i] = gm[i] > m_tiny ? gp[i] / gm[i] : 0.0;
+  }
+
+  // The passes of one step on lane t of T (all lanes run this; lane 0 does the grid's serial
+  // parts between barriers).
+  template <class Law>
+  void passes(int t, int T, std::size_t nn, double dt, const EndLoad& load, Law& law, StepReport& rep) {
+    const bool usf = order_ == Update::usf;
+    particles_to_grid(t, T, nn, usf);
+    if (usf) {
+      if (t == 0) {
+        G_.v[0] = 0.0;
+        if (load.velocity) constrain_end(G_.v.data(), load.v_start, nullptr);
+      }
+      sync(T);
+      // USF: the stress first, from the velocities of the start of the step; then its force.
+      stress_pass<false, false>(t, T, G_.v.data(), dt, law);
+      if (team_.failed()) return;
+      scatter<Scatter::force>(t);
+      sync(T);
+    }
+    const bool musl = order_ == Update::musl;
+    // The updated momenta are re-mapped for MUSL's strain rate and, with tracked domains, for
+    // the corner velocities of every update order.
+    const bool remap = musl || Shape::domains;
+    grid_update(t, T, nn, dt, load, usf, remap, rep);
+    // G2P: FLIP velocity, positions with the grid velocity, and the re-map in the same pass.
+    // With tracked domains the corners re-derive every centre and the extents after G2P, so
+    // G2P's positions are dead, except with a velocity end, whose constraint of the re-mapped
+    // velocities reads the end position and the extent in between.
+    const bool positions = !Shape::domains || load.velocity;
+    if (pic_ > 0.0) {
+      if (positions) grid_to_particles<true, true>(t, dt, remap);
+      else grid_to_particles<false, true>(t, dt, remap);
+    } else {
+      if (positions) grid_to_particles<true, false>(t, dt, remap);
+      else grid_to_particles<false, false>(t, dt, remap);
+    }
+    sync(T);
+    double* gv = G_.v.data();
+    after_g2p(t, T, nn, load, positions, remap, rep);
+    // The domain corners move with the re-mapped velocities (for MUSL those of the strain rate),
+    // not with v^L: at a node that the end of the rod has only just reached (mass ~ its overlap
+    // squared, force ~ its overlap) v^L is large, and the end corner would take its share of it.
+    // For MUSL the corners move in the stress pass (the same velocities, one pass fewer); for the
+    // others after the step (move_corners()).
+    // (The last pass: the end of the parallel region waits for every lane.)
+    if (order_ == Update::usl) {
+      stress_pass<false, false>(t, T, G_.vL.data(), dt, law, false);
+    } else if (musl) {
+      // Hourglass control needs the tracked domains (checked at load).
+      if (Shape::domains && hg_ > 0.0)
+        stress_pass<Shape::domains, Shape::domains>(t, T, gv, dt, law, false);
+      else
+        stress_pass<Shape::domains, false>(t, T, gv, dt, law, false);
+    }
+  }
+
+  // P2G: the grid cleared, the weights, the scatter of mass, momentum (and the internal force,
+  // except USF), the grid velocity.
+  void particles_to_grid(int t, int T, std::size_t nn, bool usf) {
+    {
+      const auto [a, b] = Team::range(t, T, nn);
+      std::fill(G_.m.begin() + a, G_.m.begin() + b, 0.0);
+      std::fill(G_.p.begin() + a, G_.p.begin() + b, 0.0);
+      std::fill(G_.f.begin() + a, G_.f.begin() + b, 0.0);
+    }
+    p2g_weights(t);
+    sync(T);
+    if (usf) scatter<Scatter::mass_momentum>(t);
+    else scatter<Scatter::mass_momentum_force>(t);
+    sync(T);
+    if (t == 0) apply_deferred(T);
+    sync(T);
+    node_velocities(t, T, nn, G_.v.data());
+    sync(T);
+  }
+
+  // The fixed end and a velocity end on v (USF: done before its stress pass), the external force
+  // of a traction end, the updated grid velocity v^L, the work of the end; p cleared for G2P's
+  // re-map.
+  void grid_update(int t, int T, std::size_t nn, double dt, const EndLoad& load, bool usf, bool remap, StepReport& rep) {
+    if (t == 0) {
+      if (usf) {
+        apply_deferred(T);  // USF's force
+      } else {
+        G_.v[0] = 0.0;
+        if (load.velocity) constrain_end(G_.v.data(), load.v_start, nullptr);
+      }
+      ext_lo_ = ext_hi_ = 0;
+      if (!load.velocity) add_traction(load.force);
+    }
+    sync(T);
+    {
+      const auto [a, b] = Team::range(t, T, nn);
+      const double* gm = G_.m.data();
+      const double* gf = G_.f.data();
+      const double* gv = G_.v.data();
+      double* gvL = G_.vL.data();
+      const double m_tiny = 1e-12 * P_.m[0];
+      for (std::size_t i = a; i < b; ++i) gvL[i] = gm[i] > m_tiny ? gv[i] + dt * gf[i] / gm[i] : 0.0;
+    }
+    sync(T);
+    if (t == 0) end_work(dt, load, rep);
+    // (The work of the end does not read p.)
+    if (remap) {
+      const auto [a, b] = Team::range(t, T, nn);
+      std::fill(G_.p.begin() + a, G_.p.begin() + b, 0.0);
+    }
+    sync(T);
+  }
+
+  // After G2P: the lanes' extrema joined, the re-mapped grid velocity (fixed end, velocity end).
+  void after_g2p(int t, int T, std::size_t nn, const EndLoad& load, bool positions, bool remap, StepReport& rep) {
+    double* gv = G_.v.data();
+    if (t == 0) {
+      double vmax = team_.lane(0).vmax, xmin = team_.lane(0).xmin, xmax = team_.lane(0).xmax;
+      for (int l = 1; l < T; ++l) {
+        const Lane& L = team_.lane(l);
+        vmax = std::max(vmax, L.vmax);
+        xmin = std::min(xmin, L.xmin);
+        xmax = std::max(xmax, L.xmax);
+      }
+      rep.v_max = vmax;
+      if (positions) {
+        x_min_ = xmin;
+        x_max_ = xmax;
+      }
+      if (remap) apply_deferred(T);
+    }
+    if (remap) {
+      sync(T);
+      node_velocities(t, T, nn, gv);
+      sync(T);
+      if (t == 0) {
+        gv[0] = 0.0;
+        if (load.velocity) constrain_end(gv, load.v_end, nullptr);
+      }
+    }
+    sync(T);
+  }
+
+  // P2G, part 1: the weights and gradients at the positions of the start of the step (and a
+  // lane's highest node + 1).
+  void p2g_weights(int t) {
+    const auto [lo, hi] = chunk(t);
+    std::size_t top = 0;
+    for (std::size_t p = lo; p < hi; ++p) {
       double* w = &w_[p * K];
       double* g = &g_[p * K];
       int i0 = Shape::eval(P_.x[p], P_.l[p], G_.inv_h, w, g);
-      double mass_extra = 0.0;
-      if constexpr (requires { Shape::fold_wall(w, g, &mass_extra); }) {
+      if constexpr (has_fold) {
+        double mass_extra = 0.0;
         if (i0 < 0) [[unlikely]]
           i0 = Shape::fold_wall(w, g, &mass_extra);
+        extra_[p] = mass_extra;
       }
       i0_[p] = i0;
-      const double mp = P_.m[p], mv = mp * P_.v[p], vs = -(P_.V[p] * P_.sigma[p] + P_.q[p]);
-      for (int k = 0; k < K; ++k) {
-        gm[i0 + k] += mp * w[k];
-        gp[i0 + k] += mv * w[k];
-        if constexpr (!Usf) gf[i0 + k] += vs * g[k];
-      }
-      if (mass_extra != 0.0) gm[i0 + 1] += mp * mass_extra;
+      top = std::max(top, static_cast<std::size_t>(i0 + K));
     }
-    const double m_tiny = 1e-12 * P_.m[0];
-    for (std::size_t i = 0; i < nn; ++i) G_.v[i] = gm[i] > m_tiny ? gp[i] / gm[i] : 0.0;
-    G_.v[0] = 0.0;
-    if (load.velocity) constrain_end(G_.v.data(), load.v_start, nullptr);
+    team_.lane(t).top = top;
   }
 
-  // USF: the internal force with the stress just updated.
-  void add_internal_force() {
-    const std::size_t n = P_.size();
-    double* gf = G_.f.data();
-    for (std::size_t p = 0; p < n; ++p) {
-      const double vs = -(P_.V[p] * P_.sigma[p] + P_.q[p]);
-      const double* g = &g_[p * K];
-      const int i0 = i0_[p];
-      for (int k = 0; k < K; ++k) gf[i0 + k] += vs * g[k];
-    }
-  }
+  // What a scatter adds to the grid per particle: mass and momentum (m_p w, m_p v_p w), the
+  // internal force -(V_p sigma_p + q_p) g, or the re-mapped momentum of G2P.
+  enum class Scatter { mass_momentum, mass_momentum_force, force };
 
-  // The external force of a traction end, the updated grid velocity v^L and the work of the end.
-  void grid_update(std::size_t nn, double dt, const EndLoad& load, StepReport& rep) {
-    ext_lo_ = ext_hi_ = 0;
-    if (!load.velocity) add_traction(load.force);
-    const double* gm = G_.m.data();
-    const double* gf = G_.f.data();
-    double* gv = G_.v.data();
+  // P2G, part 2 (and USF's force) on lane t (kernel_passes.hpp).
+  template <Scatter What>
+  void scatter(int t);
+
+  // After v^L: node 0 fixed, a velocity end's constraint, and the work of the end in the step.
+  void end_work(double dt, const EndLoad& load, StepReport& rep) {
+    const double* gv = G_.v.data();
     double* gvL = G_.vL.data();
-    const double m_tiny = 1e-12 * P_.m[0];
-    for (std::size_t i = 0; i < nn; ++i)
-      gvL[i] = gm[i] > m_tiny ? gv[i] + dt * gf[i] / gm[i] : 0.0;
     gvL[0] = 0.0;
     if (load.velocity) {
       constrain_end(gvL, load.v_end, &rep.work);
@@ -300,142 +400,22 @@ class Kernel {
     }
   }
 
-  // G2P: the particles' velocities (FLIP, with a PIC fraction) and, with Positions, positions
-  // and extents; with remap the updated momenta go back to the grid with the same weights.
-  // Pic: pic_ > 0 (FLIP otherwise, without the PIC velocity sum).
+  // G2P on lane t (kernel_passes.hpp).
   template <bool Positions, bool Pic>
-  void grid_to_particles(std::size_t nn, double dt, bool remap, StepReport& rep) {
-    const std::size_t n = P_.size();
-    double* gp = G_.p.data();
-    const double* gv = G_.v.data();
-    const double* gvL = G_.vL.data();
-    if (remap) std::fill_n(gp, nn, 0.0);
-    double vmax = 0.0, xmin = P_.x[0], xmax = 0.0;
-    const double pic = pic_;
-    for (std::size_t p = 0; p < n; ++p) {
-      const double* w = &w_[p * K];
-      const int i0 = i0_[p];
-      double dv = 0.0, vx = 0.0;
-      for (int k = 0; k < K; ++k) {
-        dv += w[k] * (gvL[i0 + k] - gv[i0 + k]);
-        if constexpr (Positions || Pic) vx += w[k] * gvL[i0 + k];
-      }
-      double vp;
-      if constexpr (Pic) vp = (1.0 - pic) * (P_.v[p] + dv) + pic * vx;
-      else vp = P_.v[p] + dv;
-      P_.v[p] = vp;
-      if (remap) {
-        const double mv = P_.m[p] * vp;
-        for (int k = 0; k < K; ++k) gp[i0 + k] += mv * w[k];
-      }
-      vmax = std::max(vmax, std::abs(vp));
-      if constexpr (Positions) {
-        const double xp = P_.x[p] + dt * vx;
-        P_.x[p] = xp;
-        xmin = std::min(xmin, xp);
-        xmax = std::max(xmax, xp + P_.l[p]);
-      }
-    }
-    rep.v_max = vmax;
-    if constexpr (Positions) {
-      x_min_ = xmin;
-      x_max_ = xmax;
-    }
-  }
+  void grid_to_particles(int t, double dt, bool remap);
 
-  // Strain rate sum_i g_ip v_i from the grid velocities gv, then the constitutive update, the
-  // artificial viscosity and the particle's volume and half-length.
-  // With Corners (tracked domains, MUSL: gv is also the corners' velocity), each particle's
-  // right corner moves in the same pass and the particle is re-derived from its corners after
-  // its update (move_corners() otherwise). Hg (with Corners): the hourglass corner shifts.
+  // The smallest centre and largest right edge of a lane's particles in the stress pass.
+  struct Bounds {
+    double xmin = std::numeric_limits<double>::infinity(), xmax = -std::numeric_limits<double>::infinity();
+  };
+  // The stress pass on lane t of T and its parts (kernel_passes.hpp).
   template <bool Corners, bool Hg, class Law>
-  void update_stress(const double* gv, double dt, Law& law) {
-    const std::size_t n = P_.size();
-    const std::size_t nn = G_.size();
-    if (cE_ > 0.0) mark_extrema(gv, nn);
-    const unsigned char* ext = extremum_.data();
-    // q V_p = m_p h (c C + c_Q h |d|) d: no division by the volume.
-    const double hC = G_.h * C_, hhQ = G_.h * G_.h * cQ_;
-    const std::size_t last = nn - 2;
-    double c_next = 0.0, xmin = 0.0, xmax = 0.0;
-    constexpr bool hg = Corners && Hg;
-    if constexpr (hg) corner_shifts();
-    const double* shift = shift_.data();
-    if constexpr (Corners) {
-      c_next = move_corner(corner_[0], gv, dt, last);
-      corner_[0] = c_next;
-      xmin = 0.5 * (corner_[0] + corner_[1]);
-      xmax = corner_[n];
-    }
-    for (std::size_t p = 0; p < n; ++p) {
-      const double* g = &g_[p * K];
-      const int i0 = i0_[p];
-      double d = 0.0;  // dv/dx
-      for (int k = 0; k < K; ++k) d += g[k] * gv[i0 + k];
-      double dd = d, dh = 0.0, s0 = 0.0;  // dv/dx of the domain, with the hourglass corner shifts
-      if constexpr (hg) {
-        dh = (shift[p + 1] - shift[p]) / (2.0 * P_.l[p] * dt);
-        dd = d + dh;
-        s0 = P_.sigma[p];
-      }
-      const double e = ref_strain_ ? dd * (P_.V[p] * inv_V0_[p]) : dd;  // measure handed on
-      rate_[p] = e;
-      law(p, e, dt);
-      // The stress power the shifts take (trapezoidal in the stress; a batched law updates the
-      // stress after the pass: the start stress then).
-      if constexpr (hg) visc_work_ -= 0.5 * (s0 + P_.sigma[p]) * P_.V[p] * dh * dt;
-      P_.eps[p] += e * dt;
-      if (visc_) {
-        // q = rho h (c_L C + c_Q h |d|) d: resists extension and compression alike (the fronts
-        // of this rod are tension fronts), power q d V.
-        double cl = cL_;
-        if (cE_ > 0.0) {
-          unsigned char any = 0;
-          for (int k = 0; k < K; ++k) any |= ext[static_cast<std::size_t>(i0 + k)];
-          cl += any ? cE_ : 0.0;
-        }
-        const double qV = P_.m[p] * (cl * hC + hhQ * std::abs(d)) * d;
-        P_.q[p] = qV;
-        visc_work_ += qV * d * dt;
-      }
-      if constexpr (Corners) {
-        const double a = c_next;
-        double b = move_corner(corner_[p + 1], gv, dt, last);
-        if constexpr (hg) b += shift[p + 1];
-        corner_[p + 1] = b;
-        c_next = b;
-        const double xp = 0.5 * (a + b);
-        P_.x[p] = xp;
-        P_.l[p] = 0.5 * (b - a);
-        P_.V[p] = area_ * (b - a);
-        xmin = std::min(xmin, xp);
-        xmax = std::max(xmax, b);
-      } else if constexpr (!Shape::domains) {
-        const double s = 1.0 + d * dt;
-        P_.V[p] *= s;
-        P_.l[p] *= s;
-      }
-    }
-    if constexpr (Corners) {
-      x_min_ = xmin;
-      x_max_ = xmax;
-    }
-    if constexpr (requires { law.finish(dt); }) law.finish(dt);  // a batched law's solve
-  }
-
-  // c_E: the local extrema of the grid velocity gv, above round-off of the largest velocity jump.
-  void mark_extrema(const double* gv, std::size_t nn) {
-    extremum_.resize(nn);
-    double dmax = 0.0;
-    for (std::size_t i = 1; i < nn; ++i) dmax = std::max(dmax, std::abs(gv[i] - gv[i - 1]));
-    const double tol = 1e-3 * dmax;
-    extremum_[0] = 0;
-    extremum_[nn - 1] = 0;
-    for (std::size_t i = 1; i + 1 < nn; ++i) {
-      const double a = gv[i] - gv[i - 1], b = gv[i + 1] - gv[i];
-      extremum_[i] = (a * b < 0.0) & (std::min(std::abs(a), std::abs(b)) > tol);
-    }
-  }
+  void stress_pass(int t, int T, const double* gv, double dt, Law& law, bool wait = true);
+  template <bool Corners, bool Hg>
+  void stress_prepare(int t, int T, const double* gv, double dt, std::size_t nb);
+  template <bool Corners, bool Hg, class Law>
+  void stress_block(int t, std::size_t blk, const double* gv, double dt, Law& law, Bounds& bd);
+  void mark_extrema(int t, int T, const double* gv, std::size_t nn);
 
   // Hourglass control of the tracked domains. A stress difference between two neighbouring
   // particles whose shared corner lies inside a cell is invisible to the grid (both have the same
@@ -554,6 +534,11 @@ class Kernel {
 
   Particles& P_;
   Grid& G_;
+  Team team_;  // the threads of a step (team.hpp)
+  std::vector<double> newc_;   // moved corners of the stress pass (Shape::domains, MUSL)
+  std::vector<double> block_visc_;  // J, viscous work of each block of the last stress pass
+  std::vector<double> block_cost_;  // ticks of each block in the last stress pass (its split)
+  std::vector<double> extra_;  // fold_wall's extra node-1 mass weight per particle (has_fold)
   bool visc_ = false;
   double cL_ = 0.0, cQ_ = 0.0, cE_ = 0.0, C_ = 0.0, visc_work_ = 0.0;
   std::vector<unsigned char> extremum_;  // per grid node (c_E > 0 only)
@@ -576,3 +561,5 @@ class Kernel {
 };
 
 }  // namespace smawave::mpm
+
+#include "kernel_passes.hpp"

@@ -21,6 +21,7 @@
 #include "../field_buffers.hpp"
 #include "cell_mix.hpp"
 #include "kernel.hpp"
+#include "laws.hpp"
 #include "smawave/core/clock.hpp"
 #include "smawave/core/error.hpp"
 #include "smawave/core/progress.hpp"
@@ -33,7 +34,9 @@
 namespace smawave {
 namespace {
 
+using mpm::HookeLaw;
 using mpm::Particles;
+using mpm::PointLaw;
 
 
 // The case load (src/config) checks every option of the MPM rod under its key and unit; what
@@ -62,94 +65,6 @@ struct ParticleSampler {
     const std::size_t k = static_cast<std::size_t>(s);
     const double w = s - static_cast<double>(k);
     return (1.0 - w) * f[k] + w * f[k + 1];
-  }
-};
-
-// Hooke's law, inlined: the whole elastic scene never touches the model or an integrator.
-struct HookeLaw {
-  double E;
-  std::vector<double>& sigma;
-  void operator()(std::size_t p, double eps_dot, double dt) noexcept { sigma[p] += E * eps_dot * dt; }
-};
-
-// Every point through the point integrator; dissipation integrated with the trapezoidal rule
-// over the steps in which the point flowed.
-struct PointLaw {
-  PointIntegrator& integ;
-  const Model1D& model;
-  std::vector<State1D>& state;
-  std::vector<PointHint>& hint;
-  Particles& P;
-  bool reference_volume;
-  std::vector<double> D_prev, H_prev;  // W/m^3, rates at the end of each point's last step
-  double dissipated = 0.0;   // J
-  double hypoelastic = 0.0;  // J
-  double E_max = 0.0;        // Pa, over the points after the step
-  mpm::CellMix mix{};        // solver.mpm_cell_mix (cell_mix.hpp)
-  // Batched (solver.point_batch): operator() only queues the point; finish() (called by the
-  // kernel after its particle loop) advances the queue in one advance_batch() call.
-  bool batch = false;
-  PointHint batch_hint{};
-  std::vector<State1D*> queue_y{};
-  std::vector<PointHint*> queue_h{};
-  std::vector<double> queue_rate{}, queue_etr{}, queue_ep{};
-  std::vector<std::size_t> queue_p{};
-  // Inlined into the kernel's stress pass (the queueing is out of line): a call per point cost
-  // ~20 instructions of register saves (callgrind, Fig. 10 at 500 cells).
-  [[gnu::always_inline]] void operator()(std::size_t p, double eps_dot, double dt) {
-    if (batch) [[unlikely]] {
-      enqueue(p, eps_dot);
-      return;
-    }
-    State1D& y = state[p];
-    const double etr = y.eps_tr, ep = y.eps_p;
-    integ.advance(y, eps_dot, dt, &hint[p]);
-    record(p, eps_dot, dt, etr, ep);
-  }
-  [[gnu::noinline]] void enqueue(std::size_t p, double eps_dot) {
-    State1D& y = state[p];
-    queue_p.push_back(p);
-    queue_y.push_back(&y);
-    queue_h.push_back(&hint[p]);
-    queue_rate.push_back(eps_dot);
-    queue_etr.push_back(y.eps_tr);
-    queue_ep.push_back(y.eps_p);
-  }
-  void finish(double dt) {
-    if (!queue_p.empty()) advance_queue(dt);
-    if (mix.on())
-      E_max = std::max(E_max, mix.apply(state, P.V, [this](std::size_t p) { return volume(p); }, P.sigma, model));
-  }
-  void advance_queue(double dt) {
-    integ.advance_batch(queue_y.data(), queue_rate.data(), queue_h.data(), queue_y.size(), dt,
-                        &batch_hint);
-    for (std::size_t k = 0; k < queue_p.size(); ++k)
-      record(queue_p[k], queue_rate[k], dt, queue_etr[k], queue_ep[k]);
-    queue_p.clear();
-    queue_y.clear();
-    queue_h.clear();
-    queue_rate.clear();
-    queue_etr.clear();
-    queue_ep.clear();
-  }
-  double volume(std::size_t p) const { return reference_volume ? P.V0[p] : P.V[p]; }
-  void record(std::size_t p, double eps_dot, double dt, double etr, double ep) {
-    const State1D& y = state[p];
-    double D = 0.0, H = 0.0;
-    if (y.eps_tr != etr || y.eps_p != ep) {
-      // Trapezoidal rule; the start values are those of the end of the point's previous step
-      // (the rates depend on eps_dot only through the thresholds, fixed at the nominal rate).
-      const double vol = volume(p);
-      model.energy_rates(y, eps_dot, D, H);
-      dissipated += 0.5 * (D_prev[p] + D) * dt * vol;
-      hypoelastic += 0.5 * (H_prev[p] + H) * dt * vol;
-    }
-    D_prev[p] = D;
-    H_prev[p] = H;
-    P.sigma[p] = y.stress;
-    // The modulus depends on eps_tr only: every point's initial modulus is in E_max (all start
-    // alike), so only a point whose eps_tr moved can raise it.
-    if (y.eps_tr != etr) E_max = std::max(E_max, model.modulus(y));
   }
 };
 
@@ -282,6 +197,7 @@ class MpmRun {
                                         : field_due_.times().size() + 1) {
     kernel_.set_pic_fraction(s.solver.mpm_pic);
     kernel_.set_hourglass(s.solver.mpm_hourglass);
+    kernel_.set_threads(s.solver.threads);
     kernel_.set_viscosity(rule_.cL, rule_.cQ, units::bar_speed(E_stiff, s.rod.density), rule_.cE);
     for (double t : s.output.profile_times)
       if (t >= 0.0 && t <= T_ * (1.0 + 1e-12)) prof_t_.push_back(std::min(t, T_));
@@ -308,7 +224,10 @@ class MpmRun {
         throw SolverError("mpm", "step", 0, "NON_FINITE", t_, "a particle's state is not finite");
     if (rec_.energy_.empty() || rec_.energy_.back().t < T_) energy(T_);
     fields_.end();
-    const double cpu = clock.write(res.stats);  // cpu_s (thread CPU) and wall_s
+    // cpu_s: the thread CPU time of this thread and of the kernel's other threads; wall_s.
+    const double cpu = clock.write(res.stats) + kernel_.worker_cpu();
+    res.stats["cpu_s"] = cpu;
+    if (kernel_.threads() > 1) res.stats["threads"] = kernel_.threads();
     res.profiles = std::move(rec_.profiles_);
     res.gauges = std::move(rec_.gauges_);
     res.xt = std::move(rec_.xt_);
@@ -507,6 +426,17 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
   law.mix = {s.solver.mpm_cell_mix, static_cast<std::size_t>(s.rod.particles_per_cell)};
   // Batched point integration for the SUNDIALS integrators (the others gain nothing from it).
   law.batch = s.solver.point.batch && point_integrator_entry(s.solver.point_integrator).traits.batchable;
+  // solver.threads: an integrator per further thread (a batched law queues on one).
+  law.lanes_.push_back({integ.get()});
+  std::vector<std::unique_ptr<PointIntegrator>> more_integ;
+  if (!law.batch)
+    for (int l = 1; l < s.solver.threads; ++l) {
+      more_integ.push_back(make_point_integrator(s.solver.point_integrator, model, s.solver.point));
+      law.lanes_.push_back({more_integ.back().get()});
+    }
+  const std::size_t blocks = (P.size() + mpm::kBlock - 1) / mpm::kBlock;
+  law.D_block.assign(blocks, 0.0);
+  law.H_block.assign(blocks, 0.0);
   auto stored = [&] {
     double U = 0.0;
     for (std::size_t p = 0; p < P.size(); ++p) U += volume(p) * model.stored_energy(state[p]);
@@ -515,7 +445,8 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
   // The stiffest modulus: E_A initially (and E_M if a material is stiffer in martensite).
   const double E_stiff = std::max(s.material.E_A, s.material.E_M);
   res = run<Shape>(s, P, G, law, E_stiff, stored, [&law] { return law.E_max; }, std::move(res), fields);
-  const PointStats& ps = integ->stats();
+  PointStats ps = integ->stats();
+  for (const auto& m : more_integ) ps += m->stats();
   if (law.mix.on()) res.stats["cell_mix_dissipated_J_per_m2"] = law.mix.dissipated;
   res.stats["point_calls"] = static_cast<double>(ps.calls);
   res.stats["point_elastic_skips"] = static_cast<double>(ps.elastic_skips);

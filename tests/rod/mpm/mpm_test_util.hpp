@@ -7,9 +7,17 @@
 #include <vector>
 
 #include "smawave/core/result.hpp"
+#include "smawave/io/case.hpp"
 #include "smawave/scene/scene.hpp"
 
 namespace smawave::test {
+
+// cases/<case_name>.toml on the MPM rod, without figures, with the --set edits `sets`.
+inline Scene mpm_case(const std::string& case_name, std::vector<std::string> sets) {
+  sets.push_back("output.plots=false");
+  sets.push_back("solver.rod=\"mpm\"");
+  return io::load_case(std::string(SMAWAVE_SOURCE_DIR) + "/cases/" + case_name + ".toml", sets).scene;
+}
 
 // An elastic rod that is not NiTi: E = 100 GPa, rho = 8000 kg/m^3 (C = 3535.5 m/s), 1 m long,
 // both flows off, a step traction `load` (Pa) at x = L from t = 0.

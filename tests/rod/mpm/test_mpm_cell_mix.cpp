@@ -19,14 +19,10 @@ using namespace smawave;
 
 namespace {
 
-Scene scene(const std::string& case_name, std::vector<std::string> sets) {
-  sets.push_back("output.plots=false");
-  sets.push_back("solver.rod=\"mpm\"");
-  return io::load_case(std::string(SMAWAVE_SOURCE_DIR) + "/cases/" + case_name + ".toml", sets).scene;
-}
+using test::mpm_case;
 
 RodResult ringing_run(int cells, double mix) {
-  return run_mpm(scene("verify_rate_independent",
+  return run_mpm(mpm_case("verify_rate_independent",
                        {"rod.cells=" + std::to_string(cells), "output.end_time_ms=0.2", "output.profile_times_ms=[0.2]",
                         "solver.mpm_cell_mix=" + std::to_string(mix)}));
 }

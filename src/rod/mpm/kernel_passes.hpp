@@ -1,0 +1,279 @@
+#pragma once
+// The particle passes of the MPM kernel (kernel.hpp): G2P and the stress pass, on the lanes of
+// a step (team.hpp). Included by kernel.hpp only.
+
+namespace smawave::mpm {
+
+// P2G, part 2 (and USF's force) on lane t: its shares to the nodes below its own wait in its
+// list (team.hpp).
+template <class Shape>
+template <typename Kernel<Shape>::Scatter What>
+void Kernel<Shape>::scatter(int t) {
+  const auto [lo, hi] = chunk(t);
+  const std::size_t below = team_.begin_scatter(t);
+  std::vector<Deferred>& list = team_.lane(t).list;
+  double* gm = G_.m.data();
+  double* gp = G_.p.data();
+  double* gf = G_.f.data();
+  constexpr Deferred::Kind kind = What == Scatter::mass_momentum ? Deferred::Kind::mass_momentum
+                                  : What == Scatter::force        ? Deferred::Kind::force
+                                                                  : Deferred::Kind::mass_momentum_force;
+  for (std::size_t p = lo; p < hi; ++p) {
+    const double* w = &w_[p * K];
+    const double* g = &g_[p * K];
+    const std::size_t j0 = static_cast<std::size_t>(i0_[p]);
+    const double mp = P_.m[p], mv = mp * P_.v[p], vs = -(P_.V[p] * P_.sigma[p] + P_.q[p]);
+    if (j0 >= below) [[likely]] {
+      for (int k = 0; k < K; ++k) {
+        if constexpr (What != Scatter::force) {
+          gm[j0 + k] += mp * w[k];
+          gp[j0 + k] += mv * w[k];
+        }
+        if constexpr (What != Scatter::mass_momentum) gf[j0 + k] += vs * g[k];
+      }
+    } else {
+      for (int k = 0; k < K; ++k) {
+        const std::size_t j = j0 + k;
+        const double dm = What != Scatter::force ? mp * w[k] : 0.0;
+        const double dp = What != Scatter::force ? mv * w[k] : 0.0;
+        const double df = What != Scatter::mass_momentum ? vs * g[k] : 0.0;
+        if (j < below) {
+          list.push_back({j, dm, dp, df, kind});
+        } else {
+          if constexpr (What != Scatter::force) {
+            gm[j] += dm;
+            gp[j] += dp;
+          }
+          if constexpr (What != Scatter::mass_momentum) gf[j] += df;
+        }
+      }
+    }
+    if constexpr (has_fold && What != Scatter::force) {
+      if (extra_[p] != 0.0) {
+        const std::size_t j = j0 + 1;
+        if (j < below) list.push_back({j, mp * extra_[p], 0.0, 0.0, Deferred::Kind::mass});
+        else gm[j] += mp * extra_[p];
+      }
+    }
+  }
+}
+
+// G2P on lane t: the particles' velocities (FLIP, with a PIC fraction) and, with Positions,
+// positions and extents; with remap the updated momenta go back to the grid with the same
+// weights (lists as in scatter()). Pic: pic_ > 0 (FLIP otherwise, without the PIC velocity sum).
+template <class Shape>
+template <bool Positions, bool Pic>
+void Kernel<Shape>::grid_to_particles(int t, double dt, bool remap) {
+  const auto [lo, hi] = chunk(t);
+  Lane& L = team_.lane(t);
+  L.list.clear();
+  const std::size_t below = L.below;
+  double* gp = G_.p.data();
+  const double* gv = G_.v.data();
+  const double* gvL = G_.vL.data();
+  // Lane 0 starts from the first particle's position of the start of the step, as one pass.
+  double vmax = 0.0, xmin = t == 0 ? P_.x[0] : std::numeric_limits<double>::infinity(), xmax = 0.0;
+  const double pic = pic_;
+  for (std::size_t p = lo; p < hi; ++p) {
+    const double* w = &w_[p * K];
+    const int i0 = i0_[p];
+    double dv = 0.0, vx = 0.0;
+    for (int k = 0; k < K; ++k) {
+      dv += w[k] * (gvL[i0 + k] - gv[i0 + k]);
+      if constexpr (Positions || Pic) vx += w[k] * gvL[i0 + k];
+    }
+    double vp;
+    if constexpr (Pic) vp = (1.0 - pic) * (P_.v[p] + dv) + pic * vx;
+    else vp = P_.v[p] + dv;
+    P_.v[p] = vp;
+    if (remap) {
+      const double mv = P_.m[p] * vp;
+      const std::size_t j0 = static_cast<std::size_t>(i0);
+      if (j0 >= below) [[likely]] {
+        for (int k = 0; k < K; ++k) gp[j0 + k] += mv * w[k];
+      } else {
+        for (int k = 0; k < K; ++k) {
+          if (j0 + k < below) L.list.push_back({j0 + k, 0.0, mv * w[k], 0.0, Deferred::Kind::momentum});
+          else gp[j0 + k] += mv * w[k];
+        }
+      }
+    }
+    vmax = std::max(vmax, std::abs(vp));
+    if constexpr (Positions) {
+      const double xp = P_.x[p] + dt * vx;
+      P_.x[p] = xp;
+      xmin = std::min(xmin, xp);
+      xmax = std::max(xmax, xp + P_.l[p]);
+    }
+  }
+  L.vmax = vmax;
+  L.xmin = xmin;
+  L.xmax = xmax;
+}
+
+// Strain rate sum_i g_ip v_i from the grid velocities gv, then the constitutive update, the
+// artificial viscosity and the particle's volume and half-length, on lane t of T.
+// With Corners (tracked domains, MUSL: gv is also the corners' velocity), the corners move
+// first (a pass over the corners) and each particle is re-derived from its two corners after
+// its update (move_corners() otherwise). Hg (with Corners): the hourglass corner shifts.
+// The particles go in blocks of kBlock, a contiguous run of blocks per lane split by their
+// cost (team.hpp); the viscous work is summed per block (law.end_block() likewise for the law's
+// sums), then over the blocks in order. Lane 0 then calls law.finish(dt) (the law's sums, a
+// batched law's solve, the cell mix); `wait`: all lanes wait for it.
+template <class Shape>
+template <bool Corners, bool Hg, class Law>
+void Kernel<Shape>::stress_pass(int t, int T, const double* gv, double dt, Law& law, bool wait) {
+  const std::size_t n = P_.size();
+  const std::size_t nb = (n + kBlock - 1) / kBlock;
+  stress_prepare<Corners, Hg>(t, T, gv, dt, nb);
+  Bounds bd;
+  if constexpr (Corners) {
+    if (t == 0) bd = {0.5 * (newc_[0] + corner_[1]), corner_[n]};
+  }
+  team_.guarded(t, [&] {
+    if (T == 1) {
+      for (std::size_t blk = 0; blk < nb; ++blk) stress_block<Corners, Hg>(t, blk, gv, dt, law, bd);
+      return;
+    }
+    const Lane& L = team_.lane(t);
+    for (std::size_t blk = L.blk_lo; blk < L.blk_hi && !team_.failed(); ++blk) {
+      const double c0 = ticks();
+      stress_block<Corners, Hg>(t, blk, gv, dt, law, bd);
+      // Smoothed: the split follows the fronts, not the noise of one step's timing.
+      block_cost_[blk] = 0.5 * (block_cost_[blk] + (ticks() - c0));
+    }
+  });
+  team_.lane(t).xmin = bd.xmin;
+  team_.lane(t).xmax = bd.xmax;
+  sync(T);
+  if (t == 0 && !team_.failed()) {
+    for (std::size_t blk = 0; blk < nb; ++blk) visc_work_ += block_visc_[blk];
+    if constexpr (Corners) {
+      corner_.swap(newc_);
+      for (int l = 1; l < T; ++l) {
+        bd.xmin = std::min(bd.xmin, team_.lane(l).xmin);
+        bd.xmax = std::max(bd.xmax, team_.lane(l).xmax);
+      }
+      x_min_ = bd.xmin;
+      x_max_ = bd.xmax;
+    }
+    // The law's sums, then a batched law's solve (which writes the stresses the USF force
+    // reads next).
+    team_.guarded(0, [&] {
+      if constexpr (requires { law.finish(dt); }) law.finish(dt);
+    });
+  }
+  if (wait) sync(T);
+}
+
+// Before the stress pass's blocks: c_E's extrema, the hourglass shifts, the block split, and
+// with Corners every corner moved with gv (and its shift) into newc_.
+template <class Shape>
+template <bool Corners, bool Hg>
+void Kernel<Shape>::stress_prepare(int t, int T, const double* gv, double dt, std::size_t nb) {
+  const std::size_t n = P_.size(), nn = G_.size();
+  if (t == 0) {
+    if (cE_ > 0.0) extremum_.resize(nn);
+    if constexpr (Corners && Hg) corner_shifts();
+    if constexpr (Corners) newc_.resize(n + 1);
+    block_visc_.resize(nb);
+    if (block_cost_.size() != nb) block_cost_.assign(nb, 1.0);
+    team_.split_blocks(T, block_cost_);
+  }
+  if (cE_ > 0.0) mark_extrema(t, T, gv, nn);
+  sync(T);
+  if constexpr (Corners) {
+    const double* shift = shift_.data();
+    const auto [c_lo, c_hi] = Team::range(t, T, n + 1);
+    for (std::size_t c = c_lo; c < c_hi; ++c) {
+      double b = move_corner(corner_[c], gv, dt, nn - 2);
+      if constexpr (Hg)
+        if (c > 0) b += shift[c];
+      newc_[c] = b;
+    }
+    sync(T);
+  }
+}
+
+// One block of the stress pass on lane t (bd: the lane's bounds so far).
+template <class Shape>
+template <bool Corners, bool Hg, class Law>
+void Kernel<Shape>::stress_block(int t, std::size_t blk, const double* gv, double dt, Law& law, Bounds& bd) {
+  constexpr bool hg = Corners && Hg;
+  const unsigned char* ext = extremum_.data();
+  const double* shift = shift_.data();
+  // q V_p = m_p h (c C + c_Q h |d|) d: no division by the volume.
+  const double hC = G_.h * C_, hhQ = G_.h * G_.h * cQ_;
+  const std::size_t lo = blk * kBlock, hi = std::min(P_.size(), lo + kBlock);
+  double visc = 0.0;
+  for (std::size_t p = lo; p < hi; ++p) {
+    const double* g = &g_[p * K];
+    const int i0 = i0_[p];
+    double d = 0.0;  // dv/dx
+    for (int k = 0; k < K; ++k) d += g[k] * gv[i0 + k];
+    double dd = d, dh = 0.0, s0 = 0.0;  // dv/dx of the domain, with the hourglass corner shifts
+    if constexpr (hg) {
+      dh = (shift[p + 1] - shift[p]) / (2.0 * P_.l[p] * dt);
+      dd = d + dh;
+      s0 = P_.sigma[p];
+    }
+    const double e = ref_strain_ ? dd * (P_.V[p] * inv_V0_[p]) : dd;  // measure handed on
+    rate_[p] = e;
+    law(p, e, dt, t);
+    // The stress power the shifts take (trapezoidal in the stress; a batched law updates the
+    // stress after the pass: the start stress then).
+    if constexpr (hg) visc -= 0.5 * (s0 + P_.sigma[p]) * P_.V[p] * dh * dt;
+    P_.eps[p] += e * dt;
+    if (visc_) {
+      // q = rho h (c_L C + c_Q h |d|) d: resists extension and compression alike (the fronts
+      // of this rod are tension fronts), power q d V.
+      double cl = cL_;
+      if (cE_ > 0.0) {
+        unsigned char any = 0;
+        for (int k = 0; k < K; ++k) any |= ext[static_cast<std::size_t>(i0 + k)];
+        cl += any ? cE_ : 0.0;
+      }
+      const double qV = P_.m[p] * (cl * hC + hhQ * std::abs(d)) * d;
+      P_.q[p] = qV;
+      visc += qV * d * dt;
+    }
+    if constexpr (Corners) {
+      const double a = newc_[p], b = newc_[p + 1];
+      const double xp = 0.5 * (a + b);
+      P_.x[p] = xp;
+      P_.l[p] = 0.5 * (b - a);
+      P_.V[p] = area_ * (b - a);
+      bd.xmin = std::min(bd.xmin, xp);
+      bd.xmax = std::max(bd.xmax, b);
+    } else if constexpr (!Shape::domains) {
+      const double s = 1.0 + d * dt;
+      P_.V[p] *= s;
+      P_.l[p] *= s;
+    }
+  }
+  block_visc_[blk] = visc;
+  if constexpr (requires { law.end_block(t, blk); }) law.end_block(t, blk);
+}
+
+// c_E on lane t of T: the local extrema of the grid velocity gv over the nn nodes, above
+// round-off of the largest velocity jump (lane 0 has sized extremum_ before).
+template <class Shape>
+void Kernel<Shape>::mark_extrema(int t, int T, const double* gv, std::size_t nn) {
+  const auto [a, b] = Team::range(t, T, nn);
+  double dmax = 0.0;
+  for (std::size_t i = std::max<std::size_t>(a, 1); i < b; ++i) dmax = std::max(dmax, std::abs(gv[i] - gv[i - 1]));
+  team_.lane(t).dmax = dmax;
+  sync(T);
+  for (int l = 0; l < T; ++l) dmax = std::max(dmax, team_.lane(l).dmax);
+  const double tol = 1e-3 * dmax;
+  for (std::size_t i = std::max<std::size_t>(a, 1); i < std::min(b, nn - 1); ++i) {
+    const double u = gv[i] - gv[i - 1], v = gv[i + 1] - gv[i];
+    extremum_[i] = (u * v < 0.0) & (std::min(std::abs(u), std::abs(v)) > tol);
+  }
+  if (t == 0) {
+    extremum_[0] = 0;
+    extremum_[nn - 1] = 0;
+  }
+}
+
+}  // namespace smawave::mpm

@@ -1,0 +1,131 @@
+#pragma once
+// The constitutive laws of the MPM kernel's stress pass (internal to src/rod/mpm; kernel.hpp
+// calls law(p, eps_dot, dt, lane), law.end_block(lane, block), law.finish(dt), law.lanes()):
+// the inlined Hooke law of an elastic scene, and every point through the point integrator.
+#include <algorithm>
+#include <cstddef>
+#include <vector>
+
+#include "cell_mix.hpp"
+#include "kernel.hpp"
+#include "smawave/material/model.hpp"
+#include "smawave/point/integrator.hpp"
+
+namespace smawave::mpm {
+
+// Hooke's law, inlined: the whole elastic scene never touches the model or an integrator.
+struct HookeLaw {
+  double E;
+  std::vector<double>& sigma;
+  void operator()(std::size_t p, double eps_dot, double dt, int /*lane*/) noexcept { sigma[p] += E * eps_dot * dt; }
+  static int lanes() noexcept { return 1 << 20; }  // no state of its own: any number of threads
+};
+
+// Every point through the point integrator; dissipation integrated with the trapezoidal rule
+// over the steps in which the point flowed.
+struct PointLaw {
+  PointIntegrator& integ;
+  const Model1D& model;
+  std::vector<State1D>& state;
+  std::vector<PointHint>& hint;
+  Particles& P;
+  bool reference_volume;
+  std::vector<double> D_prev, H_prev;  // W/m^3, rates at the end of each point's last step
+  double dissipated = 0.0;   // J
+  double hypoelastic = 0.0;  // J
+  double E_max = 0.0;        // Pa, over the points after the step
+  mpm::CellMix mix{};        // solver.mpm_cell_mix (cell_mix.hpp)
+  // Per thread of the kernel (solver.threads; lane 0 is integ): an integrator, the sums of its
+  // current block and its largest modulus. end_block() files a block's sums, finish() adds the
+  // blocks in order: the same totals for any number of threads.
+  // A cache line each: the sums are written on every inelastic call.
+  struct alignas(64) Lane {
+    PointIntegrator* integ = nullptr;
+    double D = 0.0, H = 0.0, E_max = 0.0;
+  };
+  std::vector<Lane> lanes_{};
+  std::vector<double> D_block{}, H_block{};  // J, per block of mpm::kBlock particles
+  // Batched (solver.point_batch): operator() only queues the point; finish() (called by the
+  // kernel after its particle loop) advances the queue in one advance_batch() call.
+  bool batch = false;
+  PointHint batch_hint{};
+  std::vector<State1D*> queue_y{};
+  std::vector<PointHint*> queue_h{};
+  std::vector<double> queue_rate{}, queue_etr{}, queue_ep{};
+  std::vector<std::size_t> queue_p{};
+  // Inlined into the kernel's stress pass (the queueing is out of line): a call per point cost
+  // ~20 instructions of register saves (callgrind, Fig. 10 at 500 cells).
+  [[gnu::always_inline]] void operator()(std::size_t p, double eps_dot, double dt, int lane) {
+    if (batch) [[unlikely]] {
+      enqueue(p, eps_dot);
+      return;
+    }
+    State1D& y = state[p];
+    const double etr = y.eps_tr, ep = y.eps_p;
+    Lane& L = lanes_[static_cast<std::size_t>(lane)];
+    L.integ->advance(y, eps_dot, dt, &hint[p]);
+    record(p, eps_dot, dt, etr, ep, L.D, L.H, L.E_max);
+  }
+  void end_block(int lane, std::size_t b) noexcept {
+    Lane& L = lanes_[static_cast<std::size_t>(lane)];
+    D_block[b] = L.D;
+    H_block[b] = L.H;
+    L.D = L.H = 0.0;
+  }
+  // The kernel's threads for the stress pass: one per integrator (a batched law queues: one).
+  int lanes() const noexcept { return batch ? 1 : static_cast<int>(lanes_.size()); }
+  [[gnu::noinline]] void enqueue(std::size_t p, double eps_dot) {
+    State1D& y = state[p];
+    queue_p.push_back(p);
+    queue_y.push_back(&y);
+    queue_h.push_back(&hint[p]);
+    queue_rate.push_back(eps_dot);
+    queue_etr.push_back(y.eps_tr);
+    queue_ep.push_back(y.eps_p);
+  }
+  void finish(double dt) {
+    for (std::size_t b = 0; b < D_block.size(); ++b) {
+      dissipated += D_block[b];
+      hypoelastic += H_block[b];
+    }
+    for (const Lane& L : lanes_) E_max = std::max(E_max, L.E_max);
+    if (!queue_p.empty()) advance_queue(dt);
+    if (mix.on())
+      E_max = std::max(E_max, mix.apply(state, P.V, [this](std::size_t p) { return volume(p); }, P.sigma, model));
+  }
+  void advance_queue(double dt) {
+    integ.advance_batch(queue_y.data(), queue_rate.data(), queue_h.data(), queue_y.size(), dt,
+                        &batch_hint);
+    for (std::size_t k = 0; k < queue_p.size(); ++k)
+      record(queue_p[k], queue_rate[k], dt, queue_etr[k], queue_ep[k], dissipated, hypoelastic, E_max);
+    queue_p.clear();
+    queue_y.clear();
+    queue_h.clear();
+    queue_rate.clear();
+    queue_etr.clear();
+    queue_ep.clear();
+  }
+  double volume(std::size_t p) const { return reference_volume ? P.V0[p] : P.V[p]; }
+  // Sums into the lane's D_sum, H_sum and E_hi.
+  void record(std::size_t p, double eps_dot, double dt, double etr, double ep, double& D_sum, double& H_sum,
+              double& E_hi) {
+    const State1D& y = state[p];
+    double D = 0.0, H = 0.0;
+    if (y.eps_tr != etr || y.eps_p != ep) {
+      // Trapezoidal rule; the start values are those of the end of the point's previous step
+      // (the rates depend on eps_dot only through the thresholds, fixed at the nominal rate).
+      const double vol = volume(p);
+      model.energy_rates(y, eps_dot, D, H);
+      D_sum += 0.5 * (D_prev[p] + D) * dt * vol;
+      H_sum += 0.5 * (H_prev[p] + H) * dt * vol;
+    }
+    D_prev[p] = D;
+    H_prev[p] = H;
+    P.sigma[p] = y.stress;
+    // The modulus depends on eps_tr only: every point's initial modulus is in E_max (all start
+    // alike), so only a point whose eps_tr moved can raise it.
+    if (y.eps_tr != etr) E_hi = std::max(E_hi, model.modulus(y));
+  }
+};
+
+}  // namespace smawave::mpm
