@@ -84,8 +84,7 @@ struct SolverOptions {
   // gradient; 0 = off. docs/mpm.md, "Odd-even mode".
   double mpm_hourglass = 0.0;
   // Threads of the MPM particle passes (P2G, G2P, the constitutive updates); the results are the
-  // same for any number, bit for bit, except the energy audit's sums (rounding). 1 = none;
-  // a batched point integrator (point_batch) runs the stress pass on one. docs/mpm.md, "Threads".
+  // same for any number, bit for bit. 1 = none. docs/mpm.md, "Threads".
   int threads = 1;
   bool force_dt = false;                      // allow a step above the stable limit (studies)
   double dt = 0.0;                            // s; 0 = from CFL

@@ -162,6 +162,8 @@ class Kernel {
     if constexpr (requires { law.lanes(); }) T = std::min(team_.threads(), law.lanes());
     // At least a block of the stress pass per lane.
     T = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(T), std::max<std::size_t>(1, P_.size() / kBlock)));
+    // A law's group of blocks stays on one lane (a batch).
+    if constexpr (requires { law.block_group(); }) block_group_ = static_cast<std::size_t>(law.block_group());
     StepReport rep;
     team_.run(T, [&](int lane, int lanes) { passes(lane, lanes, nn, dt, load, law, rep); });
     if constexpr (Shape::domains)
@@ -535,6 +537,7 @@ class Kernel {
   Particles& P_;
   Grid& G_;
   Team team_;  // the threads of a step (team.hpp)
+  std::size_t block_group_ = 1;  // blocks of the stress pass that stay on one lane
   std::vector<double> newc_;   // moved corners of the stress pass (Shape::domains, MUSL)
   std::vector<double> block_visc_;  // J, viscous work of each block of the last stress pass
   std::vector<double> block_cost_;  // ticks of each block in the last stress pass (its split)

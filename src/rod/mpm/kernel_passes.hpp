@@ -178,7 +178,7 @@ void Kernel<Shape>::stress_prepare(int t, int T, const double* gv, double dt, st
     if constexpr (Corners) newc_.resize(n + 1);
     block_visc_.resize(nb);
     if (block_cost_.size() != nb) block_cost_.assign(nb, 1.0);
-    team_.split_blocks(T, block_cost_);
+    team_.split_blocks(T, block_cost_, block_group_);
   }
   if (cE_ > 0.0) mark_extrema(t, T, gv, nn);
   sync(T);
@@ -252,7 +252,7 @@ void Kernel<Shape>::stress_block(int t, std::size_t blk, const double* gv, doubl
     }
   }
   block_visc_[blk] = visc;
-  if constexpr (requires { law.end_block(t, blk); }) law.end_block(t, blk);
+  if constexpr (requires { law.end_block(t, blk, dt); }) law.end_block(t, blk, dt);
 }
 
 // c_E on lane t of T: the local extrema of the grid velocity gv over the nn nodes, above

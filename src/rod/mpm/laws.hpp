@@ -39,25 +39,32 @@ struct PointLaw {
   // current block and its largest modulus. end_block() files a block's sums, finish() adds the
   // blocks in order: the same totals for any number of threads.
   // A cache line each: the sums are written on every inelastic call.
+  // Batched (solver.point_batch): operator() queues the point on its lane; at the end of each
+  // group of kBatchBlocks blocks (512 particles) end_block() advances the group's queue in one
+  // advance_batch() call of the group's own integrator (a batched solve carries its step
+  // controller's history from call to call), from the group's batch step. The kernel gives a
+  // group to one lane: the same result for any number of threads.
   struct alignas(64) Lane {
     PointIntegrator* integ = nullptr;
     double D = 0.0, H = 0.0, E_max = 0.0;
+    std::vector<State1D*> queue_y{};
+    std::vector<PointHint*> queue_h{};
+    std::vector<double> queue_rate{}, queue_etr{}, queue_ep{};
+    std::vector<std::size_t> queue_p{};
   };
   std::vector<Lane> lanes_{};
   std::vector<double> D_block{}, H_block{};  // J, per block of mpm::kBlock particles
-  // Batched (solver.point_batch): operator() only queues the point; finish() (called by the
-  // kernel after its particle loop) advances the queue in one advance_batch() call.
   bool batch = false;
-  PointHint batch_hint{};
-  std::vector<State1D*> queue_y{};
-  std::vector<PointHint*> queue_h{};
-  std::vector<double> queue_rate{}, queue_etr{}, queue_ep{};
-  std::vector<std::size_t> queue_p{};
+  static constexpr std::size_t kBatchBlocks = 4;
+  std::vector<PointHint> group_hint{};  // the batch step of each group of blocks
+  std::vector<PointIntegrator*> group_integ{};  // the integrator of each group
+  // Blocks the kernel keeps on one lane (a batch group).
+  int block_group() const noexcept { return batch ? static_cast<int>(kBatchBlocks) : 1; }
   // Inlined into the kernel's stress pass (the queueing is out of line): a call per point cost
   // ~20 instructions of register saves (callgrind, Fig. 10 at 500 cells).
   [[gnu::always_inline]] void operator()(std::size_t p, double eps_dot, double dt, int lane) {
     if (batch) [[unlikely]] {
-      enqueue(p, eps_dot);
+      enqueue(lanes_[static_cast<std::size_t>(lane)], p, eps_dot);
       return;
     }
     State1D& y = state[p];
@@ -66,44 +73,45 @@ struct PointLaw {
     L.integ->advance(y, eps_dot, dt, &hint[p]);
     record(p, eps_dot, dt, etr, ep, L.D, L.H, L.E_max);
   }
-  void end_block(int lane, std::size_t b) noexcept {
+  void end_block(int lane, std::size_t b, double dt) {
     Lane& L = lanes_[static_cast<std::size_t>(lane)];
+    const bool group_end = (b + 1) % kBatchBlocks == 0 || b + 1 == D_block.size();
+    if (group_end && !L.queue_p.empty()) advance_queue(L, b / kBatchBlocks, dt);
     D_block[b] = L.D;
     H_block[b] = L.H;
     L.D = L.H = 0.0;
   }
-  // The kernel's threads for the stress pass: one per integrator (a batched law queues: one).
-  int lanes() const noexcept { return batch ? 1 : static_cast<int>(lanes_.size()); }
-  [[gnu::noinline]] void enqueue(std::size_t p, double eps_dot) {
+  // The kernel's threads for the stress pass: one per integrator.
+  int lanes() const noexcept { return static_cast<int>(lanes_.size()); }
+  [[gnu::noinline]] void enqueue(Lane& L, std::size_t p, double eps_dot) {
     State1D& y = state[p];
-    queue_p.push_back(p);
-    queue_y.push_back(&y);
-    queue_h.push_back(&hint[p]);
-    queue_rate.push_back(eps_dot);
-    queue_etr.push_back(y.eps_tr);
-    queue_ep.push_back(y.eps_p);
+    L.queue_p.push_back(p);
+    L.queue_y.push_back(&y);
+    L.queue_h.push_back(&hint[p]);
+    L.queue_rate.push_back(eps_dot);
+    L.queue_etr.push_back(y.eps_tr);
+    L.queue_ep.push_back(y.eps_p);
   }
-  void finish(double dt) {
+  void finish(double /*dt*/) {
     for (std::size_t b = 0; b < D_block.size(); ++b) {
       dissipated += D_block[b];
       hypoelastic += H_block[b];
     }
     for (const Lane& L : lanes_) E_max = std::max(E_max, L.E_max);
-    if (!queue_p.empty()) advance_queue(dt);
     if (mix.on())
       E_max = std::max(E_max, mix.apply(state, P.V, [this](std::size_t p) { return volume(p); }, P.sigma, model));
   }
-  void advance_queue(double dt) {
-    integ.advance_batch(queue_y.data(), queue_rate.data(), queue_h.data(), queue_y.size(), dt,
-                        &batch_hint);
-    for (std::size_t k = 0; k < queue_p.size(); ++k)
-      record(queue_p[k], queue_rate[k], dt, queue_etr[k], queue_ep[k], dissipated, hypoelastic, E_max);
-    queue_p.clear();
-    queue_y.clear();
-    queue_h.clear();
-    queue_rate.clear();
-    queue_etr.clear();
-    queue_ep.clear();
+  void advance_queue(Lane& L, std::size_t group, double dt) {
+    group_integ[group]->advance_batch(L.queue_y.data(), L.queue_rate.data(), L.queue_h.data(), L.queue_y.size(), dt,
+                           &group_hint[group]);
+    for (std::size_t k = 0; k < L.queue_p.size(); ++k)
+      record(L.queue_p[k], L.queue_rate[k], dt, L.queue_etr[k], L.queue_ep[k], L.D, L.H, L.E_max);
+    L.queue_p.clear();
+    L.queue_y.clear();
+    L.queue_h.clear();
+    L.queue_rate.clear();
+    L.queue_etr.clear();
+    L.queue_ep.clear();
   }
   double volume(std::size_t p) const { return reference_volume ? P.V0[p] : P.V[p]; }
   // Sums into the lane's D_sum, H_sum and E_hi.

@@ -426,16 +426,23 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
   law.mix = {s.solver.mpm_cell_mix, static_cast<std::size_t>(s.rod.particles_per_cell)};
   // Batched point integration for the SUNDIALS integrators (the others gain nothing from it).
   law.batch = s.solver.point.batch && point_integrator_entry(s.solver.point_integrator).traits.batchable;
-  // solver.threads: an integrator per further thread (a batched law queues on one).
+  // solver.threads: an integrator per further thread.
   law.lanes_.push_back({integ.get()});
   std::vector<std::unique_ptr<PointIntegrator>> more_integ;
-  if (!law.batch)
-    for (int l = 1; l < s.solver.threads; ++l) {
-      more_integ.push_back(make_point_integrator(s.solver.point_integrator, model, s.solver.point));
-      law.lanes_.push_back({more_integ.back().get()});
-    }
+  for (int l = 1; l < s.solver.threads; ++l) {
+    more_integ.push_back(make_point_integrator(s.solver.point_integrator, model, s.solver.point));
+    law.lanes_.push_back({more_integ.back().get()});
+  }
   const std::size_t blocks = (P.size() + mpm::kBlock - 1) / mpm::kBlock;
   law.D_block.assign(blocks, 0.0);
+  const std::size_t groups = (blocks + PointLaw::kBatchBlocks - 1) / PointLaw::kBatchBlocks;
+  law.group_hint.assign(groups, PointHint{});
+  // Batched: an integrator per group of blocks (the first is integ).
+  if (law.batch)
+    for (std::size_t g = 0; g < groups; ++g) {
+      if (g > 0) more_integ.push_back(make_point_integrator(s.solver.point_integrator, model, s.solver.point));
+      law.group_integ.push_back(g == 0 ? integ.get() : more_integ.back().get());
+    }
   law.H_block.assign(blocks, 0.0);
   auto stored = [&] {
     double U = 0.0;

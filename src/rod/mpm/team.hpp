@@ -151,8 +151,8 @@ class Team {
   }
 
   // Lane 0, before a stress pass on T lanes: contiguous runs of the blocks of equal cost (the
-  // smoothed ticks per block of the last passes).
-  void split_blocks(int T, const std::vector<double>& cost) {
+  // smoothed ticks per block of the last passes), each starting at a multiple of `align` blocks.
+  void split_blocks(int T, const std::vector<double>& cost, std::size_t align = 1) {
     if (T == 1) return;
     const std::size_t nb = cost.size();
     double total = 0.0;
@@ -168,6 +168,7 @@ class Team {
       } else {
         // Up to the block whose cost crosses the target, if it lies mostly below it.
         while (b < nb && acc + 0.5 * cost[b] < target) acc += cost[b++];
+        while (b % align != 0 && b < nb) acc += cost[b++];
       }
       L.blk_hi = b;
     }

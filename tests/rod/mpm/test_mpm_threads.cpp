@@ -1,8 +1,8 @@
-// solver.threads (docs/mpm.md, "Threads"): the MPM particle passes on several threads give the
-// same run as one thread, bit for bit: profiles, gauges, x-t field, energy records and every
-// statistic except the clocks, for each update order, shape, loading kind, the hourglass control,
-// the cell mix and a SUNDIALS point integrator. A point that fails on another thread than the
-// caller's is the same solver failure as on one thread, never a crash.
+// solver.threads (docs/mpm.md, "Threads"): the MPM particle passes on several threads give the same
+// run as one thread, bit for bit: profiles, gauges, x-t field, energy records and every statistic
+// except the clocks, for each update order, shape, loading kind, the hourglass control, the cell
+// mix, a SUNDIALS point integrator per point and two batched. A point that fails on another thread
+// than the caller's is the same solver failure as on one thread, never a crash.
 #define BOOST_TEST_MODULE mpm_threads
 #include <boost/test/unit_test.hpp>
 
@@ -65,6 +65,13 @@ const std::vector<Variant> variants = {
     {"Fig. 10, return map", "fig10_three_wave", {"rod.cells=300", "output.end_time_ms=0.15", "output.profile_times_ms=[0.1,0.15]"}},
     {"Fig. 10, arkode-erk per point", "fig10_three_wave",
      {"rod.cells=100", "output.end_time_ms=0.1", "output.profile_times_ms=[0.1]", "solver.point_integrator=\"arkode-erk\""}},
+    // Batched: a group of 512 particles per batch, with its own integrator; 1200 particles: 3 groups.
+    {"Fig. 10, arkode-dirk batched", "fig10_three_wave",
+     {"rod.cells=600", "output.end_time_ms=0.08", "output.profile_times_ms=[0.08]",
+      "solver.point_integrator=\"arkode-dirk\"", "solver.point_batch=true"}},
+    {"Fig. 10, cvode-bdf batched", "fig10_three_wave",
+     {"rod.cells=600", "output.end_time_ms=0.08", "output.profile_times_ms=[0.08]",
+      "solver.point_integrator=\"cvode-bdf\"", "solver.point_batch=true"}},
     {"rate independent, hourglass", "verify_rate_independent",
      {"rod.cells=200", "output.end_time_ms=0.2", "output.profile_times_ms=[0.2]", "solver.mpm_hourglass=0.35"}},
     {"rate independent, cell mix", "verify_rate_independent",
