@@ -249,13 +249,10 @@ class Kernel {
     // G2P's positions are dead, except with a velocity end, whose constraint of the re-mapped
     // velocities reads the end position and the extent in between.
     const bool positions = !Shape::domains || load.velocity;
-    if (pic_ > 0.0) {
-      if (positions) grid_to_particles<true, true>(t, dt, remap);
-      else grid_to_particles<false, true>(t, dt, remap);
-    } else {
-      if (positions) grid_to_particles<true, false>(t, dt, remap);
-      else grid_to_particles<false, false>(t, dt, remap);
-    }
+    if (T == 1)
+      g2p_dispatch<true>(t, dt, remap, positions);
+    else
+      g2p_dispatch<false>(t, dt, remap, positions);
     sync(T);
     double* gv = G_.v.data();
     after_g2p(t, T, nn, load, positions, remap, rep);
@@ -276,6 +273,17 @@ class Kernel {
     }
   }
 
+  template <bool Single>
+  void g2p_dispatch(int t, double dt, bool remap, bool positions) {
+    if (pic_ > 0.0) {
+      if (positions) grid_to_particles<true, true, Single>(t, dt, remap);
+      else grid_to_particles<false, true, Single>(t, dt, remap);
+    } else {
+      if (positions) grid_to_particles<true, false, Single>(t, dt, remap);
+      else grid_to_particles<false, false, Single>(t, dt, remap);
+    }
+  }
+
   // P2G: the grid cleared, the weights, the scatter of mass, momentum (and the internal force,
   // except USF), the grid velocity.
   void particles_to_grid(int t, int T, std::size_t nn, bool usf) {
@@ -285,13 +293,18 @@ class Kernel {
       std::fill(G_.p.begin() + a, G_.p.begin() + b, 0.0);
       std::fill(G_.f.begin() + a, G_.f.begin() + b, 0.0);
     }
-    p2g_weights(t);
-    sync(T);
-    if (usf) scatter<Scatter::mass_momentum>(t);
-    else scatter<Scatter::mass_momentum_force>(t);
-    sync(T);
-    if (t == 0) apply_deferred(T);
-    sync(T);
+    if (T == 1) {
+      if (usf) scatter<Scatter::mass_momentum, true>(t);
+      else scatter<Scatter::mass_momentum_force, true>(t);
+    } else {
+      p2g_weights(t);
+      sync(T);
+      if (usf) scatter<Scatter::mass_momentum>(t);
+      else scatter<Scatter::mass_momentum_force>(t);
+      sync(T);
+      if (t == 0) apply_deferred(T);
+      sync(T);
+    }
     node_velocities(t, T, nn, G_.v.data());
     sync(T);
   }
@@ -360,24 +373,25 @@ class Kernel {
     sync(T);
   }
 
-  // P2G, part 1: the weights and gradients at the positions of the start of the step (and a
-  // lane's highest node + 1).
+  // The weights and gradients of particle p at its position of the start of the step; its first node.
+  [[gnu::always_inline]] int weights(std::size_t p) noexcept {
+    double* w = &w_[p * K];
+    double* g = &g_[p * K];
+    int i0 = Shape::eval(P_.x[p], P_.l[p], G_.inv_h, w, g);
+    if constexpr (has_fold) {
+      double mass_extra = 0.0;
+      if (i0 < 0) [[unlikely]]
+        i0 = Shape::fold_wall(w, g, &mass_extra);
+      extra_[p] = mass_extra;
+    }
+    i0_[p] = i0;
+    return i0;
+  }
+  // P2G, part 1: the weights of lane t's particles (and the lane's highest node + 1).
   void p2g_weights(int t) {
     const auto [lo, hi] = chunk(t);
     std::size_t top = 0;
-    for (std::size_t p = lo; p < hi; ++p) {
-      double* w = &w_[p * K];
-      double* g = &g_[p * K];
-      int i0 = Shape::eval(P_.x[p], P_.l[p], G_.inv_h, w, g);
-      if constexpr (has_fold) {
-        double mass_extra = 0.0;
-        if (i0 < 0) [[unlikely]]
-          i0 = Shape::fold_wall(w, g, &mass_extra);
-        extra_[p] = mass_extra;
-      }
-      i0_[p] = i0;
-      top = std::max(top, static_cast<std::size_t>(i0 + K));
-    }
+    for (std::size_t p = lo; p < hi; ++p) top = std::max(top, static_cast<std::size_t>(weights(p) + K));
     team_.lane(t).top = top;
   }
 
@@ -386,7 +400,7 @@ class Kernel {
   enum class Scatter { mass_momentum, mass_momentum_force, force };
 
   // P2G, part 2 (and USF's force) on lane t (kernel_passes.hpp).
-  template <Scatter What>
+  template <Scatter What, bool Weights = false>
   void scatter(int t);
 
   // After v^L: node 0 fixed, a velocity end's constraint, and the work of the end in the step.
@@ -403,7 +417,8 @@ class Kernel {
   }
 
   // G2P on lane t (kernel_passes.hpp).
-  template <bool Positions, bool Pic>
+  // Single: one lane (no lists).
+  template <bool Positions, bool Pic, bool Single>
   void grid_to_particles(int t, double dt, bool remap);
 
   // The smallest centre and largest right edge of a lane's particles in the stress pass.
@@ -418,6 +433,8 @@ class Kernel {
   template <bool Corners, bool Hg, class Law>
   void stress_block(int t, std::size_t blk, const double* gv, double dt, Law& law, Bounds& bd);
   void mark_extrema(int t, int T, const double* gv, std::size_t nn);
+  template <bool Hg>
+  double moved_corner(std::size_t c, const double* gv, double dt) const noexcept;
 
   // Hourglass control of the tracked domains. A stress difference between two neighbouring
   // particles whose shared corner lies inside a cell is invisible to the grid (both have the same

@@ -5,12 +5,12 @@
 namespace smawave::mpm {
 
 // P2G, part 2 (and USF's force) on lane t: its shares to the nodes below its own wait in its
-// list (team.hpp).
+// list (team.hpp). Weights: part 1 in the same pass, on the only lane (no lists).
 template <class Shape>
-template <typename Kernel<Shape>::Scatter What>
+template <typename Kernel<Shape>::Scatter What, bool Weights>
 void Kernel<Shape>::scatter(int t) {
   const auto [lo, hi] = chunk(t);
-  const std::size_t below = team_.begin_scatter(t);
+  const std::size_t below = Weights ? 0 : team_.begin_scatter(t);
   std::vector<Deferred>& list = team_.lane(t).list;
   double* gm = G_.m.data();
   double* gp = G_.p.data();
@@ -19,11 +19,12 @@ void Kernel<Shape>::scatter(int t) {
                                   : What == Scatter::force        ? Deferred::Kind::force
                                                                   : Deferred::Kind::mass_momentum_force;
   for (std::size_t p = lo; p < hi; ++p) {
+    if constexpr (Weights) weights(p);
     const double* w = &w_[p * K];
     const double* g = &g_[p * K];
     const std::size_t j0 = static_cast<std::size_t>(i0_[p]);
     const double mp = P_.m[p], mv = mp * P_.v[p], vs = -(P_.V[p] * P_.sigma[p] + P_.q[p]);
-    if (j0 >= below) [[likely]] {
+    if (Weights || j0 >= below) [[likely]] {
       for (int k = 0; k < K; ++k) {
         if constexpr (What != Scatter::force) {
           gm[j0 + k] += mp * w[k];
@@ -51,7 +52,7 @@ void Kernel<Shape>::scatter(int t) {
     if constexpr (has_fold && What != Scatter::force) {
       if (extra_[p] != 0.0) {
         const std::size_t j = j0 + 1;
-        if (j < below) list.push_back({j, mp * extra_[p], 0.0, 0.0, Deferred::Kind::mass});
+        if (!Weights && j < below) list.push_back({j, mp * extra_[p], 0.0, 0.0, Deferred::Kind::mass});
         else gm[j] += mp * extra_[p];
       }
     }
@@ -62,12 +63,12 @@ void Kernel<Shape>::scatter(int t) {
 // positions and extents; with remap the updated momenta go back to the grid with the same
 // weights (lists as in scatter()). Pic: pic_ > 0 (FLIP otherwise, without the PIC velocity sum).
 template <class Shape>
-template <bool Positions, bool Pic>
+template <bool Positions, bool Pic, bool Single>
 void Kernel<Shape>::grid_to_particles(int t, double dt, bool remap) {
   const auto [lo, hi] = chunk(t);
   Lane& L = team_.lane(t);
   L.list.clear();
-  const std::size_t below = L.below;
+  const std::size_t below = Single ? 0 : L.below;
   double* gp = G_.p.data();
   const double* gv = G_.v.data();
   const double* gvL = G_.vL.data();
@@ -89,7 +90,7 @@ void Kernel<Shape>::grid_to_particles(int t, double dt, bool remap) {
     if (remap) {
       const double mv = P_.m[p] * vp;
       const std::size_t j0 = static_cast<std::size_t>(i0);
-      if (j0 >= below) [[likely]] {
+      if (Single || j0 >= below) [[likely]] {
         for (int k = 0; k < K; ++k) gp[j0 + k] += mv * w[k];
       } else {
         for (int k = 0; k < K; ++k) {
@@ -128,7 +129,7 @@ void Kernel<Shape>::stress_pass(int t, int T, const double* gv, double dt, Law& 
   stress_prepare<Corners, Hg>(t, T, gv, dt, nb);
   Bounds bd;
   if constexpr (Corners) {
-    if (t == 0) bd = {0.5 * (newc_[0] + corner_[1]), corner_[n]};
+    if (t == 0) bd = {0.5 * (moved_corner<Hg>(0, gv, dt) + corner_[1]), corner_[n]};
   }
   team_.guarded(t, [&] {
     if (T == 1) {
@@ -167,10 +168,10 @@ void Kernel<Shape>::stress_pass(int t, int T, const double* gv, double dt, Law& 
 }
 
 // Before the stress pass's blocks: c_E's extrema, the hourglass shifts, the block split, and
-// with Corners every corner moved with gv (and its shift) into newc_.
+// with Corners newc_ sized for the moved corners.
 template <class Shape>
 template <bool Corners, bool Hg>
-void Kernel<Shape>::stress_prepare(int t, int T, const double* gv, double dt, std::size_t nb) {
+void Kernel<Shape>::stress_prepare(int t, int T, const double* gv, double /*dt*/, std::size_t nb) {
   const std::size_t n = P_.size(), nn = G_.size();
   if (t == 0) {
     if (cE_ > 0.0) extremum_.resize(nn);
@@ -182,17 +183,17 @@ void Kernel<Shape>::stress_prepare(int t, int T, const double* gv, double dt, st
   }
   if (cE_ > 0.0) mark_extrema(t, T, gv, nn);
   sync(T);
-  if constexpr (Corners) {
-    const double* shift = shift_.data();
-    const auto [c_lo, c_hi] = Team::range(t, T, n + 1);
-    for (std::size_t c = c_lo; c < c_hi; ++c) {
-      double b = move_corner(corner_[c], gv, dt, nn - 2);
-      if constexpr (Hg)
-        if (c > 0) b += shift[c];
-      newc_[c] = b;
-    }
-    sync(T);
-  }
+}
+
+// Corner c moved with gv (and its hourglass shift), from its position of the start of the step
+// (corner_ is read only until the end of the pass).
+template <class Shape>
+template <bool Hg>
+double Kernel<Shape>::moved_corner(std::size_t c, const double* gv, double dt) const noexcept {
+  double b = move_corner(corner_[c], gv, dt, G_.size() - 2);
+  if constexpr (Hg)
+    if (c > 0) b += shift_[c];
+  return b;
 }
 
 // One block of the stress pass on lane t (bd: the lane's bounds so far).
@@ -206,6 +207,13 @@ void Kernel<Shape>::stress_block(int t, std::size_t blk, const double* gv, doubl
   const double hC = G_.h * C_, hhQ = G_.h * G_.h * cQ_;
   const std::size_t lo = blk * kBlock, hi = std::min(P_.size(), lo + kBlock);
   double visc = 0.0;
+  // The moved left corner of the block's first particle (the previous block, maybe another
+  // lane's, stores it; here it is only recomputed), then each particle's right corner.
+  double c_left = 0.0;
+  if constexpr (Corners) {
+    c_left = moved_corner<Hg>(lo, gv, dt);
+    if (lo == 0) newc_[0] = c_left;
+  }
   for (std::size_t p = lo; p < hi; ++p) {
     const double* g = &g_[p * K];
     const int i0 = i0_[p];
@@ -238,7 +246,9 @@ void Kernel<Shape>::stress_block(int t, std::size_t blk, const double* gv, doubl
       visc += qV * d * dt;
     }
     if constexpr (Corners) {
-      const double a = newc_[p], b = newc_[p + 1];
+      const double a = c_left, b = moved_corner<Hg>(p + 1, gv, dt);
+      newc_[p + 1] = b;
+      c_left = b;
       const double xp = 0.5 * (a + b);
       P_.x[p] = xp;
       P_.l[p] = 0.5 * (b - a);
