@@ -1,6 +1,7 @@
 #pragma once
 // The constitutive laws of the MPM kernel's stress pass (internal to src/rod/mpm; kernel.hpp
-// calls law(p, eps_dot, dt, lane), law.end_block(lane, block), law.finish(dt), law.lanes()):
+// calls law(p, eps_dot, dt, lane), law.end_block(lane, block, dt), law.finish(dt), law.lanes(),
+// law.block_group()):
 // the inlined Hooke law of an elastic scene, and every point through the point integrator.
 #include <algorithm>
 #include <cstddef>
