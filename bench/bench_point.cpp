@@ -60,7 +60,10 @@ void bench(benchmark::State& st, std::string name, double strain) {
 
 // A batch of n points in one advance_batch() call (the MPM rod's use): half transforming, half
 // plastic, each with a slightly different strain rate; time per point = time / n.
-void bench_batch(benchmark::State& st, std::string name, bool batch, int n) {
+// calls: consecutive calls per iteration from the base states (1: every call from the base, as
+// the first call of a run; 10: a batch that stays together for 10 rod steps, where CVODE goes on
+// from its last call); time per point update = time / (n calls).
+void bench_batch(benchmark::State& st, std::string name, bool batch, int n, int calls) {
   PointIntegratorOptions o;
   o.rtol = 1e-6;
   o.batch = batch;
@@ -86,19 +89,20 @@ void bench_batch(benchmark::State& st, std::string name, bool batch, int n) {
   it->reset_stats();
   for (auto _ : st) {
     y = base;
-    it->advance_batch(yp.data(), rate.data(), hp.data(), yp.size(), 1e-7, &bh);
+    for (int k = 0; k < calls; ++k) it->advance_batch(yp.data(), rate.data(), hp.data(), yp.size(), 1e-7, &bh);
     benchmark::DoNotOptimize(y.data());
   }
-  st.SetItemsProcessed(st.iterations() * n);
+  st.SetItemsProcessed(st.iterations() * n * calls);
   const auto& s = it->stats();
   const double c = static_cast<double>(std::max(1L, s.calls));
   per_call_counters(st, s);
   st.counters["jac"] = static_cast<double>(s.jac_evals) / c;
   st.counters["nni"] = static_cast<double>(s.nonlin_iters) / c;
   st.counters["ncf"] = static_cast<double>(s.conv_fails) / c;
+  st.counters["continued"] = static_cast<double>(s.continued) / std::max(1.0, static_cast<double>(st.iterations()));
   st.counters["ns_per_point"] =
-      benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
-                                                     benchmark::Counter::kInvert);
+      benchmark::Counter(static_cast<double>(n * calls), benchmark::Counter::kIsIterationInvariantRate |
+                                                             benchmark::Counter::kInvert);
 }
 
 const int registered = [] {
@@ -109,8 +113,16 @@ const int registered = [] {
         const std::string name(e.name);
         benchmark::RegisterBenchmark(
             ("batch/" + name + (batch ? "/batched/" : "/per-point/") + std::to_string(n)).c_str(),
-            bench_batch, name, batch, n);
+            bench_batch, name, batch, n, 1);
       }
+  // batch_seq/<integrator>/<batched|per-point>/1024: 10 consecutive calls (a stable batch).
+  for (const auto& e : point_integrators())
+    for (bool batch : {false, true}) {
+      if (batch && !e.traits.batchable) continue;
+      const std::string name(e.name);
+      benchmark::RegisterBenchmark(("batch_seq/" + name + (batch ? "/batched/" : "/per-point/") + "1024").c_str(),
+                                   bench_batch, name, batch, 1024, 10);
+    }
   return 0;
 }();
 

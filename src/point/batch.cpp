@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "common.hpp"
@@ -69,25 +70,22 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
   void solve(State1D* const* y, const double* eps_dot, std::size_t m, double dt, double& h_hint,
              double* h_point, PointStats& stats) override {
     if (m == 0) return;
-    if (m > cap_ || (cap_ > kMinCap && 4 * m < 3 * cap_)) build(capacity(m));
-    m_ = m;
-    double* v = NV_DATA_S(y_.get());
-    for (std::size_t i = 0; i < m; ++i) {
-      y[i]->store(v + B * i);
-      eps_[i] = eps_dot[i];
-    }
-    std::fill(v + B * m, v + B * cap_, 0.0);
-    ++epoch_;  // new points in the slots: no block's LU is valid (without touching every block)
+    // CVODE continues from the end of its last call, with its order and step history, when the
+    // same points come back unchanged (a stable group of the rod); else it restarts at order 1.
+    const bool cont = continues(y, m);
+    if (cont) ++stats.continued;
     const double h0 = (opts_.fixed_step <= 0.0 && h_hint > 0.0) ? std::min(h_hint, dt) : 0.0;
-    reinit(h0, dt);
-    double t = 0.0;
+    load(y, eps_dot, m, dt, cont, h0);
+    double* v = NV_DATA_S(y_.get());
+    const double t_end = t0_ + dt;
+    double t = t0_;
     const long nls_rhs0 = nls_rhs_, nls_jac0 = nls_jac_, nls_it0 = nls_iters_;
     int flag = 0;
     std::fill(norms_.begin(), norms_.end(), 0.0);
     tl_block_norms = &norms_;
     tl_work = 0;
-    while (t < dt) {
-      flag = evolve(dt, t);
+    while (t < t_end) {
+      flag = evolve(t_end, t);
       if (flag < 0) break;
     }
     tl_block_norms = nullptr;
@@ -113,6 +111,11 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
       snap_saturation(model_, s);
       *y[i] = s;
     }
+    if (kind_ == BatchKind::bdf && opts_.fixed_step <= 0.0) {
+      ids_.assign(y, y + m);
+      t0_ = t_end;
+      cont_ = true;
+    }
     if (c.hcur > 0.0) h_hint = c.hcur;
     // Each point's own next step: the mean step of the call scaled by the point's worst error
     // over the call's error tests (the last step, cut by the stop time, would understate it), as
@@ -133,6 +136,41 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
   }
 
  private:
+  // The points into the solution vector (unless CVODE goes on with them), their rates, and the
+  // integrator (re)started or told its next stop time t0_ + dt.
+  void load(State1D* const* y, const double* eps_dot, std::size_t m, double dt, bool cont, double h0) {
+    cont_ = false;
+    if (!cont) {
+      if (m > cap_ || (cap_ > kMinCap && 4 * m < 3 * cap_)) build(capacity(m));
+      m_ = m;
+      double* v = NV_DATA_S(y_.get());
+      for (std::size_t i = 0; i < m; ++i) y[i]->store(v + B * i);
+      std::fill(v + B * m, v + B * cap_, 0.0);
+    }
+    for (std::size_t i = 0; i < m; ++i) eps_[i] = eps_dot[i];
+    ++epoch_;  // new points (or rates) in the slots: no block's LU is valid (without touching every block)
+    if (cont) {
+      check(CVodeSetStopTime(cv_.get(), t0_ + dt), "CVodeSetStopTime");
+      return;
+    }
+    reinit(h0, dt);
+    t0_ = 0.0;
+  }
+
+  // The same points as the last call, each unchanged since (CVODE's solution there, bitwise: a
+  // point snapped to saturation, or moved by anything else, restarts the solve).
+  bool continues(State1D* const* y, std::size_t m) const override {
+    if (!cont_ || m != m_ || ids_.size() != m) return false;
+    const double* v = NV_DATA_S(y_.get());
+    double s[B];
+    for (std::size_t i = 0; i < m; ++i) {
+      if (ids_[i] != y[i]) return false;
+      y[i]->store(s);
+      if (std::memcmp(s, v + B * i, sizeof s) != 0) return false;
+    }
+    return true;
+  }
+
   static constexpr std::size_t kMinCap = 8;
   static std::size_t capacity(std::size_t m) noexcept {
     const std::size_t q = std::max<std::size_t>(kMinCap, std::bit_ceil(m) / 8);
@@ -403,6 +441,10 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
   Counters base_;
   long nls_rhs_ = 0, nls_jac_ = 0, nls_iters_ = 0;
   unsigned long epoch_ = 1;
+  // CVODE's continuation: the last call's points, its end time, and whether it may go on.
+  std::vector<State1D*> ids_;
+  double t0_ = 0.0;
+  bool cont_ = false;
   int embedding_order_ = 2;  // of the ARKODE table: the exponent of the per-point step estimate
 };
 

@@ -30,6 +30,9 @@ class BatchEngine {
   // steps: the batch's next step. Throws SolverError (states unchanged) on failure.
   virtual void solve(State1D* const* y, const double* eps_dot, std::size_t m, double dt,
                      double& h_hint, double* h_point, PointStats& stats) = 0;
+  // True when solve() of these m points would go on from the last call (cvode-bdf: the same
+  // points, unchanged since), keeping CVODE's order and step history.
+  virtual bool continues(State1D* const* y, std::size_t m) const = 0;
 };
 
 std::unique_ptr<BatchEngine> make_batch_engine(BatchKind kind, std::string name, const Model1D& m,

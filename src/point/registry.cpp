@@ -20,6 +20,7 @@ PointStats& PointStats::operator+=(const PointStats& o) noexcept {
   error_test_fails += o.error_test_fails;
   conv_fails += o.conv_fails;
   not_converged += o.not_converged;
+  continued += o.continued;
   return *this;
 }
 

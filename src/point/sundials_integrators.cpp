@@ -81,6 +81,8 @@ class SundialsBase : public PointIntegrator {
       return;
     }
     for (auto& g : groups_) g.clear();
+    pending_.clear();
+    pending_y_.clear();
     for (std::size_t i = 0; i < n; ++i) {
       if (elastic_trial(model_, stats_, *y[i], eps_dot[i], dt, tangent_)) continue;
       const double h = hint && hint[i] ? hint[i]->h_last : 0.0;
@@ -92,8 +94,18 @@ class SundialsBase : public PointIntegrator {
         advance(*y[i], eps_dot[i], dt, hint ? hint[i] : nullptr);
         continue;
       }
-      groups_[static_cast<std::size_t>(g)].add(y[i], eps_dot[i], hint ? hint[i] : nullptr, h);
+      pending_.push_back({i, h, g});
+      pending_y_.push_back(y[i]);
     }
+    // cvode-bdf: points that are exactly a group's last call stay in it, whatever their step,
+    // so that CVODE goes on with its order and steps instead of restarting at order 1.
+    int keep = -1;
+    if (batch_kind() == BatchKind::bdf)
+      for (std::size_t g = 0; g < kGroups && keep < 0; ++g)
+        if (groups_[g].engine && groups_[g].engine->continues(pending_y_.data(), pending_y_.size()))
+          keep = static_cast<int>(g);
+    for (const Pending& q : pending_)
+      groups_[static_cast<std::size_t>(keep >= 0 ? keep : q.group)].add(y[q.i], eps_dot[q.i], hint ? hint[q.i] : nullptr, q.h);
     for (std::size_t g = 0; g < kGroups; ++g) solve_group(g, dt, batch_hint);
   }
 
@@ -149,6 +161,13 @@ class SundialsBase : public PointIntegrator {
       if (G.hint[k]) G.hint[k]->h_last = std::max(G.h_point[k], h_floor);
   }
   Group groups_[kGroups];
+  struct Pending {
+    std::size_t i;  // the point's index in the call
+    double h;       // its own step (hint)
+    int group;
+  };
+  std::vector<Pending> pending_;     // the batched points of a call, in order
+  std::vector<State1D*> pending_y_;  // their states
 
   // True when no flow is expected to switch on or off within the step: the flows active at the
   // start are those active at the end of the elastic trial, and the transformation cannot reach

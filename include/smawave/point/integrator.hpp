@@ -33,6 +33,7 @@ struct PointStats {
   long error_test_fails = 0;
   long conv_fails = 0;
   long not_converged = 0;  // semi-implicit / return-map: iterations that did not converge
+  long continued = 0;      // batched cvode-bdf solves that went on from the last call (order and steps kept)
   PointStats& operator+=(const PointStats& o) noexcept;
 };
 

@@ -465,6 +465,7 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
   res.stats["point_error_test_fails"] = static_cast<double>(ps.error_test_fails);
   res.stats["point_conv_fails"] = static_cast<double>(ps.conv_fails);
   res.stats["point_not_converged"] = static_cast<double>(ps.not_converged);
+  if (ps.continued > 0) res.stats["point_batch_continued"] = static_cast<double>(ps.continued);
   if (ps.not_converged > 0)
     res.notes.push_back("point integrator: " + std::to_string(ps.not_converged) +
                         " local iterations did not converge and were retried with sub-steps "
