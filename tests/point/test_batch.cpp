@@ -156,3 +156,36 @@ BOOST_AUTO_TEST_CASE(mixed_batch_elastic_onset_plastic) {
     BOOST_TEST(h[3].h_last != 1e-6);
   }
 }
+
+// cvode-bdf: a batch whose points come back unchanged goes on from its last call (order and
+// steps kept: fewer steps than restarting at order 1 every call), and a point changed in between
+// (as a rod's cell mix or another integrator would) restarts it.
+BOOST_AUTO_TEST_CASE(cvode_goes_on_with_a_stable_batch_and_restarts_after_a_change) {
+  const Model1D m(preset("niti-tension"), Physics{true, true, false});
+  auto it = make_point_integrator("cvode-bdf", m, opts(1e-6, true));
+  auto per = make_point_integrator("arkode-dirk", m, opts(1e-10, false));
+  std::vector<State1D> y(4);
+  PointHint h0;
+  for (int k = 0; k < 400; ++k) per->advance(y[0], 1000.0, 1e-7, &h0);  // transforming
+  for (std::size_t i = 1; i < y.size(); ++i) y[i] = y[0];
+  const std::vector<double> rate{1000.0, 1050.0, 1100.0, 1150.0};
+  std::vector<PointHint> h(y.size());
+  std::vector<State1D*> yp;
+  std::vector<PointHint*> hp;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    yp.push_back(&y[i]);
+    hp.push_back(&h[i]);
+  }
+  PointHint bh;
+  const int calls = 20;
+  for (int k = 0; k < calls; ++k) it->advance_batch(yp.data(), rate.data(), hp.data(), yp.size(), 1e-7, &bh);
+  const PointStats s = it->stats();
+  BOOST_TEST(s.continued == calls - 1);
+  // Restarting every call (the first call's steps each time) would take about 10 steps a call.
+  BOOST_TEST(static_cast<double>(s.steps) / static_cast<double>(s.calls) < 5.0);
+  y[2].stress += 1e3;  // changed outside the integrator
+  it->advance_batch(yp.data(), rate.data(), hp.data(), yp.size(), 1e-7, &bh);
+  BOOST_TEST(it->stats().continued == calls - 1);
+  it->advance_batch(yp.data(), rate.data(), hp.data(), yp.size(), 1e-7, &bh);
+  BOOST_TEST(it->stats().continued == calls);
+}
