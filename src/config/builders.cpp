@@ -64,14 +64,14 @@ Key number(std::string tab, std::string name, std::string doc, RefD ref, double 
 }
 
 Key integer(std::string tab, std::string name, std::string doc, std::function<int&(Scene&)> ref,
-            int min_value) {
+            int min_value, int max_value) {
   Key k{tab, name, Type::integer, std::move(doc), {}, {}};
   const std::string path = tab + "." + name;
-  k.set = [ref, min_value, path](Scene& s, const toml::node& n) {
+  k.set = [ref, min_value, max_value, path](Scene& s, const toml::node& n) {
     auto i = n.as_integer();
     if (!i) throw KeyError{path, node_text(n), "expected an integer"};
-    if (i->get() < min_value || i->get() > 100000000)
-      throw KeyError{path, node_text(n), fmt::format("must be an integer in {}..100000000", min_value)};
+    if (i->get() < min_value || i->get() > max_value)
+      throw KeyError{path, node_text(n), fmt::format("must be an integer in {}..{}", min_value, max_value)};
     ref(s) = static_cast<int>(i->get());
   };
   k.get = [ref, name](const Scene& s, toml::table& t) {

@@ -126,7 +126,7 @@ void add_mpm_keys(std::vector<Key>& k) {
                      [](double v) { return v >= 0.0 && v <= 1.0 ? std::string{} : std::string{"must be in [0, 1]"}; }));
   k.push_back(integer("solver", "threads",
                       "threads of the MPM particle passes (the same results for any number; 1: none)",
-                      [](S& s) -> int& { return s.solver.threads; }, 1));
+                      [](S& s) -> int& { return s.solver.threads; }, 1, 256));
   k.push_back(boolean("solver", "force_dt", "allow a time step above the stable limit (studies)",
                       [](S& s) -> bool& { return s.solver.force_dt; }));
   k.push_back(number("solver", "dt_us", "us, MPM time step (0: from the CFL condition)",

@@ -50,7 +50,8 @@ std::vector<std::string> split_list(const std::string& s, char sep);
 
 using RefD = std::function<double&(Scene&)>;
 Key number(std::string tab, std::string name, std::string doc, RefD ref, double scale, NumCheck check = any_value);
-Key integer(std::string tab, std::string name, std::string doc, std::function<int&(Scene&)> ref, int min_value);
+Key integer(std::string tab, std::string name, std::string doc, std::function<int&(Scene&)> ref, int min_value,
+            int max_value = 100000000);
 Key boolean(std::string tab, std::string name, std::string doc, std::function<bool&(Scene&)> ref);
 // A string key; with `allowed`, one of those names (the message lists them and the nearest).
 Key text(std::string tab, std::string name, std::string doc, std::function<std::string&(Scene&)> ref,

@@ -134,3 +134,9 @@ BOOST_AUTO_TEST_CASE(a_point_failure_on_another_thread_is_the_same_solver_failur
     BOOST_TEST(parallel == serial);
   }
 }
+
+BOOST_AUTO_TEST_CASE(the_thread_count_is_checked_at_load) {
+  for (const char* bad : {"solver.threads=0", "solver.threads=257", "solver.threads=1.5"})
+    BOOST_CHECK_THROW(mpm_case("verify_elastic", {bad}), InputError);
+  BOOST_TEST(mpm_case("verify_elastic", {"solver.threads=256"}).solver.threads == 256);
+}
