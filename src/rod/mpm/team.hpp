@@ -166,9 +166,16 @@ class Team {
       if (l + 1 == T) {
         b = nb;
       } else {
-        // Up to the block whose cost crosses the target, if it lies mostly below it.
-        while (b < nb && acc + 0.5 * cost[b] < target) acc += cost[b++];
-        while (b % align != 0 && b < nb) acc += cost[b++];
+        // Whole units of `align` blocks, up to the unit whose cost crosses the target, if it lies
+        // mostly below it (a unit's cost may sit in one block: a batch group's solve in its last).
+        while (b < nb) {
+          const std::size_t e = std::min(nb, b + align);
+          double unit = 0.0;
+          for (std::size_t k = b; k < e; ++k) unit += cost[k];
+          if (!(acc + 0.5 * unit < target)) break;
+          acc += unit;
+          b = e;
+        }
       }
       L.blk_hi = b;
     }
