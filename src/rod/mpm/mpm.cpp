@@ -503,12 +503,14 @@ RodResult run_shaped(const Scene& s, FieldSink* fields) {
   RodResult res;
   res.solver = "mpm";
   res.method = name_of(s.solver.mpm_update) + "/" + name_of(s.solver.mpm_shape);
-  res.notes.push_back("mpm: traction at the loaded end applied as '" + name_of(s.solver.mpm_traction) +
-                      "'" +
-                      (s.solver.mpm_traction == MpmTraction::layers
-                           ? " over " + std::to_string(s.solver.mpm_traction_layers) + " cell layers"
-                           : std::string()) +
-                      "; strain measure '" + name_of(s.solver.mpm_strain) + "'");
+  // A velocity end moves the end nodes (kernel.hpp constrain_end): no traction mode to report.
+  const std::string end = s.loading.kind == LoadKind::velocity
+                              ? "velocity at the loaded end prescribed on the end node and beyond"
+                              : "traction at the loaded end applied as '" + name_of(s.solver.mpm_traction) + "'" +
+                                    (s.solver.mpm_traction == MpmTraction::layers
+                                         ? " over " + std::to_string(s.solver.mpm_traction_layers) + " cell layers"
+                                         : std::string());
+  res.notes.push_back("mpm: " + end + "; strain measure '" + name_of(s.solver.mpm_strain) + "'");
   return dispatch_law<Shape>(s, P, G, std::move(res), fields);
 }
 
