@@ -212,6 +212,12 @@ class Kernel {
   std::pair<std::size_t, std::size_t> chunk(int t) const noexcept { return Team::range(t, team_.in_use(), P_.size()); }
   void apply_deferred(int T) { team_.apply_deferred(T, G_.m.data(), G_.p.data(), G_.f.data()); }
 
+  // Node 0 fixed and, with a velocity end, the end nodes at `target` (m/s) on the grid velocity v.
+  void fix_ends(double* v, const EndLoad& load, double target) {
+    v[0] = 0.0;
+    if (load.velocity) constrain_end(v, target, nullptr);
+  }
+
   // v_i = p_i / m_i on lane t's nodes of [0, nn).
   void node_velocities(int t, int T, std::size_t nn, double* v) const noexcept {
     const auto [a, b] = Team::range(t, T, nn);
@@ -228,10 +234,7 @@ class Kernel {
     const bool usf = order_ == Update::usf;
     particles_to_grid(t, T, nn, usf);
     if (usf) {
-      if (t == 0) {
-        G_.v[0] = 0.0;
-        if (load.velocity) constrain_end(G_.v.data(), load.v_start, nullptr);
-      }
+      if (t == 0) fix_ends(G_.v.data(), load, load.v_start);
       sync(T);
       // USF: the stress first, from the velocities of the start of the step; then its force.
       stress_pass<false, false>(t, T, G_.v.data(), dt, law);
@@ -314,12 +317,8 @@ class Kernel {
   // re-map.
   void grid_update(int t, int T, std::size_t nn, double dt, const EndLoad& load, bool usf, bool remap, StepReport& rep) {
     if (t == 0) {
-      if (usf) {
-        apply_deferred(T);  // USF's force
-      } else {
-        G_.v[0] = 0.0;
-        if (load.velocity) constrain_end(G_.v.data(), load.v_start, nullptr);
-      }
+      if (usf) apply_deferred(T);  // USF's force
+      else fix_ends(G_.v.data(), load, load.v_start);
       ext_lo_ = ext_hi_ = 0;
       if (!load.velocity) add_traction(load.force);
     }
@@ -365,10 +364,7 @@ class Kernel {
       sync(T);
       node_velocities(t, T, nn, gv);
       sync(T);
-      if (t == 0) {
-        gv[0] = 0.0;
-        if (load.velocity) constrain_end(gv, load.v_end, nullptr);
-      }
+      if (t == 0) fix_ends(gv, load, load.v_end);
     }
     sync(T);
   }

@@ -114,13 +114,13 @@ void Kernel<Shape>::grid_to_particles(int t, double dt, bool remap) {
 
 // Strain rate sum_i g_ip v_i from the grid velocities gv, then the constitutive update, the
 // artificial viscosity and the particle's volume and half-length, on lane t of T.
-// With Corners (tracked domains, MUSL: gv is also the corners' velocity), the corners move
-// first (a pass over the corners) and each particle is re-derived from its two corners after
-// its update (move_corners() otherwise). Hg (with Corners): the hourglass corner shifts.
+// With Corners (tracked domains, MUSL: gv is also the corners' velocity), each particle's
+// corners move with gv in its block and the particle is re-derived from them after its update
+// (move_corners() otherwise). Hg (with Corners): the hourglass corner shifts.
 // The particles go in blocks of kBlock, a contiguous run of blocks per lane split by their
 // cost (team.hpp); the viscous work is summed per block (law.end_block() likewise for the law's
-// sums), then over the blocks in order. Lane 0 then calls law.finish(dt) (the law's sums, a
-// batched law's solve, the cell mix); `wait`: all lanes wait for it.
+// sums, and a batched law's solve at the end of its group), then over the blocks in order. Lane
+// 0 then calls law.finish(dt) (the law's sums, the cell mix); `wait`: all lanes wait for it.
 template <class Shape>
 template <bool Corners, bool Hg, class Law>
 void Kernel<Shape>::stress_pass(int t, int T, const double* gv, double dt, Law& law, bool wait) {
@@ -158,8 +158,7 @@ void Kernel<Shape>::stress_pass(int t, int T, const double* gv, double dt, Law& 
       x_min_ = bd.xmin;
       x_max_ = bd.xmax;
     }
-    // The law's sums, then a batched law's solve (which writes the stresses the USF force
-    // reads next).
+    // The law's sums and the cell mix (which writes the stresses the USF force reads next).
     team_.guarded(0, [&] {
       if constexpr (requires { law.finish(dt); }) law.finish(dt);
     });
@@ -229,7 +228,7 @@ void Kernel<Shape>::stress_block(int t, std::size_t blk, const double* gv, doubl
     rate_[p] = e;
     law(p, e, dt, t);
     // The stress power the shifts take (trapezoidal in the stress; a batched law updates the
-    // stress after the pass: the start stress then).
+    // stress at the end of its group: the start stress then).
     if constexpr (hg) visc -= 0.5 * (s0 + P_.sigma[p]) * P_.V[p] * dh * dt;
     P_.eps[p] += e * dt;
     if (visc_) {

@@ -25,7 +25,6 @@ struct HookeLaw {
 // Every point through the point integrator; dissipation integrated with the trapezoidal rule
 // over the steps in which the point flowed.
 struct PointLaw {
-  PointIntegrator& integ;
   const Model1D& model;
   std::vector<State1D>& state;
   std::vector<PointHint>& hint;
@@ -36,10 +35,10 @@ struct PointLaw {
   double hypoelastic = 0.0;  // J
   double E_max = 0.0;        // Pa, over the points after the step
   mpm::CellMix mix{};        // solver.mpm_cell_mix (cell_mix.hpp)
-  // Per thread of the kernel (solver.threads; lane 0 is integ): an integrator, the sums of its
-  // current block and its largest modulus. end_block() files a block's sums, finish() adds the
-  // blocks in order: the same totals for any number of threads.
-  // A cache line each: the sums are written on every inelastic call.
+  // Per thread of the kernel (solver.threads): an integrator, the sums of its current block and
+  // its largest modulus; end_block() files a block's sums, finish() adds the blocks in order:
+  // the same totals for any number of threads. A cache line each: the sums are written on every
+  // inelastic call.
   // Batched (solver.point_batch): operator() queues the point on its lane; at the end of each
   // group of kBatchBlocks blocks (512 particles) end_block() advances the group's queue in one
   // advance_batch() call of the group's own integrator (a batched solve carries its step
@@ -72,7 +71,7 @@ struct PointLaw {
     const double etr = y.eps_tr, ep = y.eps_p;
     Lane& L = lanes_[static_cast<std::size_t>(lane)];
     L.integ->advance(y, eps_dot, dt, &hint[p]);
-    record(p, eps_dot, dt, etr, ep, L.D, L.H, L.E_max);
+    record(p, eps_dot, dt, etr, ep, L);
   }
   void end_block(int lane, std::size_t b, double dt) {
     Lane& L = lanes_[static_cast<std::size_t>(lane)];
@@ -106,7 +105,7 @@ struct PointLaw {
     group_integ[group]->advance_batch(L.queue_y.data(), L.queue_rate.data(), L.queue_h.data(), L.queue_y.size(), dt,
                            &group_hint[group]);
     for (std::size_t k = 0; k < L.queue_p.size(); ++k)
-      record(L.queue_p[k], L.queue_rate[k], dt, L.queue_etr[k], L.queue_ep[k], L.D, L.H, L.E_max);
+      record(L.queue_p[k], L.queue_rate[k], dt, L.queue_etr[k], L.queue_ep[k], L);
     L.queue_p.clear();
     L.queue_y.clear();
     L.queue_h.clear();
@@ -115,9 +114,8 @@ struct PointLaw {
     L.queue_ep.clear();
   }
   double volume(std::size_t p) const { return reference_volume ? P.V0[p] : P.V[p]; }
-  // Sums into the lane's D_sum, H_sum and E_hi.
-  void record(std::size_t p, double eps_dot, double dt, double etr, double ep, double& D_sum, double& H_sum,
-              double& E_hi) {
+  // Into the lane's sums and largest modulus.
+  void record(std::size_t p, double eps_dot, double dt, double etr, double ep, Lane& L) {
     const State1D& y = state[p];
     double D = 0.0, H = 0.0;
     if (y.eps_tr != etr || y.eps_p != ep) {
@@ -125,15 +123,15 @@ struct PointLaw {
       // (the rates depend on eps_dot only through the thresholds, fixed at the nominal rate).
       const double vol = volume(p);
       model.energy_rates(y, eps_dot, D, H);
-      D_sum += 0.5 * (D_prev[p] + D) * dt * vol;
-      H_sum += 0.5 * (H_prev[p] + H) * dt * vol;
+      L.D += 0.5 * (D_prev[p] + D) * dt * vol;
+      L.H += 0.5 * (H_prev[p] + H) * dt * vol;
     }
     D_prev[p] = D;
     H_prev[p] = H;
     P.sigma[p] = y.stress;
     // The modulus depends on eps_tr only: every point's initial modulus is in E_max (all start
     // alike), so only a point whose eps_tr moved can raise it.
-    if (y.eps_tr != etr) E_hi = std::max(E_hi, model.modulus(y));
+    if (y.eps_tr != etr) L.E_max = std::max(L.E_max, model.modulus(y));
   }
 };
 

@@ -420,7 +420,7 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
   res.method += "/" + std::string(integ->name());
   std::vector<State1D> state(P.size());
   std::vector<PointHint> hint(P.size());
-  PointLaw law{*integ, model, state, hint, P, ref_vol, std::vector<double>(P.size(), 0.0),
+  PointLaw law{model, state, hint, P, ref_vol, std::vector<double>(P.size(), 0.0),
                std::vector<double>(P.size(), 0.0)};
   law.E_max = std::max(s.material.E_A, model.modulus(state[0]));
   law.mix = {s.solver.mpm_cell_mix, static_cast<std::size_t>(s.rod.particles_per_cell)};
@@ -435,6 +435,7 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
   }
   const std::size_t blocks = (P.size() + mpm::kBlock - 1) / mpm::kBlock;
   law.D_block.assign(blocks, 0.0);
+  law.H_block.assign(blocks, 0.0);
   const std::size_t groups = (blocks + PointLaw::kBatchBlocks - 1) / PointLaw::kBatchBlocks;
   law.group_hint.assign(groups, PointHint{});
   // Batched: an integrator per group of blocks (the first is integ).
@@ -443,7 +444,6 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
       if (g > 0) more_integ.push_back(make_point_integrator(s.solver.point_integrator, model, s.solver.point));
       law.group_integ.push_back(g == 0 ? integ.get() : more_integ.back().get());
     }
-  law.H_block.assign(blocks, 0.0);
   auto stored = [&] {
     double U = 0.0;
     for (std::size_t p = 0; p < P.size(); ++p) U += volume(p) * model.stored_energy(state[p]);
