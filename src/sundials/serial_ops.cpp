@@ -13,11 +13,20 @@ namespace {
 using Real = realtype;
 using Index = sunindextype;
 
+// The element-wise operations also in an AVX2 clone, chosen at load time where the CPU has it
+// (GCC's function multiversioning). Each element is computed by the same operations in the same
+// order (AVX2 without FMA; no reduction is cloned), so the results are the same bit for bit.
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+#define SMAWAVE_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define SMAWAVE_SIMD_CLONES
+#endif
+
 inline Index len(N_Vector v) noexcept { return NV_LENGTH_S(v); }
 inline Real* data(N_Vector v) noexcept { return NV_DATA_S(v); }
 
 // y += a x (a = 1 and a = -1 as SUNDIALS writes them: exact either way)
-void axpy(Real a, N_Vector x, N_Vector y) noexcept {
+SMAWAVE_SIMD_CLONES void axpy(Real a, N_Vector x, N_Vector y) noexcept {
   const Real* xd = data(x);
   Real* yd = data(y);
   const Index n = len(x);
@@ -31,7 +40,7 @@ void axpy(Real a, N_Vector x, N_Vector y) noexcept {
 }
 
 // z = a x + b y with SUNDIALS' case analysis (the same rounding in every case).
-void linear_sum(Real a, N_Vector x, Real b, N_Vector y, N_Vector z) noexcept {
+SMAWAVE_SIMD_CLONES void linear_sum(Real a, N_Vector x, Real b, N_Vector y, N_Vector z) noexcept {
   if (b == 1.0 && z == y) return axpy(a, x, y);
   if (a == 1.0 && z == x) return axpy(b, y, x);
   const Real* xd = data(x);
@@ -63,14 +72,14 @@ void linear_sum(Real a, N_Vector x, Real b, N_Vector y, N_Vector z) noexcept {
 
 // z = a x + b y, the one formula for every a and b (the MOL rod's historical form: it rounds
 // differently from SUNDIALS' only where a = +-b, a != +-1).
-void linear_sum_plain(Real a, N_Vector x, Real b, N_Vector y, N_Vector z) noexcept {
+SMAWAVE_SIMD_CLONES void linear_sum_plain(Real a, N_Vector x, Real b, N_Vector y, N_Vector z) noexcept {
   const Real* xd = data(x);
   const Real* yd = data(y);
   Real* zd = data(z);
   for (Index i = 0, n = len(x); i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
 }
 
-void scale(Real c, N_Vector x, N_Vector z) noexcept {
+SMAWAVE_SIMD_CLONES void scale(Real c, N_Vector x, N_Vector z) noexcept {
   const Index n = len(x);
   Real* zd = data(z);
   const Real* xd = data(x);
@@ -85,18 +94,18 @@ void scale(Real c, N_Vector x, N_Vector z) noexcept {
   }
 }
 
-void constant(Real c, N_Vector z) noexcept {
+SMAWAVE_SIMD_CLONES void constant(Real c, N_Vector z) noexcept {
   Real* zd = data(z);
   for (Index i = 0, n = len(z); i < n; ++i) zd[i] = c;
 }
 
-void absolute(N_Vector x, N_Vector z) noexcept {
+SMAWAVE_SIMD_CLONES void absolute(N_Vector x, N_Vector z) noexcept {
   const Real* xd = data(x);
   Real* zd = data(z);
   for (Index i = 0, n = len(x); i < n; ++i) zd[i] = xd[i] < 0.0 ? -xd[i] : xd[i];
 }
 
-void inverse(N_Vector x, N_Vector z) noexcept {
+SMAWAVE_SIMD_CLONES void inverse(N_Vector x, N_Vector z) noexcept {
   const Real* xd = data(x);
   Real* zd = data(z);
   for (Index i = 0, n = len(x); i < n; ++i) zd[i] = 1.0 / xd[i];
@@ -114,7 +123,7 @@ Real minimum(N_Vector x) noexcept {
 // operation: z = c0 X0, z = z + c1 X1, ..., as N_VScale and N_VLinearSum(c, X, 1, z, z) compute
 // them); the vectors after the first two four at a time, one pass over z per four vectors, the
 // additions in the same order, so bit-identical. z may be X[0].
-int linear_combination(int nv, Real* c, N_Vector* X, N_Vector z) noexcept {
+SMAWAVE_SIMD_CLONES int linear_combination(int nv, Real* c, N_Vector* X, N_Vector z) noexcept {
   if (nv < 1) return -1;
   if (nv == 1) {
     scale(c[0], X[0], z);
@@ -145,21 +154,21 @@ int linear_combination(int nv, Real* c, N_Vector* X, N_Vector z) noexcept {
   return 0;
 }
 
-void prod(N_Vector x, N_Vector y, N_Vector z) noexcept {
+SMAWAVE_SIMD_CLONES void prod(N_Vector x, N_Vector y, N_Vector z) noexcept {
   const Real* xd = data(x);
   const Real* yd = data(y);
   Real* zd = data(z);
   for (Index i = 0, n = len(x); i < n; ++i) zd[i] = xd[i] * yd[i];
 }
 
-void divide(N_Vector x, N_Vector y, N_Vector z) noexcept {
+SMAWAVE_SIMD_CLONES void divide(N_Vector x, N_Vector y, N_Vector z) noexcept {
   const Real* xd = data(x);
   const Real* yd = data(y);
   Real* zd = data(z);
   for (Index i = 0, n = len(x); i < n; ++i) zd[i] = xd[i] / yd[i];
 }
 
-void add_const(N_Vector x, Real b, N_Vector z) noexcept {
+SMAWAVE_SIMD_CLONES void add_const(N_Vector x, Real b, N_Vector z) noexcept {
   const Real* xd = data(x);
   Real* zd = data(z);
   for (Index i = 0, n = len(x); i < n; ++i) zd[i] = xd[i] + b;
@@ -193,7 +202,7 @@ Real wsqrsum(N_Vector x, N_Vector w) noexcept {
 
 Real wrms_norm(N_Vector x, N_Vector w) noexcept { return std::sqrt(wsqrsum(x, w) / static_cast<Real>(len(x))); }
 
-void compare(Real c, N_Vector x, N_Vector z) noexcept {
+SMAWAVE_SIMD_CLONES void compare(Real c, N_Vector x, N_Vector z) noexcept {
   const Real* xd = data(x);
   Real* zd = data(z);
   for (Index i = 0, n = len(x); i < n; ++i) zd[i] = std::abs(xd[i]) >= c ? 1.0 : 0.0;
