@@ -79,7 +79,7 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
     double* v = NV_DATA_S(y_.get());
     const double t_end = t0_ + dt;
     double t = t0_;
-    const long nls_rhs0 = nls_rhs_, nls_jac0 = nls_jac_, nls_it0 = nls_iters_;
+    const long nls_rhs0 = nls_rhs_, nls_jac0 = nls_jac_, nls_lu0 = nls_lu_, nls_it0 = nls_iters_;
     int flag = 0;
     std::fill(norms_.begin(), norms_.end(), 0.0);
     tl_block_norms = &norms_;
@@ -97,7 +97,7 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
     stats.rhs_evals += c.nfe * lm + (nls_rhs_ - nls_rhs0);
     stats.jac_evals += nls_jac_ - nls_jac0;
     stats.nonlin_iters += nls_iters_ - nls_it0;
-    stats.lin_setups += nls_jac_ - nls_jac0;
+    stats.lin_setups += nls_lu_ - nls_lu0;
     stats.error_test_fails += c.netf;
     stats.conv_fails += c.ncf;
     if (flag < 0) sundials::check(flag, family(), name_, evolve_name(), t);
@@ -215,6 +215,7 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
     eps_.assign(cap, 0.0);
     norms_.assign(cap, -1.0);
     blocks_.assign(cap, Block{});
+    saved_j_.assign(kind_ == BatchKind::bdf ? cap : 0, Jacobian6{});
     if (kind_ != BatchKind::erk) make_nls();
     if (kind_ == BatchKind::dirk) {
       ark_ = ArkMem(ARKStepCreate(nullptr, rhs, 0.0, y_.get(), ctx_.get()));
@@ -368,16 +369,26 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
     return SUN_NLS_SUCCESS;
   }
 
-  void factor(Block& blk, const double* x, double eps_dot, double gamma) {
-    Jacobian6 J;
-    model_.jacobian(State1D::unpack(x), eps_dot, J);
+  // The LU of I - gamma J for block k: J fresh at x, or (x null, BDF only) the block's last one,
+  // as SUNDIALS' linear-solver setup keeps it when only gamma changed.
+  void factor(std::size_t k, const double* x, double eps_dot, double gamma) {
+    Block& blk = blocks_[k];
+    Jacobian6 fresh;
+    const Jacobian6* J = &fresh;
+    if (x) {
+      model_.jacobian(State1D::unpack(x), eps_dot, fresh);
+      if (!saved_j_.empty()) saved_j_[k] = fresh;
+      ++nls_jac_;
+    } else {
+      J = &saved_j_[k];
+    }
     for (int i = 0; i < B; ++i)
       for (int j = 0; j < B; ++j)
-        blk.A[i * B + j] = (i == j ? 1.0 : 0.0) - gamma * J[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+        blk.A[i * B + j] = (i == j ? 1.0 : 0.0) - gamma * (*J)[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
     blk.valid = linalg::lu_factor<B>(blk.A, blk.piv);
     blk.epoch = epoch_;
     blk.gamma = gamma;
-    ++nls_jac_;
+    ++nls_lu_;
   }
 
   int block_newton(std::size_t k, const double* pred, const double* s, double ssign, const double* w,
@@ -387,35 +398,52 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
     std::copy(c, c + B, c0);
     for (int attempt = 0; attempt < 2; ++attempt) {
       bool fresh = false;
-      if (!blk.valid || blk.epoch != epoch_ || std::abs(gamma / blk.gamma - 1.0) > 0.2 || attempt > 0) {
+      // A new call (or a failed iteration) takes a fresh Jacobian. A change of gamma by more than
+      // 20 % refactors: CVODE's BDF with the call's Jacobian (as SUNDIALS' setup does; its steps
+      // grow from order 1 in every call), the DIRK with a fresh one (measured: the kept one cost
+      // it accuracy on the Fig. 10 rod, docs/perf/point.md).
+      const bool stale = !blk.valid || blk.epoch != epoch_ || attempt > 0;
+      if (stale || std::abs(gamma / blk.gamma - 1.0) > 0.2) {
         double x[B];
         for (int i = 0; i < B; ++i) x[i] = pred[i] + c[i];
-        factor(blk, x, eps_[k], gamma);
+        fresh = stale || kind_ != BatchKind::bdf;
+        factor(k, fresh ? x : nullptr, eps_[k], gamma);
         if (!blk.valid) return SUN_NLS_CONV_RECVR;
-        fresh = true;
       }
       NewtonTest test;
       bool ok = false;
-      for (int it = 0; it < max_iters; ++it) {
+      // The block's vectors in locals (the N_Vector pointers may alias as far as the compiler
+      // knows); the same arithmetic in the same order as on the vectors.
+      double cl[B], pl[B], sl[B], wl[B];
+      for (int i = 0; i < B; ++i) {
+        cl[i] = c[i];
+        pl[i] = pred[i];
+        sl[i] = ssign * s[i];
+        wl[i] = w[i];
+      }
+      int its = 0;
+      for (; its < max_iters;) {
         double x[B], d[B];
-        for (int i = 0; i < B; ++i) x[i] = pred[i] + c[i];
+        for (int i = 0; i < B; ++i) x[i] = pl[i] + cl[i];
         State1D f;
         model_.rates(State1D::unpack(x), eps_[k], f);
-        ++nls_rhs_;
-        ++nls_iters_;
-        ++last_iters;
+        ++its;
         const auto fv = f.pack();
-        for (int i = 0; i < B; ++i) d[i] = -(c[i] - gamma * fv[static_cast<std::size_t>(i)] - ssign * s[i]);
+        for (int i = 0; i < B; ++i) d[i] = -(cl[i] - gamma * fv[static_cast<std::size_t>(i)] - sl[i]);
         linalg::lu_solve<B>(blk.A, blk.piv, d);
         double del = 0.0;
         for (int i = 0; i < B; ++i) {
-          c[i] += d[i];
-          del += (d[i] * w[i]) * (d[i] * w[i]);
+          cl[i] += d[i];
+          del += (d[i] * wl[i]) * (d[i] * wl[i]);
         }
         const NewtonTest::Result r = test(std::sqrt(del / B), tol);
         if (r == NewtonTest::converged) { ok = true; break; }
         if (r == NewtonTest::diverged) break;
       }
+      nls_rhs_ += its;
+      nls_iters_ += its;
+      last_iters += its;
+      std::copy(cl, cl + B, c);
       if (ok) return SUN_NLS_SUCCESS;
       std::copy(c0, c0 + B, c);
       if (fresh) break;  // a fresh Jacobian did not help: let the integrator cut the step
@@ -438,8 +466,9 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
   std::size_t cap_ = 0, m_ = 0;
   std::vector<double> eps_, norms_;
   std::vector<Block> blocks_;
+  std::vector<Jacobian6> saved_j_;  // BDF: each block's last Jacobian
   Counters base_;
-  long nls_rhs_ = 0, nls_jac_ = 0, nls_iters_ = 0;
+  long nls_rhs_ = 0, nls_jac_ = 0, nls_lu_ = 0, nls_iters_ = 0;
   unsigned long epoch_ = 1;
   // CVODE's continuation: the last call's points, its end time, and whether it may go on.
   std::vector<State1D*> ids_;
