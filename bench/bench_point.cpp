@@ -78,19 +78,28 @@ void bench_batch(benchmark::State& st, std::string name, bool batch, int n, int 
   }
   std::vector<PointHint> hints(static_cast<std::size_t>(n));
   std::vector<PointHint*> hp;
-  std::vector<State1D*> yp;
+  // Two sets of points, taken in turn: an iteration's first call meets points the integrator has
+  // not seen in its last call (a batched solve keeps a point's Jacobian from its previous call).
+  std::vector<State1D> y2;
+  std::vector<State1D*> yp, yp2;
   y = base;
+  y2 = base;
   for (int i = 0; i < n; ++i) {
     yp.push_back(&y[static_cast<std::size_t>(i)]);
+    yp2.push_back(&y2[static_cast<std::size_t>(i)]);
     hp.push_back(&hints[static_cast<std::size_t>(i)]);
   }
   PointHint bh;
   it->advance_batch(yp.data(), rate.data(), hp.data(), yp.size(), 1e-7, &bh);  // warm the hints
   it->reset_stats();
+  bool second = true;
   for (auto _ : st) {
-    y = base;
-    for (int k = 0; k < calls; ++k) it->advance_batch(yp.data(), rate.data(), hp.data(), yp.size(), 1e-7, &bh);
-    benchmark::DoNotOptimize(y.data());
+    auto& ys = second ? y2 : y;
+    auto& ps = second ? yp2 : yp;
+    second = !second;
+    ys = base;
+    for (int k = 0; k < calls; ++k) it->advance_batch(ps.data(), rate.data(), hp.data(), ps.size(), 1e-7, &bh);
+    benchmark::DoNotOptimize(ys.data());
   }
   st.SetItemsProcessed(st.iterations() * n * calls);
   const auto& s = it->stats();
@@ -105,23 +114,30 @@ void bench_batch(benchmark::State& st, std::string name, bool batch, int n, int 
                                                              benchmark::Counter::kInvert);
 }
 
+// SMAWAVE_BENCH_ITERATIONS=<n>: a fixed iteration count (instruction counts under callgrind:
+// docs/perf/point.md).
+void fixed_iterations(benchmark::internal::Benchmark* b) {
+  if (const char* it = std::getenv("SMAWAVE_BENCH_ITERATIONS"); it && std::atoi(it) > 0) b->Iterations(std::atoi(it));
+}
+
 const int registered = [] {
   for (const auto& e : point_integrators())
     for (int n : {1, 64, 1024})
       for (bool batch : {false, true}) {
         if (batch && !e.traits.batchable) continue;
         const std::string name(e.name);
-        benchmark::RegisterBenchmark(
+        fixed_iterations(benchmark::RegisterBenchmark(
             ("batch/" + name + (batch ? "/batched/" : "/per-point/") + std::to_string(n)).c_str(),
-            bench_batch, name, batch, n, 1);
+            bench_batch, name, batch, n, 1));
       }
   // batch_seq/<integrator>/<batched|per-point>/1024: 10 consecutive calls (a stable batch).
   for (const auto& e : point_integrators())
     for (bool batch : {false, true}) {
       if (batch && !e.traits.batchable) continue;
       const std::string name(e.name);
-      benchmark::RegisterBenchmark(("batch_seq/" + name + (batch ? "/batched/" : "/per-point/") + "1024").c_str(),
-                                   bench_batch, name, batch, 1024, 10);
+      fixed_iterations(
+          benchmark::RegisterBenchmark(("batch_seq/" + name + (batch ? "/batched/" : "/per-point/") + "1024").c_str(),
+                                       bench_batch, name, batch, 1024, 10));
     }
   return 0;
 }();
