@@ -62,6 +62,18 @@ realtype block_max_wrms_masked(N_Vector x, N_Vector w, N_Vector id) {
 }
 realtype block_max_wrms(N_Vector x, N_Vector w) { return block_max_wrms_masked(x, w, nullptr); }
 
+// The LU of an n x n block (n = 0..6) with the size fixed at compile time (small_lu.hpp).
+bool factor_n(double* A, int* piv, int n) noexcept {
+  switch (n) {
+    case 0: return true;
+    case 1: return linalg::lu_factor<1>(A, piv);
+    case 2: return linalg::lu_factor<2>(A, piv);
+    case 3: return linalg::lu_factor<3>(A, piv);
+    case 4: return linalg::lu_factor<4>(A, piv);
+    case 5: return linalg::lu_factor<5>(A, piv);
+    default: return linalg::lu_factor<6>(A, piv);
+  }
+}
 class Engine final : public BatchEngine, private TaskLocalSolver {
  public:
   Engine(BatchKind kind, std::string name, const Model1D& m, const PointIntegratorOptions& o)
@@ -177,9 +189,17 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
     return (m + q - 1) / q * q;
   }
 
+  // A block's Newton matrix I - gamma J on its coupled components only: a component whose row
+  // and column of J are zero off the diagonal (transforming: eps_p, b, R; plastic: eps_tr, a)
+  // is solved alone (dinv = 1 / (1 - gamma J_ii)). The LU of the coupled n x n part does the
+  // same operations, in the same order, as the 6 x 6 LU did on them (the others only added
+  // zeros): the same results, a third of the work.
   struct Block {
-    double A[B * B];  // LU of I - gamma J
+    double A[B * B];  // LU of the coupled part, n x n
     int piv[B];
+    int n = 0;
+    int comp[B];       // its components
+    double dinv[B];    // per component: 1 / (1 - gamma J_ii) where decoupled
     double gamma = 0.0;
     bool valid = false;
     unsigned long epoch = 0;  // the solve() whose point it factored
@@ -382,13 +402,55 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
     } else {
       J = &saved_j_[k];
     }
-    for (int i = 0; i < B; ++i)
-      for (int j = 0; j < B; ++j)
-        blk.A[i * B + j] = (i == j ? 1.0 : 0.0) - gamma * (*J)[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
-    blk.valid = linalg::lu_factor<B>(blk.A, blk.piv);
+    const auto& Jm = *J;
+    bool ok = true;
+    blk.n = 0;
+    for (int i = 0; i < B; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      bool coupled = false;
+      for (int j = 0; j < B; ++j) {
+        const auto uj = static_cast<std::size_t>(j);
+        if (j != i && (Jm[ui][uj] != 0.0 || Jm[uj][ui] != 0.0)) coupled = true;
+      }
+      blk.dinv[i] = 1.0;
+      if (coupled) {
+        blk.comp[blk.n++] = i;
+      } else {
+        const double a = 1.0 - gamma * Jm[ui][ui];
+        if (!(std::abs(a) > 0.0) || !std::isfinite(a)) ok = false;
+        blk.dinv[i] = 1.0 / a;
+      }
+    }
+    const int n = blk.n;
+    for (int p = 0; p < n; ++p)
+      for (int q = 0; q < n; ++q)
+        blk.A[p * n + q] = (p == q ? 1.0 : 0.0) - gamma * Jm[static_cast<std::size_t>(blk.comp[p])][static_cast<std::size_t>(blk.comp[q])];
+    blk.valid = ok && factor_n(blk.A, blk.piv, n);
     blk.epoch = epoch_;
     blk.gamma = gamma;
     ++nls_lu_;
+  }
+
+  // d <- (I - gamma J)^-1 d for block blk: its coupled part by the n x n LU, its decoupled
+  // components by dinv (1 where coupled: those are overwritten).
+  template <int N>
+  static void solve_fixed(const Block& blk, double* d) noexcept {
+    double r[N > 0 ? N : 1];
+    for (int q = 0; q < N; ++q) r[q] = d[blk.comp[q]];
+    if constexpr (N > 0) linalg::lu_solve<N>(blk.A, blk.piv, r);
+    for (int i = 0; i < B; ++i) d[i] = d[i] * blk.dinv[i];
+    for (int q = 0; q < N; ++q) d[blk.comp[q]] = r[q];
+  }
+  static void solve_block(const Block& blk, double* d) noexcept {
+    switch (blk.n) {
+      case 0: return solve_fixed<0>(blk, d);
+      case 1: return solve_fixed<1>(blk, d);
+      case 2: return solve_fixed<2>(blk, d);
+      case 3: return solve_fixed<3>(blk, d);
+      case 4: return solve_fixed<4>(blk, d);
+      case 5: return solve_fixed<5>(blk, d);
+      default: return solve_fixed<6>(blk, d);
+    }
   }
 
   int block_newton(std::size_t k, const double* pred, const double* s, double ssign, const double* w,
@@ -430,7 +492,7 @@ class Engine final : public BatchEngine, private TaskLocalSolver {
         ++its;
         const auto fv = f.pack();
         for (int i = 0; i < B; ++i) d[i] = -(cl[i] - gamma * fv[static_cast<std::size_t>(i)] - sl[i]);
-        linalg::lu_solve<B>(blk.A, blk.piv, d);
+        solve_block(blk, d);
         double del = 0.0;
         for (int i = 0; i < B; ++i) {
           cl[i] += d[i];
