@@ -25,6 +25,7 @@
 
 #include "batch.hpp"
 #include "stage_nls.hpp"
+#include "smawave/sundials/small_dense_ls.hpp"
 #include "smawave/sundials/serial_ops.hpp"
 #include "common.hpp"
 #include "arkode_options.hpp"
@@ -390,7 +391,8 @@ class ArkodeDirk final : public SundialsBase {
     check(ARKStepSetUserData(a, this), "ARKStepSetUserData");
     check(ARKStepSVtolerances(a, opts_.rtol, atol_.get()), "ARKStepSVtolerances");
     A_ = Matrix(SUNDenseMatrix(State1D::size, State1D::size, ctx_.get()));
-    LS_ = LinSol(SUNLinSol_Dense(y_.get(), A_.get(), ctx_.get()));
+    sundials::use_small_dense_ops(A_.get());
+    LS_ = LinSol(sundials::small_dense_solver(y_.get(), A_.get(), ctx_.get()));
     if (!A_ || !LS_) throw SolverError("arkode-dirk", "SUNLinSol_Dense", -1, "SUN_ERR_MEM", 0.0);
     check(ARKStepSetLinearSolver(a, LS_.get(), A_.get()), "ARKStepSetLinearSolver");
     check(ARKStepSetJacFn(a, jac), "ARKStepSetJacFn");
@@ -517,7 +519,8 @@ class CvodeBdf final : public SundialsBase {
     check(CVodeSetUserData(c, this), "CVodeSetUserData");
     check(CVodeSVtolerances(c, opts_.rtol, atol_.get()), "CVodeSVtolerances");
     A_ = Matrix(SUNDenseMatrix(State1D::size, State1D::size, ctx_.get()));
-    LS_ = LinSol(SUNLinSol_Dense(y_.get(), A_.get(), ctx_.get()));
+    sundials::use_small_dense_ops(A_.get());
+    LS_ = LinSol(sundials::small_dense_solver(y_.get(), A_.get(), ctx_.get()));
     if (!A_ || !LS_) throw SolverError("cvode-bdf", "SUNLinSol_Dense", -1, "SUN_ERR_MEM", 0.0);
     check(CVodeSetLinearSolver(c, LS_.get(), A_.get()), "CVodeSetLinearSolver");
     check(CVodeSetJacFn(c, jac), "CVodeSetJacFn");

@@ -4,7 +4,7 @@
 # CVODES, and CVODE and CVODES export the same CVode* symbols, so the whole program links
 # CVODES, a superset of CVODE with the same API (cvode/cvode.h calls resolve to it).
 smawave_layer(sundials
-  SOURCES sundials.cpp task_local_nls.cpp serial_ops.cpp
+  SOURCES sundials.cpp task_local_nls.cpp serial_ops.cpp small_dense_ls.cpp
   DEPENDS core
   LIBS SUNDIALS::arkode_shared SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
        SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
