@@ -77,6 +77,16 @@ class PointIntegrator {
   // Algorithmic tangent d sigma(t+dt) / d eps(t+dt) of the last advance() (Pa); return-map gives
   // the consistent tangent, others may return E(n) or a finite-difference estimate.
   virtual double tangent() const noexcept = 0;
+  // The elastic trial that advance() and advance_batch() begin with, alone: true when the step
+  // is elastic (y advanced; counted as a call and an elastic skip), else y and the counts are
+  // untouched. A batching caller (the MPM rod) keeps elastic points out of its queue with it.
+  bool elastic_call(State1D& y, double eps_dot, double dt) noexcept {
+    double E = 0.0;
+    if (!model_.elastic_step(y, eps_dot, dt, E)) return false;
+    ++stats_.calls;
+    ++stats_.elastic_skips;
+    return true;
+  }
   const PointStats& stats() const noexcept { return stats_; }
   void reset_stats() noexcept { stats_ = {}; }
   const Model1D& model() const noexcept { return model_; }

@@ -64,7 +64,16 @@ struct PointLaw {
   // ~20 instructions of register saves (callgrind, Fig. 10 at 500 cells).
   [[gnu::always_inline]] void operator()(std::size_t p, double eps_dot, double dt, int lane) {
     if (batch) [[unlikely]] {
-      enqueue(lanes_[static_cast<std::size_t>(lane)], p, eps_dot);
+      // An elastic point is advanced here, by its group's integrator's elastic trial (the one
+      // advance_batch() would make), and never queued.
+      State1D& y = state[p];
+      const double etr = y.eps_tr, ep = y.eps_p;
+      Lane& L = lanes_[static_cast<std::size_t>(lane)];
+      if (group_integ[p / (kBlock * kBatchBlocks)]->elastic_call(y, eps_dot, dt)) {
+        record(p, eps_dot, dt, etr, ep, L);
+        return;
+      }
+      enqueue(L, p, eps_dot);
       return;
     }
     State1D& y = state[p];
