@@ -40,7 +40,7 @@ struct PointLaw {
   // the same totals for any number of threads. A cache line each: the sums are written on every
   // inelastic call.
   // Batched (solver.point_batch): operator() queues the point on its lane; at the end of each
-  // group of kBatchBlocks blocks (512 particles) end_block() advances the group's queue in one
+  // group of batch_blocks blocks (512 particles; cvode-bdf 256) end_block() advances the group's queue in one
   // advance_batch() call of the group's own integrator (a batched solve carries its step
   // controller's history from call to call), from the group's batch step. The kernel gives a
   // group to one lane: the same result for any number of threads.
@@ -55,11 +55,17 @@ struct PointLaw {
   std::vector<Lane> lanes_{};
   std::vector<double> D_block{}, H_block{};  // J, per block of mpm::kBlock particles
   bool batch = false;
-  static constexpr std::size_t kBatchBlocks = 4;
+  // Blocks per batch group: 4 (512 particles); cvode-bdf 2. Measured (Fig. 10; docs/perf/point.md,
+  // round 5): with groups of 256 cvode-bdf on two threads 5.50 -> 4.32 s (the inelastic points
+  // sit in a few groups, a group on one thread) at the same error on the 200-cell rod
+  // (1.8864e-4 both); arkode-dirk gained nothing there (5.57 -> 5.43 s) and its error grew
+  // (2.18e-7 -> 2.97e-7), so it keeps 512.
+  std::size_t batch_blocks = 4;
+  static std::size_t batch_blocks_for(PointMethod m) noexcept { return m == PointMethod::cvode_bdf ? 2 : 4; }
   std::vector<PointHint> group_hint{};  // the batch step of each group of blocks
   std::vector<PointIntegrator*> group_integ{};  // the integrator of each group
   // Blocks the kernel keeps on one lane (a batch group).
-  int block_group() const noexcept { return batch ? static_cast<int>(kBatchBlocks) : 1; }
+  int block_group() const noexcept { return batch ? static_cast<int>(batch_blocks) : 1; }
   // Inlined into the kernel's stress pass (the queueing is out of line): a call per point cost
   // ~20 instructions of register saves (callgrind, Fig. 10 at 500 cells).
   [[gnu::always_inline]] void operator()(std::size_t p, double eps_dot, double dt, int lane) {
@@ -69,7 +75,7 @@ struct PointLaw {
       State1D& y = state[p];
       const double etr = y.eps_tr, ep = y.eps_p;
       Lane& L = lanes_[static_cast<std::size_t>(lane)];
-      if (group_integ[p / (kBlock * kBatchBlocks)]->elastic_call(y, eps_dot, dt)) {
+      if (group_integ[p / (kBlock * batch_blocks)]->elastic_call(y, eps_dot, dt)) {
         record(p, eps_dot, dt, etr, ep, L);
         return;
       }
@@ -84,8 +90,8 @@ struct PointLaw {
   }
   void end_block(int lane, std::size_t b, double dt) {
     Lane& L = lanes_[static_cast<std::size_t>(lane)];
-    const bool group_end = (b + 1) % kBatchBlocks == 0 || b + 1 == D_block.size();
-    if (group_end && !L.queue_p.empty()) advance_queue(L, b / kBatchBlocks, dt);
+    const bool group_end = (b + 1) % batch_blocks == 0 || b + 1 == D_block.size();
+    if (group_end && !L.queue_p.empty()) advance_queue(L, b / batch_blocks, dt);
     D_block[b] = L.D;
     H_block[b] = L.H;
     L.D = L.H = 0.0;

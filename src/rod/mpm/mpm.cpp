@@ -425,7 +425,9 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
   law.E_max = std::max(s.material.E_A, model.modulus(state[0]));
   law.mix = {s.solver.mpm_cell_mix, static_cast<std::size_t>(s.rod.particles_per_cell)};
   // Batched point integration for the SUNDIALS integrators (the others gain nothing from it).
-  law.batch = s.solver.point.batch && point_integrator_entry(s.solver.point_integrator).traits.batchable;
+  const auto& entry = point_integrator_entry(s.solver.point_integrator);
+  law.batch = s.solver.point.batch && entry.traits.batchable;
+  law.batch_blocks = PointLaw::batch_blocks_for(entry.id);
   // solver.threads: an integrator per further thread.
   law.lanes_.push_back({integ.get()});
   std::vector<std::unique_ptr<PointIntegrator>> more_integ;
@@ -436,7 +438,7 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
   const std::size_t blocks = (P.size() + mpm::kBlock - 1) / mpm::kBlock;
   law.D_block.assign(blocks, 0.0);
   law.H_block.assign(blocks, 0.0);
-  const std::size_t groups = (blocks + PointLaw::kBatchBlocks - 1) / PointLaw::kBatchBlocks;
+  const std::size_t groups = (blocks + law.batch_blocks - 1) / law.batch_blocks;
   law.group_hint.assign(groups, PointHint{});
   // Batched: an integrator per group of blocks (the first is integ).
   if (law.batch)
