@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "smawave/core/registry.hpp"
@@ -188,4 +189,40 @@ BOOST_AUTO_TEST_CASE(cvode_goes_on_with_a_stable_batch_and_restarts_after_a_chan
   BOOST_TEST(it->stats().continued == calls - 1);
   it->advance_batch(yp.data(), rate.data(), hp.data(), yp.size(), 1e-7, &bh);
   BOOST_TEST(it->stats().continued == calls);
+}
+
+// A call from a fresh state restarts CVODE at order 1, and its steps (and gamma) grow every step:
+// the batched Newton refactors I - gamma J with the call's Jacobian (SUNDIALS' setup rule), so
+// one Jacobian per point and call, more factorisations than Jacobians.
+BOOST_AUTO_TEST_CASE(batched_cvode_keeps_the_calls_jacobian_when_gamma_changes) {
+  const Model1D m(preset("niti-tension"), Physics{true, true, false});
+  auto per = make_point_integrator("arkode-dirk", m, opts(1e-10, false));
+  State1D base;
+  PointHint h0;
+  for (int k = 0; k < 400; ++k) per->advance(base, 1000.0, 1e-7, &h0);  // transforming
+  const std::size_t n = 8;
+  for (const char* name : {"cvode-bdf", "arkode-dirk"}) {
+    auto it = make_point_integrator(name, m, opts(1e-6, true));
+    std::vector<State1D> y(n, base);
+    std::vector<double> rate(n);
+    std::vector<PointHint> h(n);
+    std::vector<State1D*> yp;
+    std::vector<PointHint*> hp;
+    for (std::size_t i = 0; i < n; ++i) {
+      rate[i] = 1000.0 * (1.0 + 0.02 * static_cast<double>(i));
+      yp.push_back(&y[i]);
+      hp.push_back(&h[i]);
+    }
+    PointHint bh;
+    it->advance_batch(yp.data(), rate.data(), hp.data(), n, 1e-7, &bh);
+    const PointStats s = it->stats();
+    BOOST_TEST_INFO(name);
+    if (std::string(name) == "cvode-bdf") {
+      BOOST_TEST(s.steps > static_cast<long>(n));  // more than one step: gamma changed
+      BOOST_TEST(s.jac_evals == static_cast<long>(n));  // one per point and call
+      BOOST_TEST(s.lin_setups > s.jac_evals);           // refactored with the kept one
+    } else {
+      BOOST_TEST(s.lin_setups == s.jac_evals);  // the DIRK takes a fresh one for each LU
+    }
+  }
 }
