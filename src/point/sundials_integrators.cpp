@@ -393,7 +393,7 @@ class ArkodeDirk final : public SundialsBase {
     A_ = Matrix(SUNDenseMatrix(State1D::size, State1D::size, ctx_.get()));
     sundials::use_small_dense_ops(A_.get());
     LS_ = LinSol(sundials::small_dense_solver(y_.get(), A_.get(), ctx_.get()));
-    if (!A_ || !LS_) throw SolverError("arkode-dirk", "SUNLinSol_Dense", -1, "SUN_ERR_MEM", 0.0);
+    if (!A_ || !LS_) throw SolverError("arkode-dirk", "small_dense_solver", -1, "SUN_ERR_MEM", 0.0);
     check(ARKStepSetLinearSolver(a, LS_.get(), A_.get()), "ARKStepSetLinearSolver");
     check(ARKStepSetJacFn(a, jac), "ARKStepSetJacFn");
     configure_arkstep(a, opts_, [this](int f, const char* fn) { check(f, fn); });
@@ -521,7 +521,7 @@ class CvodeBdf final : public SundialsBase {
     A_ = Matrix(SUNDenseMatrix(State1D::size, State1D::size, ctx_.get()));
     sundials::use_small_dense_ops(A_.get());
     LS_ = LinSol(sundials::small_dense_solver(y_.get(), A_.get(), ctx_.get()));
-    if (!A_ || !LS_) throw SolverError("cvode-bdf", "SUNLinSol_Dense", -1, "SUN_ERR_MEM", 0.0);
+    if (!A_ || !LS_) throw SolverError("cvode-bdf", "small_dense_solver", -1, "SUN_ERR_MEM", 0.0);
     check(CVodeSetLinearSolver(c, LS_.get(), A_.get()), "CVodeSetLinearSolver");
     check(CVodeSetJacFn(c, jac), "CVodeSetJacFn");
     if (opts_.order > 0) check(CVodeSetMaxOrd(c, std::min(opts_.order, 5)), "CVodeSetMaxOrd");

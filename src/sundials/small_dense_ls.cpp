@@ -6,7 +6,8 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <cmath>
-#include <new>
+
+#include "smawave/sundials/custom_ls.hpp"
 
 namespace smawave::sundials {
 
@@ -19,6 +20,11 @@ struct Content {
   sunindextype last_flag = 0;
 };
 Content* content(SUNLinearSolver S) noexcept { return static_cast<Content*>(S->content); }
+
+// The matrices this file serves: SUNDenseMatrix, 6 x 6.
+bool is_dense6(SUNMatrix M) noexcept {
+  return M && SUNMatGetID(M) == SUNMATRIX_DENSE && SM_ROWS_D(M) == kN && SM_COLUMNS_D(M) == kN;
+}
 
 // SUNDlsMat_denseGETRF on column-major a (column k at a + k N): 0, or k + 1 for a zero pivot in
 // column k.
@@ -109,13 +115,6 @@ int space(SUNLinearSolver, long* lrw, long* liw) {
   *liw = 2 + kN;
   return SUNLS_SUCCESS;
 }
-int free_solver(SUNLinearSolver S) {
-  if (!S) return SUNLS_SUCCESS;
-  delete content(S);
-  S->content = nullptr;
-  SUNLinSolFreeEmpty(S);
-  return SUNLS_SUCCESS;
-}
 
 // The matrix operations the integrators' linear-solver setup calls on the 6 x 6 Newton matrix
 // (SUNMatCopy, SUNMatScaleAddI, SUNMatZero; SUNMatClone keeps them on the saved Jacobian), as
@@ -126,7 +125,7 @@ int mat_zero(SUNMatrix A) {
   return SUNMAT_SUCCESS;
 }
 int mat_copy(SUNMatrix A, SUNMatrix B) {
-  if (SUNMatGetID(B) != SUNMATRIX_DENSE || SM_ROWS_D(B) != kN || SM_COLUMNS_D(B) != kN) return SUNMAT_ILL_INPUT;
+  if (!is_dense6(B)) return SUNMAT_ILL_INPUT;
   const double* a = SM_DATA_D(A);
   double* b = SM_DATA_D(B);
   for (int i = 0; i < kN * kN; ++i) b[i] = a[i];
@@ -147,7 +146,7 @@ SUNMatrix mat_clone(SUNMatrix A) {
 }  // namespace
 
 void use_small_dense_ops(SUNMatrix A) noexcept {
-  if (!A || SUNMatGetID(A) != SUNMATRIX_DENSE || SM_ROWS_D(A) != kN || SM_COLUMNS_D(A) != kN) return;
+  if (!is_dense6(A)) return;
   A->ops->zero = mat_zero;
   A->ops->copy = mat_copy;
   A->ops->scaleaddi = mat_scale_add_i;
@@ -155,16 +154,9 @@ void use_small_dense_ops(SUNMatrix A) noexcept {
 }
 
 SUNLinearSolver small_dense_solver(N_Vector y, SUNMatrix A, SUNContext ctx) {
-  if (!y || !A || SUNMatGetID(A) != SUNMATRIX_DENSE || SUNDenseMatrix_Rows(A) != kN ||
-      SUNDenseMatrix_Columns(A) != kN || N_VGetLength(y) != kN)
-    return SUNLinSol_Dense(y, A, ctx);
-  SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+  if (!y || !is_dense6(A) || N_VGetLength(y) != kN) return SUNLinSol_Dense(y, A, ctx);
+  SUNLinearSolver S = new_linear_solver<Content>(ctx);
   if (!S) return nullptr;
-  S->content = new (std::nothrow) Content{};
-  if (!S->content) {
-    SUNLinSolFreeEmpty(S);
-    return nullptr;
-  }
   S->ops->gettype = get_type;
   S->ops->getid = get_id;
   S->ops->initialize = initialize;
@@ -172,7 +164,6 @@ SUNLinearSolver small_dense_solver(N_Vector y, SUNMatrix A, SUNContext ctx) {
   S->ops->solve = solve;
   S->ops->lastflag = last_flag;
   S->ops->space = space;
-  S->ops->free = free_solver;
   return S;
 }
 

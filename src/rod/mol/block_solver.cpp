@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "smawave/core/small_lu.hpp"
+#include "smawave/sundials/custom_ls.hpp"
 
 namespace smawave::mol {
 
@@ -117,18 +118,10 @@ int ls_solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, realtype tol)
 int ls_numiters(SUNLinearSolver) { return 1; }  // one direct block sweep per solve
 sunindextype ls_lastflag(SUNLinearSolver S) { return content(S)->last_flag; }
 
-int ls_free(SUNLinearSolver S) {
-  if (!S) return SUNLS_SUCCESS;
-  delete content(S);
-  S->content = nullptr;
-  SUNLinSolFreeEmpty(S);
-  return SUNLS_SUCCESS;
-}
-
 }  // namespace
 
 SUNLinearSolver make_block_linear_solver(SUNContext ctx) {
-  SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+  SUNLinearSolver S = sundials::new_linear_solver<Content>(ctx);
   if (!S) return nullptr;
   S->ops->gettype = ls_type;
   S->ops->getid = ls_id;
@@ -140,8 +133,6 @@ SUNLinearSolver make_block_linear_solver(SUNContext ctx) {
   S->ops->solve = ls_solve;
   S->ops->numiters = ls_numiters;
   S->ops->lastflag = ls_lastflag;
-  S->ops->free = ls_free;
-  S->content = new Content;
   return S;
 }
 

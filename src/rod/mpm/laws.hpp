@@ -40,10 +40,10 @@ struct PointLaw {
   // the same totals for any number of threads. A cache line each: the sums are written on every
   // inelastic call.
   // Batched (solver.point_batch): operator() queues the point on its lane; at the end of each
-  // group of batch_blocks blocks (512 particles; cvode-bdf 256) end_block() advances the group's queue in one
-  // advance_batch() call of the group's own integrator (a batched solve carries its step
-  // controller's history from call to call), from the group's batch step. The kernel gives a
-  // group to one lane: the same result for any number of threads.
+  // group of batch_blocks blocks (512 particles; cvode-bdf 256) end_block() advances the group's
+  // queue in one advance_batch() call of the group's own integrator (a batched solve carries its
+  // step controller's history from call to call), from the group's batch step. The kernel gives
+  // a group to one lane: the same result for any number of threads.
   struct alignas(64) Lane {
     PointIntegrator* integ = nullptr;
     double D = 0.0, H = 0.0, E_max = 0.0;
@@ -69,23 +69,19 @@ struct PointLaw {
   // Inlined into the kernel's stress pass (the queueing is out of line): a call per point cost
   // ~20 instructions of register saves (callgrind, Fig. 10 at 500 cells).
   [[gnu::always_inline]] void operator()(std::size_t p, double eps_dot, double dt, int lane) {
-    if (batch) [[unlikely]] {
-      // An elastic point is advanced here, by its group's integrator's elastic trial (the one
-      // advance_batch() would make), and never queued.
-      State1D& y = state[p];
-      const double etr = y.eps_tr, ep = y.eps_p;
-      Lane& L = lanes_[static_cast<std::size_t>(lane)];
-      if (group_integ[p / (kBlock * batch_blocks)]->elastic_call(y, eps_dot, dt)) {
-        record(p, eps_dot, dt, etr, ep, L);
-        return;
-      }
-      enqueue(L, p, eps_dot);
-      return;
-    }
     State1D& y = state[p];
     const double etr = y.eps_tr, ep = y.eps_p;
     Lane& L = lanes_[static_cast<std::size_t>(lane)];
-    L.integ->advance(y, eps_dot, dt, &hint[p]);
+    if (batch) [[unlikely]] {
+      // An elastic point is advanced here, by its group's integrator's elastic trial (the one
+      // advance_batch() would make), and never queued.
+      if (!group_integ[p / (kBlock * batch_blocks)]->elastic_call(y, eps_dot, dt)) {
+        enqueue(L, p, eps_dot);
+        return;
+      }
+    } else {
+      L.integ->advance(y, eps_dot, dt, &hint[p]);
+    }
     record(p, eps_dot, dt, etr, ep, L);
   }
   void end_block(int lane, std::size_t b, double dt) {
