@@ -68,20 +68,26 @@ struct PointLaw {
   int block_group() const noexcept { return batch ? static_cast<int>(batch_blocks) : 1; }
   // Inlined into the kernel's stress pass (the queueing is out of line): a call per point cost
   // ~20 instructions of register saves (callgrind, Fig. 10 at 500 cells).
+  // The two branches repeat the point's lookups and record(): sharing them (tried) cost the
+  // per-point path 0.25 % of a return-map run's instructions (Fig. 10, 500 cells).
   [[gnu::always_inline]] void operator()(std::size_t p, double eps_dot, double dt, int lane) {
-    State1D& y = state[p];
-    const double etr = y.eps_tr, ep = y.eps_p;
-    Lane& L = lanes_[static_cast<std::size_t>(lane)];
     if (batch) [[unlikely]] {
       // An elastic point is advanced here, by its group's integrator's elastic trial (the one
       // advance_batch() would make), and never queued.
-      if (!group_integ[p / (kBlock * batch_blocks)]->elastic_call(y, eps_dot, dt)) {
-        enqueue(L, p, eps_dot);
+      State1D& y = state[p];
+      const double etr = y.eps_tr, ep = y.eps_p;
+      Lane& L = lanes_[static_cast<std::size_t>(lane)];
+      if (group_integ[p / (kBlock * batch_blocks)]->elastic_call(y, eps_dot, dt)) {
+        record(p, eps_dot, dt, etr, ep, L);
         return;
       }
-    } else {
-      L.integ->advance(y, eps_dot, dt, &hint[p]);
+      enqueue(L, p, eps_dot);
+      return;
     }
+    State1D& y = state[p];
+    const double etr = y.eps_tr, ep = y.eps_p;
+    Lane& L = lanes_[static_cast<std::size_t>(lane)];
+    L.integ->advance(y, eps_dot, dt, &hint[p]);
     record(p, eps_dot, dt, etr, ep, L);
   }
   void end_block(int lane, std::size_t b, double dt) {
