@@ -119,6 +119,9 @@ void add_mpm_keys(std::vector<Key>& k) {
                      [](double v) { return v >= 0.0 && v <= 0.75 ? std::string{} : std::string{"must be in [0, 0.75] (stable below 0.75)"}; }));
   k.push_back(number("solver", "mpm_viscosity_extrema", "-, extra linear viscosity c_E of the MPM rod, only next to a local extremum of the grid velocity (ringing)",
                      [](S& s) -> double& { return s.solver.mpm_viscosity_extrema; }, 1.0, nonnegative));
+  k.push_back(number("solver", "mpm_viscosity_martensite",
+                     "-, extra linear viscosity c_X of the MPM rod, only on the particles that did not flow in their last step",
+                     [](S& s) -> double& { return s.solver.mpm_viscosity_martensite; }, 1.0, nonnegative));
   k.push_back(number("solver", "mpm_cell_mix",
                      "-, fraction of the intra-cell difference of the MPM particles' constitutive state removed per step "
                      "(0: off, 1: one state per reference cell)",

@@ -321,8 +321,13 @@ LoadedCase load_table(toml::table root, Origins& origins, const std::vector<std:
   // solver.rtol also sets the point integrator's, unless point_rtol is given.
   if (!root.at_path("solver.point_rtol").node() && root.at_path("solver.rtol").node())
     s.solver.point.rtol = s.solver.rtol;
+  // solver.mpm_hourglass not given: the default of the scene's shape and update.
+  if (!origins.node("solver.mpm_hourglass")) s.solver.mpm_hourglass = default_hourglass(s.solver);
   if (edit) {  // typed edits: after every override, checked as the file's values are
+    const double hg = s.solver.mpm_hourglass;
+    const bool hg_default = !origins.node("solver.mpm_hourglass");
     edit(s);
+    if (hg_default && s.solver.mpm_hourglass == hg) s.solver.mpm_hourglass = default_hourglass(s.solver);
     check_keys(s, Origins{file + " (edited)", {}, {}, nullptr});
   }
   validate(s, origins);
@@ -349,6 +354,9 @@ LoadedCase load_case(const std::string& path, const std::vector<std::string>& ov
 Scene edit_scene(const Scene& base, const SceneEdit& edit, const std::string& who) {
   Scene s = base;
   edit(s);
+  // An hourglass control at the base's default follows the edited shape and update.
+  if (s.solver.mpm_hourglass == base.solver.mpm_hourglass && base.solver.mpm_hourglass == default_hourglass(base.solver))
+    s.solver.mpm_hourglass = default_hourglass(s.solver);
   const Origins origins{(base.source.empty() ? base.name : base.source) + " (" + who + ")", {}, {}, nullptr};
   check_keys(s, origins);
   validate(s, origins);

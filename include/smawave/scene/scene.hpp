@@ -74,15 +74,19 @@ struct SolverOptions {
   // the MPM momentum balance (not in the material state); 0 = off. docs/mpm.md.
   double mpm_viscosity_linear = 0.1;          // c_L
   double mpm_viscosity_quadratic = 0.0;       // c_Q
-  double mpm_viscosity_extrema = 0.5;         // c_E: extra linear viscosity next to a local extremum of the grid velocity (ringing; docs/mpm.md)
+  double mpm_viscosity_extrema = 0.5;         // c_E: extra linear viscosity next to a local extremum of the grid velocity (docs/mpm.md)
+  double mpm_viscosity_martensite = 0.5;      // c_X: extra linear viscosity on the particles of martensite at rest (ringing; docs/mpm.md)
   // Fraction a of the intra-cell difference of the constitutive state removed per step: after
   // the update the particles of one reference cell move a of the way to their volume-weighted
   // mean state (0 = off; docs/mpm.md, "Ringing behind a shock").
   double mpm_cell_mix = 0.0;
   // Hourglass control of the GIMP domains (MUSL): each inner domain corner moves by this
   // fraction of the shift that evens out the two particles' stresses beyond the local stress
-  // gradient; 0 = off. docs/mpm.md, "Odd-even mode".
-  double mpm_hourglass = 0.0;
+  // gradient; 0 = off. docs/mpm.md, "Odd-even mode". Needs GIMP and MUSL: a case that does not
+  // give it gets kDefaultHourglass with those and 0 with any other shape or update
+  // (default_hourglass(), applied by the loader).
+  static constexpr double kDefaultHourglass = 0.35;
+  double mpm_hourglass = kDefaultHourglass;
   // Threads of the MPM particle passes (P2G, G2P, the constitutive updates); the results are the
   // same for any number, bit for bit. 1 = none. docs/mpm.md, "Threads".
   int threads = 1;
@@ -111,6 +115,12 @@ struct SolverOptions {
   // come often: docs/mol.md, "split on flowing material"); 0 = the SSP step C_ssp rod.cfl dx / c_max.
   double mol_split_cfl = 0.1;
 };
+
+// The hourglass control's default for these settings: SolverOptions::kDefaultHourglass with GIMP
+// and MUSL (which it needs), 0 otherwise.
+inline double default_hourglass(const SolverOptions& o) noexcept {
+  return o.mpm_shape == MpmShape::gimp && o.mpm_update == MpmUpdate::musl ? SolverOptions::kDefaultHourglass : 0.0;
+}
 
 struct PointControl {
   PathControl control = PathControl::strain;  // what the path prescribes (point/driver.hpp)

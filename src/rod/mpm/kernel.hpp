@@ -176,12 +176,15 @@ class Kernel {
   // c_E adds a linear term only for particles whose nodes include a local extremum of the grid
   // velocity (a new extremum is ringing: a monotone front has none), so that the ringing behind
   // a shock is damped without smearing the fronts.
-  void set_viscosity(double cL, double cQ, double C, double cE = 0.0) noexcept {
+  // c_X adds a linear term only for particles of martensite at rest (the law's
+  // martensite_at_rest(p): fully transformed, not flowing; none of a law without it).
+  void set_viscosity(double cL, double cQ, double C, double cE = 0.0, double cX = 0.0) noexcept {
     cL_ = cL;
     cQ_ = cQ;
     cE_ = cE;
+    cX_ = cX;
     C_ = C;
-    visc_ = cL > 0.0 || cQ > 0.0 || cE > 0.0;
+    visc_ = cL > 0.0 || cQ > 0.0 || cE > 0.0 || cX > 0.0;
   }
   // J, work done against the artificial viscosity so far (dissipated by it).
   double viscous_work() const noexcept { return visc_work_; }
@@ -438,8 +441,9 @@ class Kernel {
   // of a cell keep different strains (the odd-even mode, docs/mpm.md). Each inner corner c (between
   // particles c - 1 and c) is shifted by hg times the displacement that would even out their
   // stresses with the stiffest modulus E = rho C^2, using the stress jump minus the local mean
-  // gradient (s_{c+1} - s_{c-2}) / 3, so that a linear stress field is left alone; the two corners
-  // next to the ends use the plain jump. The shifts enter the strain rates handed to the points
+  // gradient (s_{c+1} - s_{c-2}) / 3, so that a linear stress field is left alone, and only where
+  // the stresses zigzag (s_c - s_{c-1} of the opposite sign to both neighbouring differences);
+  // the two corners next to the ends use the plain jump. The shifts enter the strain rates handed to the points
   // (the domains and the strains stay consistent) and the stress power they take is counted as
   // dissipated with the viscosity's. The odd-even mode decays by 1 - (8/3) hg E_t / E per step.
   void corner_shifts() {
@@ -449,7 +453,13 @@ class Kernel {
     const double E = P_.m[0] * inv_V0_[0] * C_ * C_;
     for (std::size_t c = 1; c < n; ++c) {
       double jump = s[c] - s[c - 1];
-      if (c >= 2 && c + 1 < n) jump -= (s[c + 1] - s[c - 2]) / 3.0;
+      if (c >= 2 && c + 1 < n) {
+        // Only a zigzag (the jump of the opposite sign to both neighbouring jumps) is the mode:
+        // a monotone profile, e.g. a slow front, is left alone.
+        const double dl = s[c - 1] - s[c - 2], dr = s[c + 1] - s[c];
+        if (!(jump * dl < 0.0 && jump * dr < 0.0)) continue;
+        jump -= (s[c + 1] - s[c - 2]) / 3.0;
+      }
       const double k = E / (2.0 * P_.l[c - 1]) + E / (2.0 * P_.l[c]);
       shift_[c] = hg_ * jump / k;
     }
@@ -556,7 +566,7 @@ class Kernel {
   std::vector<double> block_cost_;  // ticks of each block in the last stress pass (its split)
   std::vector<double> extra_;  // fold_wall's extra node-1 mass weight per particle (has_fold)
   bool visc_ = false;
-  double cL_ = 0.0, cQ_ = 0.0, cE_ = 0.0, C_ = 0.0, visc_work_ = 0.0;
+  double cL_ = 0.0, cQ_ = 0.0, cE_ = 0.0, cX_ = 0.0, C_ = 0.0, visc_work_ = 0.0;
   std::vector<unsigned char> extremum_;  // per grid node (c_E > 0 only)
   double hg_ = 0.0;                // hourglass control (tracked domains, MUSL): fraction of the shift
   std::vector<double> shift_;      // per corner, m (hg_ > 0 only)

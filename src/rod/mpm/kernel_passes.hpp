@@ -226,6 +226,10 @@ void Kernel<Shape>::stress_block(int t, std::size_t blk, const double* gv, doubl
     }
     const double e = ref_strain_ ? dd * (P_.V[p] * inv_V0_[p]) : dd;  // measure handed on
     rate_[p] = e;
+    // c_X: on a particle of martensite at rest (after its last step: read before this step's
+    // update, so that a batched law, which updates at the end of its group, gives the same).
+    bool resting = false;
+    if constexpr (requires { law.martensite_at_rest(p); }) resting = cX_ > 0.0 && law.martensite_at_rest(p);
     law(p, e, dt, t);
     // The stress power the shifts take (trapezoidal in the stress; a batched law updates the
     // stress at the end of its group: the start stress then).
@@ -234,12 +238,15 @@ void Kernel<Shape>::stress_block(int t, std::size_t blk, const double* gv, doubl
     if (visc_) {
       // q = rho h (c_L C + c_Q h |d|) d: resists extension and compression alike (the fronts
       // of this rod are tension fronts), power q d V.
-      double cl = cL_;
-      if (cE_ > 0.0) {
+      // The extra linear term: the larger of c_E (next to an extremum) and c_X (martensite at
+      // rest), so that the stable step bounds it by max(c_E, c_X).
+      double extra = resting ? cX_ : 0.0;
+      if (cE_ > extra) {
         unsigned char any = 0;
         for (int k = 0; k < K; ++k) any |= ext[static_cast<std::size_t>(i0 + k)];
-        cl += any ? cE_ : 0.0;
+        if (any) extra = cE_;
       }
+      const double cl = cL_ + extra;
       const double qV = P_.m[p] * (cl * hC + hhQ * std::abs(d)) * d;
       P_.q[p] = qV;
       visc += qV * d * dt;

@@ -131,6 +131,10 @@ struct PointLaw {
     L.queue_ep.clear();
   }
   double volume(std::size_t p) const { return reference_volume ? P.V0[p] : P.V[p]; }
+  // Whether point p is martensite at rest: fully transformed (|eps_tr| >= eps_m) and its last
+  // update did not flow (eps_tr and eps_p kept): the particles the kernel's c_X damps.
+  std::vector<unsigned char> rest_m_{};
+  bool martensite_at_rest(std::size_t p) const noexcept { return rest_m_[p] != 0; }
   // Into the lane's sums and largest modulus.
   void record(std::size_t p, double eps_dot, double dt, double etr, double ep, Lane& L) {
     const State1D& y = state[p];
@@ -145,6 +149,7 @@ struct PointLaw {
     }
     D_prev[p] = D;
     H_prev[p] = H;
+    rest_m_[p] = y.eps_tr == etr && y.eps_p == ep && std::abs(y.eps_tr) >= model.params().eps_m;
     P.sigma[p] = y.stress;
     // The modulus depends on eps_tr only: every point's initial modulus is in E_max (all start
     // alike), so only a point whose eps_tr moved can raise it.

@@ -182,7 +182,7 @@ class MpmRun {
         kernel_(P, G, s.solver.mpm_update, s.solver.mpm_traction,
                 s.rod.length - s.solver.mpm_traction_layers * G.h, s.solver.mpm_strain == MpmStrain::reference),
         rule_{G.h, s.rod.density, s.solver.mpm_viscosity_linear, s.solver.mpm_viscosity_quadratic,
-              s.solver.mpm_viscosity_extrema, s.rod.cfl, Shape::smooth},
+              std::max(s.solver.mpm_viscosity_extrema, s.solver.mpm_viscosity_martensite), s.rod.cfl, Shape::smooth},
         T_(s.output.end_time),
         xts_(after_zero(uniform_times(xt_interval(s.output.xt_interval, T_), T_))),
         events_(event_times(s, xts_)),
@@ -198,7 +198,8 @@ class MpmRun {
     kernel_.set_pic_fraction(s.solver.mpm_pic);
     kernel_.set_hourglass(s.solver.mpm_hourglass);
     kernel_.set_threads(s.solver.threads);
-    kernel_.set_viscosity(rule_.cL, rule_.cQ, units::bar_speed(E_stiff, s.rod.density), rule_.cE);
+    kernel_.set_viscosity(rule_.cL, rule_.cQ, units::bar_speed(E_stiff, s.rod.density), s.solver.mpm_viscosity_extrema,
+                          s.solver.mpm_viscosity_martensite);
     for (double t : s.output.profile_times)
       if (t >= 0.0 && t <= T_ * (1.0 + 1e-12)) prof_t_.push_back(std::min(t, T_));
     std::sort(prof_t_.begin(), prof_t_.end());
@@ -424,6 +425,7 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
                std::vector<double>(P.size(), 0.0)};
   law.E_max = std::max(s.material.E_A, model.modulus(state[0]));
   law.mix = {s.solver.mpm_cell_mix, static_cast<std::size_t>(s.rod.particles_per_cell)};
+  law.rest_m_.assign(P.size(), 0);
   // Batched point integration for the SUNDIALS integrators (the others gain nothing from it).
   const auto& entry = point_integrator_entry(s.solver.point_integrator);
   law.batch = s.solver.point.batch && entry.traits.batchable;

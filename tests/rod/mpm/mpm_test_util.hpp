@@ -13,6 +13,10 @@
 namespace smawave::test {
 
 // cases/<case_name>.toml on the MPM rod, without figures, with the --set edits `sets`.
+// The ringing remedies of the MPM defaults switched off (the hourglass control and the martensite
+// viscosity c_X; the defaults before them): what the tests of each remedy compare with.
+inline const std::vector<std::string> kNoRemedies = {"solver.mpm_hourglass=0", "solver.mpm_viscosity_martensite=0"};
+
 inline Scene mpm_case(const std::string& case_name, std::vector<std::string> sets) {
   sets.push_back("output.plots=false");
   sets.push_back("solver.rod=\"mpm\"");

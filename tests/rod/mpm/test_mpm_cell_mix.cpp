@@ -21,10 +21,12 @@ namespace {
 
 using test::mpm_case;
 
+// The mixing alone: the defaults' own remedies (hourglass control, c_X) off.
 RodResult ringing_run(int cells, double mix) {
-  return run_mpm(mpm_case("verify_rate_independent",
-                       {"rod.cells=" + std::to_string(cells), "output.end_time_ms=0.2", "output.profile_times_ms=[0.2]",
-                        "solver.mpm_cell_mix=" + std::to_string(mix)}));
+  std::vector<std::string> sets = {"rod.cells=" + std::to_string(cells), "output.end_time_ms=0.2",
+                                   "output.profile_times_ms=[0.2]", "solver.mpm_cell_mix=" + std::to_string(mix)};
+  sets.insert(sets.end(), test::kNoRemedies.begin(), test::kNoRemedies.end());
+  return run_mpm(mpm_case("verify_rate_independent", sets));
 }
 
 }  // namespace

@@ -3,12 +3,14 @@
 // artificial viscosity"). The load (700 MPa) lies 30 MPa below the yield stress (730 MPa); the
 // MPM ringing behind the shock overshoots it and adds plastic strain that the exact solution
 // does not have. With plasticity off (the backbone up to 700 MPa unchanged) the composite runs at
-// the exact chord speed; so does it with the extrema-switched viscosity c_E.
+// the exact chord speed; so does it with the extrema-switched viscosity c_E, and with the
+// defaults (c_E, the hourglass control and the martensite viscosity c_X, which remove the ringing).
 #define BOOST_TEST_MODULE mpm_composite
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "smawave/analysis/fronts.hpp"
 #include "smawave/io/case.hpp"
@@ -31,10 +33,13 @@ double composite_speed(const std::vector<std::string>& sets) {
 
 BOOST_AUTO_TEST_CASE(composite_shock_speed_with_and_without_a_threshold_above_the_load) {
   const double exact = composite_speed({"solver.rod=\"reference\"", "solver.reference_segments=100"});
-  // c_E = 0: the central update alone (no extrema-switched viscosity).
-  const double with_p = composite_speed({"solver.rod=\"mpm\"", "rod.cells=800", "solver.mpm_viscosity_extrema=0"});
-  const double no_p = composite_speed(
-      {"solver.rod=\"mpm\"", "rod.cells=800", "physics.plasticity=false", "solver.mpm_viscosity_extrema=0"});
+  // The central update alone: no extrema-switched viscosity, no hourglass control, no c_X.
+  const std::vector<std::string> plain = {"solver.rod=\"mpm\"", "rod.cells=800", "solver.mpm_viscosity_extrema=0",
+                                          "solver.mpm_hourglass=0", "solver.mpm_viscosity_martensite=0"};
+  const double with_p = composite_speed(plain);
+  std::vector<std::string> no_p_sets = plain;
+  no_p_sets.push_back("physics.plasticity=false");
+  const double no_p = composite_speed(no_p_sets);
   BOOST_TEST_MESSAGE("composite (c_E = 0): exact " << exact << " m/s, MPM " << with_p << " (plasticity on), "
                                                    << no_p << " (plasticity off)");
   BOOST_REQUIRE(std::isfinite(exact));
@@ -42,10 +47,13 @@ BOOST_AUTO_TEST_CASE(composite_shock_speed_with_and_without_a_threshold_above_th
   BOOST_TEST(std::abs(no_p / exact - 1.0) < 0.005);
   // ... with it the ringing adds plastic strain and the shock runs slow (-1.9%, c_E = 0).
   BOOST_TEST(with_p / exact - 1.0 < -0.01);
-  // The default extrema-switched viscosity (c_E = 0.5) damps the ringing where it is, next to
+  // The extrema-switched viscosity alone (c_E = 0.5) damps the ringing where it is, next to
   // new extrema of the grid velocity, and the shock gets its exact speed back with the
-  // plasticity on.
-  const double with_ce = composite_speed({"solver.rod=\"mpm\"", "rod.cells=800"});
-  BOOST_TEST_MESSAGE("composite with the default c_E = 0.5: " << with_ce << " m/s");
+  // plasticity on; so do the defaults.
+  const double with_ce = composite_speed({"solver.rod=\"mpm\"", "rod.cells=800", "solver.mpm_hourglass=0",
+                                          "solver.mpm_viscosity_martensite=0"});
+  const double with_defaults = composite_speed({"solver.rod=\"mpm\"", "rod.cells=800"});
+  BOOST_TEST_MESSAGE("composite with c_E = 0.5 alone: " << with_ce << " m/s, with the defaults " << with_defaults);
   BOOST_TEST(std::abs(with_ce / exact - 1.0) < 0.005);
+  BOOST_TEST(std::abs(with_defaults / exact - 1.0) < 0.005);
 }

@@ -37,8 +37,11 @@ double composite_speed(const RodResult& r) {
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(hourglass_control_removes_the_odd_even_mode_behind_the_composite_shock) {
-  const RodResult plain = run_case({"solver.rod=\"mpm\"", "rod.cells=400"});
-  const RodResult hg = run_case({"solver.rod=\"mpm\"", "rod.cells=400", "solver.mpm_hourglass=0.35"});
+  // The hourglass control alone (c_X off) against neither remedy.
+  const RodResult plain = run_case({"solver.rod=\"mpm\"", "rod.cells=400", "solver.mpm_hourglass=0",
+                                    "solver.mpm_viscosity_martensite=0"});
+  const RodResult hg = run_case({"solver.rod=\"mpm\"", "rod.cells=400", "solver.mpm_hourglass=0.35",
+                                 "solver.mpm_viscosity_martensite=0"});
   const double r0 = test::composite_ringing(plain), r1 = test::composite_ringing(hg);
   BOOST_REQUIRE(std::isfinite(r0));
   BOOST_REQUIRE(std::isfinite(r1));
@@ -67,4 +70,50 @@ BOOST_AUTO_TEST_CASE(hourglass_control_needs_gimp_and_musl) {
   BOOST_CHECK_THROW(io::load_case(path, {"solver.rod=\"mpm\"", "solver.mpm_hourglass=0.3", "solver.mpm_shape=\"bspline2\""}),
                     InputError);
   BOOST_CHECK_THROW(io::load_case(path, {"solver.rod=\"mpm\"", "solver.mpm_hourglass=0.8"}), InputError);
+  // Not given: the default of the shape and update (0.35 with GIMP and MUSL, off otherwise).
+  BOOST_TEST(io::load_case(path, {"solver.rod=\"mpm\""}).scene.solver.mpm_hourglass == 0.35);
+  BOOST_TEST(io::load_case(path, {"solver.rod=\"mpm\"", "solver.mpm_update=\"usl\""}).scene.solver.mpm_hourglass == 0.0);
+  BOOST_TEST(io::load_case(path, {"solver.rod=\"mpm\"", "solver.mpm_shape=\"bspline2\""}).scene.solver.mpm_hourglass == 0.0);
+  // A typed edit of the shape takes the default of the new shape, unless it sets the control.
+  const Scene gimp = io::load_case(path, {"solver.rod=\"mpm\""}).scene;
+  BOOST_TEST(config::edit_scene(gimp, [](Scene& s) { s.solver.mpm_shape = MpmShape::linear; }, "test").solver.mpm_hourglass == 0.0);
+  BOOST_CHECK_THROW(config::edit_scene(gimp, [](Scene& s) { s.solver.mpm_shape = MpmShape::linear; s.solver.mpm_hourglass = 0.3; }, "test"),
+                    InputError);
+}
+
+BOOST_AUTO_TEST_CASE(the_defaults_leave_no_ringing_behind_the_composite_shock) {
+  // Hourglass control and the martensite viscosity c_X together (the defaults): below 2% of the
+  // jump at every resolution (docs/mpm.md, "Ringing behind a shock"; 0.1-0.6% measured from 200
+  // to 3200 cells), and the exact composite speed.
+  for (int cells : {200, 800}) {
+    const RodResult r = run_case({"solver.rod=\"mpm\"", "rod.cells=" + std::to_string(cells)});
+    const double ring = test::composite_ringing(r);
+    BOOST_REQUIRE(std::isfinite(ring));
+    BOOST_TEST_MESSAGE(cells << " cells, defaults: ringing " << 100 * ring << "%");
+    BOOST_TEST(ring < 0.02);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(martensite_viscosity_acts_on_martensite_at_rest_only) {
+  // c_X (solver.mpm_viscosity_martensite) damps only particles that are fully transformed and did
+  // not flow in their last step: an elastic scene and one whose points never saturate (bilinear soft;
+  // bilinear stiff, eps_m = 0.004, does) give the
+  // same result bit for bit with and without it; behind the composite shock it is what removes the
+  // grid-visible overshoot that the hourglass control leaves (docs/mpm.md, "Ringing behind a shock").
+  for (const char* c : {"verify_elastic", "verify_bilinear_soft"}) {
+    const Scene on = test::mpm_case(c, {"rod.cells=200"});
+    const Scene off = test::mpm_case(c, {"rod.cells=200", "solver.mpm_viscosity_martensite=0"});
+    const RodResult a = run_rod(on), b = run_rod(off);
+    BOOST_REQUIRE_EQUAL(a.gauges.size(), b.gauges.size());
+    for (std::size_t g = 0; g < a.gauges.size(); ++g) BOOST_TEST(a.gauges[g].stress == b.gauges[g].stress);
+  }
+  const double hg_only = test::composite_ringing(
+      run_case({"solver.rod=\"mpm\"", "rod.cells=800", "solver.mpm_viscosity_martensite=0"}));
+  const double both = test::composite_ringing(run_case({"solver.rod=\"mpm\"", "rod.cells=800"}));
+  BOOST_TEST_MESSAGE("800 cells: ringing " << 100 * hg_only << "% with the hourglass control alone, " << 100 * both
+                                           << "% with c_X too");
+  BOOST_TEST(both < 0.02);
+  BOOST_TEST(both < hg_only);
+  const std::string path = std::string(SMAWAVE_SOURCE_DIR) + "/cases/verify_rate_independent.toml";
+  BOOST_CHECK_THROW(io::load_case(path, {"solver.mpm_viscosity_martensite=-0.1"}), InputError);
 }

@@ -1,9 +1,9 @@
 // The stress at the loaded end of the MPM rod: the particles within one cell of x = L carry the
 // applied traction (within 2%) once the load has been held for L / (100 C_A), on a compression
 // (the elastic verification rod under -100 MPa) and a tension scene (bilinear soft, 450 MPa, a
-// transformation front leaving the end). Behind a composite shock (Fig. 15 compression) the
-// ringing in the shock's wake reaches the end: 4.1% at 2000 cells, a limit of the ringing, not of
-// the end (docs/mpm.md, "Loaded end"). The default surface traction
+// transformation front leaving the end), and behind composite shocks in both. Without the
+// defaults' ringing remedies (hourglass control, c_X) the odd-even mode in a shock's wake reaches
+// the end: 3.9-6.8% at 2000 cells (docs/mpm.md, "Loaded end"). The default surface traction
 // (the force at the rod's end, mapped with the hats) is in equilibrium with a uniform stress up to
 // the last particle; the layer traction of eq. (48) leaves a one-particle boundary layer (docs/mpm.md,
 // "Loaded end").
@@ -18,8 +18,10 @@
 #include "smawave/io/case.hpp"
 #include "smawave/rod/mpm.hpp"
 #include "smawave/scene/scene.hpp"
+#include "mpm_test_util.hpp"
 
 using namespace smawave;
+using test::kNoRemedies;
 
 namespace {
 
@@ -54,27 +56,28 @@ double end_error(const std::string& case_name, int cells, const std::vector<std:
 BOOST_AUTO_TEST_CASE(the_last_cell_carries_the_traction_in_compression_and_tension) {
   BOOST_TEST(end_error("verify_elastic", 2000, {"loading.values_MPa=[-100.0]"}) < 0.02);
   BOOST_TEST(end_error("verify_bilinear_soft", 2000) < 0.02);
-  BOOST_TEST(end_error("fig15_compression", 2000) < 0.05);
+  // Behind composite shocks: compression (Fig. 15, -1700 MPa) and tension (the rate-independent
+  // scene, 700 MPa): 1.05% and 0.87% with the defaults (docs/mpm.md, "Loaded end").
+  BOOST_TEST(end_error("fig15_compression", 2000) < 0.02);
+  BOOST_TEST(end_error("verify_rate_independent", 2000) < 0.02);
 }
 
-BOOST_AUTO_TEST_CASE(cell_mix_loaded_end_behind_composite_shocks) {
-  // solver.mpm_cell_mix = 1 (docs/mpm.md, "Ringing behind a shock"). Compression (Fig. 15,
-  // -1700 MPa, 2000 cells): 3.9% without the mixing, 1.4% with it.
-  BOOST_TEST(end_error("fig15_compression", 2000, {"solver.mpm_cell_mix=1"}) < 0.02);
-  // Tension (the rate-independent scene, 700 MPa): at 2000 cells the first ~20% of the hold is
-  // the start-up of the shock born at the end (2.6%); at 4000 cells 0.14% with the mixing and
-  // 3.55% without it (the odd-even scatter behind the shock reaches the end).
-  BOOST_TEST(end_error("verify_rate_independent", 4000, {"solver.mpm_cell_mix=1"}) < 0.02);
-  BOOST_TEST(end_error("verify_rate_independent", 4000) > 0.02);
+BOOST_AUTO_TEST_CASE(without_the_ringing_remedies_the_odd_even_mode_reaches_the_end) {
+  // Fig. 17 (compression, 500 1/s): the two particles of the last cell 6.8% off the load
+  // without the hourglass control and c_X (the odd-even mode behind the shock, docs/mpm.md);
+  // the rate-independent scene in tension at 4000 cells 3.55%.
+  BOOST_TEST(end_error("fig17_rate_500", 2000, kNoRemedies) > 0.04);
+  BOOST_TEST(end_error("fig17_rate_500", 2000) < 0.02);
+  BOOST_TEST(end_error("verify_rate_independent", 4000, kNoRemedies) > 0.02);
 }
 
-BOOST_AUTO_TEST_CASE(hourglass_control_evens_out_the_last_cell_of_a_rate_dependent_scene) {
-  // Fig. 17 (compression, 500 1/s): the two particles of the last cell are 6.8% apart from the
-  // load with the defaults (the odd-even mode, docs/mpm.md); the hourglass control evens them out.
-  const double plain = end_error("fig17_rate_500", 2000);
-  const double hg = end_error("fig17_rate_500", 2000, {"solver.mpm_hourglass=0.35"});
-  BOOST_TEST(plain > 0.04);
-  BOOST_TEST(hg < 0.02);
+BOOST_AUTO_TEST_CASE(cell_mix_evens_out_the_last_cell_too) {
+  // solver.mpm_cell_mix = 1, the other remedy of the odd-even mode (docs/mpm.md, "Cell-state
+  // mixing"), without the defaults' remedies: Fig. 15 compression 3.9% -> 1.4% at 2000 cells.
+  std::vector<std::string> mix = kNoRemedies;
+  mix.push_back("solver.mpm_cell_mix=1");
+  BOOST_TEST(end_error("fig15_compression", 2000, mix) < 0.02);
+  BOOST_TEST(end_error("fig15_compression", 2000, kNoRemedies) > 0.03);
 }
 
 BOOST_AUTO_TEST_CASE(the_layer_traction_leaves_a_boundary_layer) {
