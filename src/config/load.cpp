@@ -216,6 +216,10 @@ void validate_path_and_solvers(const Scene& s, const Origins& o, const Fail& fai
         (s.solver.mpm_shape != MpmShape::gimp || s.solver.mpm_update != MpmUpdate::musl))
       fail("solver.mpm_hourglass", s.solver.mpm_hourglass,
            "needs solver.mpm_shape = \"gimp\" and solver.mpm_update = \"musl\" (it moves the GIMP domain corners)");
+    if (s.solver.mpm_hourglass > 0.0 && s.physics.elastic())
+      fail("solver.mpm_hourglass", s.solver.mpm_hourglass,
+           "acts on the particles' inelastic histories: this scene has none (physics.transformation and "
+           "physics.plasticity are off)");
     if (s.solver.mpm_traction_layers > r.cells)
       fail("solver.mpm_traction_layers", s.solver.mpm_traction_layers,
            fmt::format("must be at most rod.cells = {}", r.cells));
@@ -322,12 +326,12 @@ LoadedCase load_table(toml::table root, Origins& origins, const std::vector<std:
   if (!root.at_path("solver.point_rtol").node() && root.at_path("solver.rtol").node())
     s.solver.point.rtol = s.solver.rtol;
   // solver.mpm_hourglass not given: the default of the scene's shape and update.
-  if (!origins.node("solver.mpm_hourglass")) s.solver.mpm_hourglass = default_hourglass(s.solver);
+  if (!origins.node("solver.mpm_hourglass")) s.solver.mpm_hourglass = default_hourglass(s.solver, s.physics);
   if (edit) {  // typed edits: after every override, checked as the file's values are
     const double hg = s.solver.mpm_hourglass;
     const bool hg_default = !origins.node("solver.mpm_hourglass");
     edit(s);
-    if (hg_default && s.solver.mpm_hourglass == hg) s.solver.mpm_hourglass = default_hourglass(s.solver);
+    if (hg_default && s.solver.mpm_hourglass == hg) s.solver.mpm_hourglass = default_hourglass(s.solver, s.physics);
     check_keys(s, Origins{file + " (edited)", {}, {}, nullptr});
   }
   validate(s, origins);
@@ -355,8 +359,8 @@ Scene edit_scene(const Scene& base, const SceneEdit& edit, const std::string& wh
   Scene s = base;
   edit(s);
   // An hourglass control at the base's default follows the edited shape and update.
-  if (s.solver.mpm_hourglass == base.solver.mpm_hourglass && base.solver.mpm_hourglass == default_hourglass(base.solver))
-    s.solver.mpm_hourglass = default_hourglass(s.solver);
+  if (s.solver.mpm_hourglass == base.solver.mpm_hourglass && base.solver.mpm_hourglass == default_hourglass(base.solver, base.physics))
+    s.solver.mpm_hourglass = default_hourglass(s.solver, s.physics);
   const Origins origins{(base.source.empty() ? base.name : base.source) + " (" + who + ")", {}, {}, nullptr};
   check_keys(s, origins);
   validate(s, origins);

@@ -117,9 +117,12 @@ struct SolverOptions {
 };
 
 // The hourglass control's default for these settings: SolverOptions::kDefaultHourglass with GIMP
-// and MUSL (which it needs), 0 otherwise.
-inline double default_hourglass(const SolverOptions& o) noexcept {
-  return o.mpm_shape == MpmShape::gimp && o.mpm_update == MpmUpdate::musl ? SolverOptions::kDefaultHourglass : 0.0;
+// and MUSL (which it needs) on a scene with an inelastic flow (the odd-even mode it removes comes
+// from the particles' different inelastic histories), 0 otherwise.
+inline double default_hourglass(const SolverOptions& o, const Physics& ph) noexcept {
+  return o.mpm_shape == MpmShape::gimp && o.mpm_update == MpmUpdate::musl && !ph.elastic()
+             ? SolverOptions::kDefaultHourglass
+             : 0.0;
 }
 
 struct PointControl {

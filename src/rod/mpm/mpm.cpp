@@ -196,7 +196,9 @@ class MpmRun {
                 field_due_.every_step() ? static_cast<std::size_t>(steps_est_) + events_.size()
                                         : field_due_.times().size() + 1) {
     kernel_.set_pic_fraction(s.solver.mpm_pic);
-    kernel_.set_hourglass(s.solver.mpm_hourglass);
+    // None on a purely elastic scene: nothing there splits neighbouring particles (the loader
+    // refuses the key there; a Scene built in code keeps the struct's default).
+    kernel_.set_hourglass(s.physics.elastic() ? 0.0 : s.solver.mpm_hourglass);
     kernel_.set_threads(s.solver.threads);
     kernel_.set_viscosity(rule_.cL, rule_.cQ, units::bar_speed(E_stiff, s.rod.density), s.solver.mpm_viscosity_extrema,
                           s.solver.mpm_viscosity_martensite);

@@ -74,6 +74,10 @@ BOOST_AUTO_TEST_CASE(hourglass_control_needs_gimp_and_musl) {
   BOOST_TEST(io::load_case(path, {"solver.rod=\"mpm\""}).scene.solver.mpm_hourglass == 0.35);
   BOOST_TEST(io::load_case(path, {"solver.rod=\"mpm\"", "solver.mpm_update=\"usl\""}).scene.solver.mpm_hourglass == 0.0);
   BOOST_TEST(io::load_case(path, {"solver.rod=\"mpm\"", "solver.mpm_shape=\"bspline2\""}).scene.solver.mpm_hourglass == 0.0);
+  // A purely elastic scene has no inelastic histories to even out: off, and refused when given.
+  const std::string elastic = std::string(SMAWAVE_SOURCE_DIR) + "/cases/verify_elastic.toml";
+  BOOST_TEST(io::load_case(elastic, {"solver.rod=\"mpm\""}).scene.solver.mpm_hourglass == 0.0);
+  BOOST_CHECK_THROW(io::load_case(elastic, {"solver.rod=\"mpm\"", "solver.mpm_hourglass=0.35"}), InputError);
   // A typed edit of the shape takes the default of the new shape, unless it sets the control.
   const Scene gimp = io::load_case(path, {"solver.rod=\"mpm\""}).scene;
   BOOST_TEST(config::edit_scene(gimp, [](Scene& s) { s.solver.mpm_shape = MpmShape::linear; }, "test").solver.mpm_hourglass == 0.0);
