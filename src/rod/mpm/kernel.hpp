@@ -442,23 +442,30 @@ class Kernel {
   // particles c - 1 and c) is shifted by hg times the displacement that would even out their
   // stresses with the stiffest modulus E = rho C^2, using the stress jump minus the local mean
   // gradient (s_{c+1} - s_{c-2}) / 3, so that a linear stress field is left alone, and only where
-  // the stresses zigzag (s_c - s_{c-1} of the opposite sign to both neighbouring differences);
-  // the two corners next to the ends use the plain jump. The shifts enter the strain rates handed to the points
-  // (the domains and the strains stay consistent) and the stress power they take is counted as
-  // dissipated with the viscosity's. The odd-even mode decays by 1 - (8/3) hg E_t / E per step.
+  // the stresses zigzag (s_c - s_{c-1} of the opposite sign to both neighbouring differences, by
+  // more than kHourglassTolerance of the largest stress: below it the suite's bilinear-soft
+  // transformation front ran 0.55 % slow, 0.48 % with it, docs/mpm.md "The defaults"); the two
+  // corners next to the ends use the plain jump. The shifts enter the strain rates handed to the
+  // points (the domains and the strains stay consistent) and the stress power they take is counted
+  // as dissipated with the viscosity's. The odd-even mode decays by 1 - (8/3) hg E_t / E per step.
+  static constexpr double kHourglassTolerance = 5e-3;
   void corner_shifts() {
     const std::size_t n = P_.size();
     shift_.assign(n + 1, 0.0);
     const double* s = P_.sigma.data();
     const double E = P_.m[0] * inv_V0_[0] * C_ * C_;
+    double smax = 0.0;
+    for (std::size_t p = 0; p < n; ++p) smax = std::max(smax, std::abs(s[p]));
+    const double tol = kHourglassTolerance * smax;
     for (std::size_t c = 1; c < n; ++c) {
       double jump = s[c] - s[c - 1];
       if (c >= 2 && c + 1 < n) {
-        // Only a zigzag (the jump of the opposite sign to both neighbouring jumps) is the mode:
-        // a monotone profile, e.g. a slow front, is left alone.
+        // Only a zigzag above the tolerance is the mode: a monotone profile (a slow front) and
+        // the small scatter within one are left alone.
         const double dl = s[c - 1] - s[c - 2], dr = s[c + 1] - s[c];
         if (!(jump * dl < 0.0 && jump * dr < 0.0)) continue;
         jump -= (s[c + 1] - s[c - 2]) / 3.0;
+        if (std::abs(jump) < tol) continue;
       }
       const double k = E / (2.0 * P_.l[c - 1]) + E / (2.0 * P_.l[c]);
       shift_[c] = hg_ * jump / k;
