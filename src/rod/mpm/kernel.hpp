@@ -176,8 +176,7 @@ class Kernel {
   // c_E adds a linear term only for particles whose nodes include a local extremum of the grid
   // velocity (a new extremum is ringing: a monotone front has none), so that the ringing behind
   // a shock is damped without smearing the fronts.
-  // c_X adds a linear term only for particles of martensite at rest (the law's
-  // martensite_at_rest(p): fully transformed, not flowing; none of a law without it).
+  // c_X: times the law's martensite_at_rest(p) in [0, 1] (none for a law without it).
   void set_viscosity(double cL, double cQ, double C, double cE = 0.0, double cX = 0.0) noexcept {
     cL_ = cL;
     cQ_ = cQ;
@@ -443,12 +442,11 @@ class Kernel {
   // stresses with the stiffest modulus E = rho C^2, using the stress jump minus the local mean
   // gradient (s_{c+1} - s_{c-2}) / 3, so that a linear stress field is left alone, and only where
   // the stresses zigzag (s_c - s_{c-1} of the opposite sign to both neighbouring differences, by
-  // more than kHourglassTolerance of the largest stress: below it the suite's bilinear-soft
-  // transformation front ran 0.55 % slow, 0.48 % with it, docs/mpm.md "The defaults"); the two
+  // more than kHourglassTolerance of the largest stress, docs/mpm.md "The defaults"); the two
   // corners next to the ends use the plain jump. The shifts enter the strain rates handed to the
   // points (the domains and the strains stay consistent) and the stress power they take is counted
   // as dissipated with the viscosity's. The odd-even mode decays by 1 - (8/3) hg E_t / E per step.
-  static constexpr double kHourglassTolerance = 5e-3;
+  static constexpr double kHourglassTolerance = 5e-3, kZigzagLimit = 4.0;
   void corner_shifts() {
     const std::size_t n = P_.size();
     shift_.assign(n + 1, 0.0);
@@ -460,12 +458,16 @@ class Kernel {
     for (std::size_t c = 1; c < n; ++c) {
       double jump = s[c] - s[c - 1];
       if (c >= 2 && c + 1 < n) {
-        // Only a zigzag above the tolerance is the mode: a monotone profile (a slow front) and
-        // the small scatter within one are left alone.
+        // Only a zigzag is the mode, continuously: its depth z (0 unless both neighbouring jumps
+        // have the opposite sign) limits the corrected jump J to kZigzagLimit z, less the tolerance
+        // (a gate made the rod's result jump with a point tolerance's change, docs/mpm.md).
         const double dl = s[c - 1] - s[c - 2], dr = s[c + 1] - s[c];
-        if (!(jump * dl < 0.0 && jump * dr < 0.0)) continue;
-        jump -= (s[c + 1] - s[c - 2]) / 3.0;
-        if (std::abs(jump) < tol) continue;
+        const double sg = jump < 0.0 ? -1.0 : 1.0;
+        const double z = std::min({std::abs(jump), std::max(0.0, -sg * dl), std::max(0.0, -sg * dr)});
+        const double J = jump - (s[c + 1] - s[c - 2]) / 3.0;
+        const double a = std::max(0.0, std::min(std::abs(J), kZigzagLimit * z) - tol);
+        if (!(a > 0.0)) continue;
+        jump = sg * a;
       }
       const double k = E / (2.0 * P_.l[c - 1]) + E / (2.0 * P_.l[c]);
       shift_[c] = hg_ * jump / k;

@@ -228,8 +228,8 @@ void Kernel<Shape>::stress_block(int t, std::size_t blk, const double* gv, doubl
     rate_[p] = e;
     // c_X: on a particle of martensite at rest (after its last step: read before this step's
     // update, so that a batched law, which updates at the end of its group, gives the same).
-    bool resting = false;
-    if constexpr (requires { law.martensite_at_rest(p); }) resting = cX_ > 0.0 && law.martensite_at_rest(p);
+    double resting = 0.0;
+    if constexpr (requires { law.martensite_at_rest(p); }) resting = cX_ > 0.0 ? law.martensite_at_rest(p) : 0.0;
     law(p, e, dt, t);
     // The stress power the shifts take (trapezoidal in the stress; a batched law updates the
     // stress at the end of its group: the start stress then).
@@ -240,7 +240,7 @@ void Kernel<Shape>::stress_block(int t, std::size_t blk, const double* gv, doubl
       // of this rod are tension fronts), power q d V.
       // The extra linear term: the larger of c_E (next to an extremum) and c_X (martensite at
       // rest), so that the stable step bounds it by max(c_E, c_X).
-      double extra = resting ? cX_ : 0.0;
+      double extra = resting * cX_;
       if (cE_ > extra) {
         unsigned char any = 0;
         for (int k = 0; k < K; ++k) any |= ext[static_cast<std::size_t>(i0 + k)];

@@ -131,10 +131,25 @@ struct PointLaw {
     L.queue_ep.clear();
   }
   double volume(std::size_t p) const { return reference_volume ? P.V0[p] : P.V[p]; }
-  // Whether point p is martensite at rest: fully transformed (|eps_tr| >= eps_m) and its last
-  // update did not flow (eps_tr and eps_p kept): the particles the kernel's c_X damps.
-  std::vector<unsigned char> rest_m_{};
-  bool martensite_at_rest(std::size_t p) const noexcept { return rest_m_[p] != 0; }
+  // How far point p is martensite at rest, in [0, 1]: the kernel's c_X is this fraction of c_X.
+  // 1 when fully transformed (|eps_tr| >= eps_m) and its last update did not flow; continuous in
+  // the state, so that a tolerance's change of a point's result changes the viscosity by as
+  // little (a flag flipped it by c_X: the Fig. 10 rod at rtol 1e-6 against 1e-10 then differed by
+  // up to 2e-3 of the largest stress; 4.5e-6 with the weight, docs/mpm.md): it falls linearly to 0 as |eps_tr| / eps_m goes
+  // from 1 to 1 - kRestSaturation and as the inelastic share of the step's strain increment,
+  // (|d eps_tr| + |d eps_p|) / |eps_dot dt|, goes from 0 to kRestFlow.
+  static constexpr double kRestSaturation = 0.01, kRestFlow = 1.0;
+  std::vector<double> rest_m_{};
+  double martensite_at_rest(std::size_t p) const noexcept { return rest_m_[p]; }
+  double rest_weight(const State1D& y, double etr, double ep, double eps_dot, double dt) const noexcept {
+    const double sat = std::clamp((std::abs(y.eps_tr) / model.params().eps_m - (1.0 - kRestSaturation)) / kRestSaturation,
+                                  0.0, 1.0);
+    if (!(sat > 0.0)) return 0.0;
+    const double flow = std::abs(y.eps_tr - etr) + std::abs(y.eps_p - ep), inc = std::abs(eps_dot) * dt;
+    if (flow == 0.0) return sat;
+    if (!(inc > 0.0)) return 0.0;
+    return sat * std::clamp(1.0 - flow / (kRestFlow * inc), 0.0, 1.0);
+  }
   // Into the lane's sums and largest modulus.
   void record(std::size_t p, double eps_dot, double dt, double etr, double ep, Lane& L) {
     const State1D& y = state[p];
@@ -149,7 +164,7 @@ struct PointLaw {
     }
     D_prev[p] = D;
     H_prev[p] = H;
-    rest_m_[p] = y.eps_tr == etr && y.eps_p == ep && std::abs(y.eps_tr) >= model.params().eps_m;
+    rest_m_[p] = rest_weight(y, etr, ep, eps_dot, dt);
     P.sigma[p] = y.stress;
     // The modulus depends on eps_tr only: every point's initial modulus is in E_max (all start
     // alike), so only a point whose eps_tr moved can raise it.

@@ -427,7 +427,7 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
                std::vector<double>(P.size(), 0.0)};
   law.E_max = std::max(s.material.E_A, model.modulus(state[0]));
   law.mix = {s.solver.mpm_cell_mix, static_cast<std::size_t>(s.rod.particles_per_cell)};
-  law.rest_m_.assign(P.size(), 0);
+  law.rest_m_.assign(P.size(), 0.0);
   // Batched point integration for the SUNDIALS integrators (the others gain nothing from it).
   const auto& entry = point_integrator_entry(s.solver.point_integrator);
   law.batch = s.solver.point.batch && entry.traits.batchable;

@@ -48,7 +48,10 @@ BOOST_AUTO_TEST_CASE(hourglass_control_removes_the_odd_even_mode_behind_the_comp
   BOOST_TEST_MESSAGE("400 cells, ringing behind the composite shock: " << 100 * r0 << "% without, " << 100 * r1
                                                                        << "% with solver.mpm_hourglass = 0.35");
   BOOST_TEST(r0 > 0.10);  // the odd-even mode (17.9% at 400 cells, docs/mpm.md)
-  BOOST_TEST(r1 < 0.02);
+  // What is left is the grid-visible overshoot at the shock top that c_X removes (2.3% at 400
+  // cells; with both, the defaults, below 2%: the_defaults_leave_no_ringing_...).
+  BOOST_TEST(r1 < 0.05);
+  BOOST_TEST(r1 < 0.25 * r0);
   // The shock keeps its exact speed, and the energy balances as well as without the control (the
   // shifts' stress power is counted as dissipated; this scene's audit is 0.86% off either way).
   auto ref = io::load_case(std::string(SMAWAVE_SOURCE_DIR) + "/cases/verify_rate_independent.toml",
