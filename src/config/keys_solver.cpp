@@ -114,13 +114,15 @@ void add_mpm_keys(std::vector<Key>& k) {
                      [](S& s) -> double& { return s.solver.mpm_viscosity_quadratic; }, 1.0, nonnegative));
   k.push_back(number("solver", "mpm_hourglass",
                      "-, hourglass control of the MPM GIMP domains (MUSL): fraction of the corner shift that evens out "
-                     "neighbouring particle stresses beyond the local gradient; 0 = off",
+                     "zigzagging neighbouring particle stresses beyond the local gradient; 0 = off (default 0.35 with "
+                     "GIMP and MUSL on a scene with an inelastic flow, else 0)",
                      [](S& s) -> double& { return s.solver.mpm_hourglass; }, 1.0,
                      [](double v) { return v >= 0.0 && v <= 0.75 ? std::string{} : std::string{"must be in [0, 0.75] (stable below 0.75)"}; }));
   k.push_back(number("solver", "mpm_viscosity_extrema", "-, extra linear viscosity c_E of the MPM rod, only next to a local extremum of the grid velocity (ringing)",
                      [](S& s) -> double& { return s.solver.mpm_viscosity_extrema; }, 1.0, nonnegative));
   k.push_back(number("solver", "mpm_viscosity_martensite",
-                     "-, extra linear viscosity c_X of the MPM rod, only on the particles that did not flow in their last step",
+                     "-, extra linear viscosity c_X of the MPM rod on the particles of martensite at rest (weighted by "
+                     "saturation and by the last step's inelastic share; ringing behind composite shocks)",
                      [](S& s) -> double& { return s.solver.mpm_viscosity_martensite; }, 1.0, nonnegative));
   k.push_back(number("solver", "mpm_cell_mix",
                      "-, fraction of the intra-cell difference of the MPM particles' constitutive state removed per step "
