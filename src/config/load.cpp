@@ -284,6 +284,12 @@ void check_keys(const Scene& s, const Origins& origins) {
   read_keys(t, scratch, loading, origins);
 }
 
+// After a typed edit: an hourglass control at its default (at_default; `before` its value) that the
+// edit left alone follows the edited shape, update and physics.
+void follow_hourglass_default(bool at_default, double before, Scene& s) {
+  if (at_default && s.solver.mpm_hourglass == before) s.solver.mpm_hourglass = default_hourglass(s.solver, s.physics);
+}
+
 LoadedCase load_table(toml::table root, Origins& origins, const std::vector<std::string>& overrides,
                       const SceneEdit& edit) {
   const std::string& file = origins.file;
@@ -325,13 +331,13 @@ LoadedCase load_table(toml::table root, Origins& origins, const std::vector<std:
   // solver.rtol also sets the point integrator's, unless point_rtol is given.
   if (!root.at_path("solver.point_rtol").node() && root.at_path("solver.rtol").node())
     s.solver.point.rtol = s.solver.rtol;
-  // solver.mpm_hourglass not given: the default of the scene's shape and update.
-  if (!origins.node("solver.mpm_hourglass")) s.solver.mpm_hourglass = default_hourglass(s.solver, s.physics);
+  // solver.mpm_hourglass not given: the default of the scene's shape, update and physics.
+  const bool hg_default = !origins.node("solver.mpm_hourglass");
+  if (hg_default) s.solver.mpm_hourglass = default_hourglass(s.solver, s.physics);
   if (edit) {  // typed edits: after every override, checked as the file's values are
     const double hg = s.solver.mpm_hourglass;
-    const bool hg_default = !origins.node("solver.mpm_hourglass");
     edit(s);
-    if (hg_default && s.solver.mpm_hourglass == hg) s.solver.mpm_hourglass = default_hourglass(s.solver, s.physics);
+    follow_hourglass_default(hg_default, hg, s);
     check_keys(s, Origins{file + " (edited)", {}, {}, nullptr});
   }
   validate(s, origins);
@@ -358,9 +364,8 @@ LoadedCase load_case(const std::string& path, const std::vector<std::string>& ov
 Scene edit_scene(const Scene& base, const SceneEdit& edit, const std::string& who) {
   Scene s = base;
   edit(s);
-  // An hourglass control at the base's default follows the edited shape and update.
-  if (s.solver.mpm_hourglass == base.solver.mpm_hourglass && base.solver.mpm_hourglass == default_hourglass(base.solver, base.physics))
-    s.solver.mpm_hourglass = default_hourglass(s.solver, s.physics);
+  follow_hourglass_default(base.solver.mpm_hourglass == default_hourglass(base.solver, base.physics),
+                           base.solver.mpm_hourglass, s);
   const Origins origins{(base.source.empty() ? base.name : base.source) + " (" + who + ")", {}, {}, nullptr};
   check_keys(s, origins);
   validate(s, origins);

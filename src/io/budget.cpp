@@ -60,7 +60,7 @@ CostEstimate rod_cost(const Scene& s) {
     double dt = 0.0;
     const double particles = solver == RodSolver::mpm ? cells * s.rod.particles_per_cell : cells;
     if (solver == RodSolver::mpm) {
-      const double a = s.solver.mpm_viscosity_linear + std::max(s.solver.mpm_viscosity_extrema, s.solver.mpm_viscosity_martensite);
+      const double a = s.solver.mpm_viscosity_linear + mpm_extra_viscosity(s.solver);
       const double stable = h / (C * (std::sqrt(1.0 + a * a) + a));
       dt = s.solver.dt > 0.0 ? s.solver.dt : s.rod.cfl * stable;
       parts.push_back({particles * kParticleBytes, "rod.cells", "the particle state"});

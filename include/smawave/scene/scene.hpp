@@ -83,7 +83,7 @@ struct SolverOptions {
   // Hourglass control of the GIMP domains (MUSL): each inner domain corner moves by this
   // fraction of the shift that evens out the two particles' stresses beyond the local stress
   // gradient; 0 = off. docs/mpm.md, "Odd-even mode". Needs GIMP and MUSL: a case that does not
-  // give it gets kDefaultHourglass with those and 0 with any other shape or update
+  // give it gets kDefaultHourglass with those on an inelastic scene and 0 otherwise
   // (default_hourglass(), applied by the loader).
   static constexpr double kDefaultHourglass = 0.35;
   double mpm_hourglass = kDefaultHourglass;
@@ -123,6 +123,12 @@ inline double default_hourglass(const SolverOptions& o, const Physics& ph) noexc
   return o.mpm_shape == MpmShape::gimp && o.mpm_update == MpmUpdate::musl && !ph.elastic()
              ? SolverOptions::kDefaultHourglass
              : 0.0;
+}
+
+// The extra linear viscosity a particle can carry: the larger of c_E and c_X (the MPM kernel
+// gives each particle one of them), what the stable step is bounded with.
+inline double mpm_extra_viscosity(const SolverOptions& o) noexcept {
+  return o.mpm_viscosity_extrema > o.mpm_viscosity_martensite ? o.mpm_viscosity_extrema : o.mpm_viscosity_martensite;
 }
 
 struct PointControl {

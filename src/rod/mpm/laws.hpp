@@ -135,10 +135,11 @@ struct PointLaw {
   // 1 when fully transformed (|eps_tr| >= eps_m) and its last update did not flow; continuous in
   // the state, so that a tolerance's change of a point's result changes the viscosity by as
   // little (a flag flipped it by c_X: the Fig. 10 rod at rtol 1e-6 against 1e-10 then differed by
-  // up to 2e-3 of the largest stress; 4.5e-6 with the weight, docs/mpm.md): it falls linearly to 0 as |eps_tr| / eps_m goes
-  // from 1 to 1 - kRestSaturation and as the inelastic share of the step's strain increment,
-  // (|d eps_tr| + |d eps_p|) / |eps_dot dt|, goes from 0 to kRestFlow (1: Fig. 15 tension's
-  // plastic wave smeared out of the suite's band, -7.4 % against MOL; 0.5: -1.5 %).
+  // up to 2e-3 of the largest stress; 6.0e-7 with the weight, docs/mpm.md "Continuity"). It falls
+  // linearly to 0 as |eps_tr| / eps_m goes from 1 to 1 - kRestSaturation and as the inelastic
+  // share of the step's strain increment, (|d eps_tr| + |d eps_p|) / |eps_dot dt|, goes from 0 to
+  // kRestFlow (1: Fig. 15 tension's plastic wave smeared out of the suite's band, -7.4 % against
+  // MOL; 0.5: -1.5 %).
   static constexpr double kRestSaturation = 0.01, kRestFlow = 0.5;
   std::vector<double> rest_m_{};
   double martensite_at_rest(std::size_t p) const noexcept { return rest_m_[p]; }

@@ -182,7 +182,7 @@ class MpmRun {
         kernel_(P, G, s.solver.mpm_update, s.solver.mpm_traction,
                 s.rod.length - s.solver.mpm_traction_layers * G.h, s.solver.mpm_strain == MpmStrain::reference),
         rule_{G.h, s.rod.density, s.solver.mpm_viscosity_linear, s.solver.mpm_viscosity_quadratic,
-              std::max(s.solver.mpm_viscosity_extrema, s.solver.mpm_viscosity_martensite), s.rod.cfl, Shape::smooth},
+              mpm_extra_viscosity(s.solver), s.rod.cfl, Shape::smooth},
         T_(s.output.end_time),
         xts_(after_zero(uniform_times(xt_interval(s.output.xt_interval, T_), T_))),
         events_(event_times(s, xts_)),
