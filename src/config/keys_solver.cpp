@@ -105,6 +105,10 @@ void add_mpm_keys(std::vector<Key>& k) {
                       [](S& s) -> int& { return s.solver.mpm_traction_layers; }, 1));
   k.push_back(choice("solver", "mpm_strain", "reference (dv/dX, small strain) | current (dv/dx, eq. 61)",
                      std::function([](S& s) -> MpmStrain& { return s.solver.mpm_strain; }), mpm_strains()));
+  k.push_back(boolean("solver", "mpm_skip_rest",
+                      "MPM: skip the particles ahead of the first wave, still at rest (the same result bit for bit; "
+                      "default true; false: every particle every step, the kernel's throughput)",
+                      [](S& s) -> bool& { return s.solver.mpm_skip_rest; }));
   k.push_back(number("solver", "mpm_pic", "-, PIC fraction of the MPM particle velocity update (0: FLIP)",
                      [](S& s) -> double& { return s.solver.mpm_pic; }, 1.0,
                      [](double v) { return v >= 0.0 && v <= 1.0 ? std::string{} : std::string{"must be in [0, 1]"}; }));

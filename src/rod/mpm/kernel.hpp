@@ -103,6 +103,12 @@ class Kernel {
     rate_.resize(n);
     inv_V0_.resize(n);
     for (std::size_t p = 0; p < n; ++p) inv_V0_[p] = 1.0 / P_.V0[p];
+    // Skipping the particles at rest needs a start at rest.
+    rest_end_ = n;
+    for (std::size_t p = 0; p < n; ++p)
+      if (P_.v[p] != 0.0 || P_.sigma[p] != 0.0 || P_.q[p] != 0.0) rest_end_ = 0;
+    start_at_rest_ = rest_end_ == n;
+    lo_ = n;
     if constexpr (has_fold) extra_.assign(n, 0.0);
     if constexpr (Shape::domains) {
       // Corner k is the left edge of particle k (k < n) and the loaded end (k = n).
@@ -138,6 +144,10 @@ class Kernel {
     return std::max<std::size_t>(j, 1);
   }
 
+  // The first particle the passes take this step (a multiple of the stress pass's group of
+  // blocks) and the lowest node any of them touches (two cells below the first one's edge).
+  void set_window();
+
   // Nodes [0, active) can carry mass this step.
   std::size_t active_nodes() const noexcept {
     return static_cast<std::size_t>(std::max(x_max_, end_position()) * G_.inv_h) + 4;
@@ -165,11 +175,33 @@ class Kernel {
     // A law's group of blocks stays on one lane (a batch).
     if constexpr (requires { law.block_group(); }) block_group_ = static_cast<std::size_t>(law.block_group());
     StepReport rep;
+    set_window();
     team_.run(T, [&](int lane, int lanes) { passes(lane, lanes, nn, dt, load, law, rep); });
     if constexpr (Shape::domains)
       if (order_ != Update::musl) move_corners(G_.v.data(), dt);
+    active_updates_ += static_cast<double>(P_.size() - lo_);
+    // The first particle that has left rest, by kRestTolerance of the largest speed so far (and
+    // of the stress rho C v it carries); it never returns below.
+    vmax_seen_ = std::max(vmax_seen_, rep.v_max);
+    const double tv = kRestTolerance * vmax_seen_, ts = tv * P_.m[0] * inv_V0_[0] * C_;
+    std::size_t p = lo_;
+    while (p < rest_end_ && std::abs(P_.v[p]) <= tv && std::abs(P_.sigma[p]) <= ts && std::abs(P_.q[p]) <= ts * P_.V[p]) ++p;
+    rest_end_ = p;
     return rep;
   }
+
+  // Particles at rest (solver.mpm_skip_rest): the run starts at rest (every particle's velocity
+  // and stress 0) and the load acts at the far end, so the particles [0, rest_end_) have never
+  // moved; a step changes nothing there (no velocity, force or strain rate: P2G, G2P and the
+  // stress pass give exact zeros and the law keeps its state), so the passes skip them, and the
+  // grid nodes only they touch, up to a margin (kRestMargin particles, far beyond the cells a step
+  // can reach: the nodes the skipped particles share with the processed ones carry no momentum or
+  // force, so their velocities are the exact zeros either way). The same result bit for bit as
+  // processing every particle (tests/rod/test_mpm_rest.cpp). Off: every particle every step.
+  // Before the first step.
+  void set_skip_rest(bool on) noexcept { rest_end_ = on && start_at_rest_ ? P_.size() : 0; }
+  // Particle updates the passes made so far (particles x steps, less the skipped ones).
+  double active_updates() const noexcept { return active_updates_; }
 
   // Artificial viscosity (von Neumann-Richtmyer with a linear term) with coefficients c_L, c_Q
   // and the bar speed C (m/s) of the stiffest phase. Off when both are 0.
@@ -211,7 +243,16 @@ class Kernel {
 
   static void sync(int T) { Team::sync(T); }
   // The particles of lane t of this step's lanes: a contiguous chunk.
-  std::pair<std::size_t, std::size_t> chunk(int t) const noexcept { return Team::range(t, team_.in_use(), P_.size()); }
+  // (The particles at rest below lo_ are skipped: set_skip_rest().)
+  std::pair<std::size_t, std::size_t> chunk(int t) const noexcept {
+    const auto [a, b] = Team::range(t, team_.in_use(), P_.size() - lo_);
+    return {lo_ + a, lo_ + b};
+  }
+  // The nodes [node_lo_, nn) of lane t of T: the grid loops' share.
+  std::pair<std::size_t, std::size_t> nodes(int t, int T, std::size_t nn) const noexcept {
+    const auto [a, b] = Team::range(t, T, nn - node_lo_);
+    return {node_lo_ + a, node_lo_ + b};
+  }
   void apply_deferred(int T) { team_.apply_deferred(T, G_.m.data(), G_.p.data(), G_.f.data()); }
 
   // Node 0 fixed and, with a velocity end, the end nodes at `target` (m/s) on the grid velocity v.
@@ -222,7 +263,7 @@ class Kernel {
 
   // v_i = p_i / m_i on lane t's nodes of [0, nn).
   void node_velocities(int t, int T, std::size_t nn, double* v) const noexcept {
-    const auto [a, b] = Team::range(t, T, nn);
+    const auto [a, b] = nodes(t, T, nn);
     const double* gm = G_.m.data();
     const double* gp = G_.p.data();
     const double m_tiny = 1e-12 * P_.m[0];
@@ -293,7 +334,7 @@ class Kernel {
   // except USF), the grid velocity.
   void particles_to_grid(int t, int T, std::size_t nn, bool usf) {
     {
-      const auto [a, b] = Team::range(t, T, nn);
+      const auto [a, b] = nodes(t, T, nn);
       std::fill(G_.m.begin() + a, G_.m.begin() + b, 0.0);
       std::fill(G_.p.begin() + a, G_.p.begin() + b, 0.0);
       std::fill(G_.f.begin() + a, G_.f.begin() + b, 0.0);
@@ -326,7 +367,7 @@ class Kernel {
     }
     sync(T);
     {
-      const auto [a, b] = Team::range(t, T, nn);
+      const auto [a, b] = nodes(t, T, nn);
       const double* gm = G_.m.data();
       const double* gf = G_.f.data();
       const double* gv = G_.v.data();
@@ -338,7 +379,7 @@ class Kernel {
     if (t == 0) end_work(dt, load, rep);
     // (The work of the end does not read p.)
     if (remap) {
-      const auto [a, b] = Team::range(t, T, nn);
+      const auto [a, b] = nodes(t, T, nn);
       std::fill(G_.p.begin() + a, G_.p.begin() + b, 0.0);
     }
     sync(T);
@@ -447,32 +488,7 @@ class Kernel {
   // points (the domains and the strains stay consistent) and the stress power they take is counted
   // as dissipated with the viscosity's. The odd-even mode decays by 1 - (8/3) hg E_t / E per step.
   static constexpr double kHourglassTolerance = 5e-3, kZigzagLimit = 4.0;
-  void corner_shifts() {
-    const std::size_t n = P_.size();
-    shift_.assign(n + 1, 0.0);
-    const double* s = P_.sigma.data();
-    const double E = P_.m[0] * inv_V0_[0] * C_ * C_;
-    double smax = 0.0;
-    for (std::size_t p = 0; p < n; ++p) smax = std::max(smax, std::abs(s[p]));
-    const double tol = kHourglassTolerance * smax;
-    for (std::size_t c = 1; c < n; ++c) {
-      double jump = s[c] - s[c - 1];
-      if (c >= 2 && c + 1 < n) {
-        // Only a zigzag is the mode, continuously: its depth z (0 unless both neighbouring jumps
-        // have the opposite sign) limits the corrected jump J to kZigzagLimit z, less the tolerance
-        // (a gate made the rod's result jump with a point tolerance's change, docs/mpm.md).
-        const double dl = s[c - 1] - s[c - 2], dr = s[c + 1] - s[c];
-        const double sg = jump < 0.0 ? -1.0 : 1.0;
-        const double z = std::min({std::abs(jump), std::max(0.0, -sg * dl), std::max(0.0, -sg * dr)});
-        const double J = jump - (s[c + 1] - s[c - 2]) / 3.0;
-        const double a = std::max(0.0, std::min(std::abs(J), kZigzagLimit * z) - tol);
-        if (!(a > 0.0)) continue;
-        jump = sg * a;
-      }
-      const double k = E / (2.0 * P_.l[c - 1]) + E / (2.0 * P_.l[c]);
-      shift_[c] = hg_ * jump / k;
-    }
-  }
+  void corner_shifts();
 
   // A corner c moved with the hat-interpolated grid velocity gv; a corner outside the grid (an
   // unstable run, caught at the next step) holds still.
@@ -492,67 +508,9 @@ class Kernel {
   // velocity, l_p with its strain rate) lets gaps and overlaps open between neighbouring domains;
   // nothing restores them and on Fig. 10 at 4000 cells they grew from 1e-3 h to detachment of the
   // loaded end within 0.15 ms (docs/mpm.md).
-  void move_corners(const double* gv, double dt) {
-    const std::size_t n = P_.size();
-    const std::size_t last = G_.size() - 2;
-    for (double& c : corner_) c = move_corner(c, gv, dt, last);
-    double xmin = 0.5 * (corner_[0] + corner_[1]), xmax = corner_[n];
-    for (std::size_t p = 0; p < n; ++p) {
-      const double a = corner_[p], b = corner_[p + 1];
-      P_.x[p] = 0.5 * (a + b);
-      P_.l[p] = 0.5 * (b - a);
-      P_.V[p] = area_ * (b - a);
-      xmin = std::min(xmin, P_.x[p]);
-      xmax = std::max(xmax, b);
-    }
-    x_min_ = xmin;
-    x_max_ = xmax;
-  }
+  void move_corners(const double* gv, double dt);
 
-  void add_traction(double F) {
-    if (F == 0.0) return;
-    if (traction_ == TractionMode::boundary_node) {
-      ext_lo_ = end_node();
-      ext_hi_ = ext_lo_ + 1;
-      ext_[0] = F;
-      G_.f[ext_lo_] += F;
-      return;
-    }
-    if constexpr (has_surface)
-    if (traction_ == TractionMode::surface) {
-      // A surface force at the current end of the rod, mapped with the shape's surface weights:
-      // consistent with the internal force, so a uniform stress equal to the traction is in
-      // equilibrium up to the last particle (no boundary layer).
-      double w[K];
-      const int i0 = Shape::surface(end_position(), G_.inv_h, w);
-      ext_lo_ = static_cast<std::size_t>(i0);
-      ext_hi_ = ext_lo_ + K;
-      for (int k = 0; k < K; ++k) {
-        ext_[static_cast<std::size_t>(k)] = F * w[k];
-        G_.f[ext_lo_ + static_cast<std::size_t>(k)] += F * w[k];
-      }
-      return;
-    }
-    // Eq. (48): the load shared by the particles of the last h cell layers (by mass), mapped
-    // with their shape functions.
-    const std::size_t n = P_.size();
-    int lo = i0_[layer_first_], hi = lo;
-    for (std::size_t p = layer_first_; p < n; ++p) {
-      lo = std::min(lo, i0_[p]);
-      hi = std::max(hi, i0_[p]);
-    }
-    ext_lo_ = static_cast<std::size_t>(lo);
-    ext_hi_ = static_cast<std::size_t>(hi) + K;
-    if (ext_hi_ - ext_lo_ > ext_.size()) ext_.resize(ext_hi_ - ext_lo_);
-    std::fill_n(ext_.begin(), ext_hi_ - ext_lo_, 0.0);
-    for (std::size_t p = layer_first_; p < n; ++p) {
-      const double fp = F * layer_share_[p];
-      const double* w = &w_[p * K];
-      const std::size_t i0 = static_cast<std::size_t>(i0_[p]);
-      for (int k = 0; k < K; ++k) ext_[i0 + k - ext_lo_] += fp * w[k];
-    }
-    for (std::size_t i = ext_lo_; i < ext_hi_; ++i) G_.f[i] += ext_[i - ext_lo_];
-  }
+  void add_traction(double F);
 
   // Velocity end: the end node and every node beyond it move with the prescribed velocity
   // (a rigid platen). With `work`, accumulates the reaction's work sum_i (m_i dv_i) v_mid,i (J;
@@ -593,6 +551,14 @@ class Kernel {
   std::size_t layer_first_ = 0;
   std::size_t ext_lo_ = 0, ext_hi_ = 0;
   std::vector<double> ext_ = std::vector<double>(8, 0.0);  // external nodal forces [lo, hi)
+  // Particles at rest (set_skip_rest()): [0, rest_end_) have never moved; the passes take
+  // [lo_, n) and the grid loops [node_lo_, nn).
+  static constexpr std::size_t kRestMargin = 64;
+  static constexpr double kRestTolerance = 1e-30;
+  double vmax_seen_ = 0.0;
+  bool start_at_rest_ = true;
+  std::size_t rest_end_ = 0, lo_ = 0, node_lo_ = 0;
+  double active_updates_ = 0.0;
 };
 
 }  // namespace smawave::mpm

@@ -1,6 +1,7 @@
 #pragma once
-// The particle passes of the MPM kernel (kernel.hpp): G2P and the stress pass, on the lanes of
-// a step (team.hpp). Included by kernel.hpp only.
+// The passes of the MPM kernel (kernel.hpp): P2G, G2P and the stress pass on the lanes of a step
+// (team.hpp), the hourglass shifts, the corners' motion, the traction and the window of particles
+// not at rest. Included by kernel.hpp only.
 
 namespace smawave::mpm {
 
@@ -133,7 +134,7 @@ void Kernel<Shape>::stress_pass(int t, int T, const double* gv, double dt, Law& 
   }
   team_.guarded(t, [&] {
     if (T == 1) {
-      for (std::size_t blk = 0; blk < nb; ++blk) stress_block<Corners, Hg>(t, blk, gv, dt, law, bd);
+      for (std::size_t blk = lo_ / kBlock; blk < nb; ++blk) stress_block<Corners, Hg>(t, blk, gv, dt, law, bd);
       return;
     }
     const Lane& L = team_.lane(t);
@@ -175,10 +176,12 @@ void Kernel<Shape>::stress_prepare(int t, int T, const double* gv, double /*dt*/
   if (t == 0) {
     if (cE_ > 0.0) extremum_.resize(nn);
     if constexpr (Corners && Hg) corner_shifts();
-    if constexpr (Corners) newc_.resize(n + 1);
+    // (A copy at first: the corners below lo_ never move, in either buffer.)
+    if constexpr (Corners)
+      if (newc_.size() != n + 1) newc_ = corner_;
     block_visc_.resize(nb);
     if (block_cost_.size() != nb) block_cost_.assign(nb, 1.0);
-    team_.split_blocks(T, block_cost_, block_group_);
+    team_.split_blocks(T, block_cost_, block_group_, lo_ / kBlock);
   }
   if (cE_ > 0.0) mark_extrema(t, T, gv, nn);
   sync(T);
@@ -275,7 +278,7 @@ void Kernel<Shape>::stress_block(int t, std::size_t blk, const double* gv, doubl
 // round-off of the largest velocity jump (lane 0 has sized extremum_ before).
 template <class Shape>
 void Kernel<Shape>::mark_extrema(int t, int T, const double* gv, std::size_t nn) {
-  const auto [a, b] = Team::range(t, T, nn);
+  const auto [a, b] = nodes(t, T, nn);
   double dmax = 0.0;
   for (std::size_t i = std::max<std::size_t>(a, 1); i < b; ++i) dmax = std::max(dmax, std::abs(gv[i] - gv[i - 1]));
   team_.lane(t).dmax = dmax;
@@ -289,6 +292,124 @@ void Kernel<Shape>::mark_extrema(int t, int T, const double* gv, std::size_t nn)
   if (t == 0) {
     extremum_[0] = 0;
     extremum_[nn - 1] = 0;
+  }
+}
+
+template <class Shape>
+void Kernel<Shape>::corner_shifts() {
+  const std::size_t n = P_.size();
+  // (Below lo_ every stress is 0 and every shift stays 0.)
+  shift_.resize(n + 1);
+  std::fill(shift_.begin() + static_cast<std::ptrdiff_t>(lo_), shift_.end(), 0.0);
+  const double* s = P_.sigma.data();
+  const double E = P_.m[0] * inv_V0_[0] * C_ * C_;
+  double smax = 0.0;
+  for (std::size_t p = lo_; p < n; ++p) smax = std::max(smax, std::abs(s[p]));
+  const double tol = kHourglassTolerance * smax;
+  for (std::size_t c = std::max<std::size_t>(1, lo_); c < n; ++c) {
+    double jump = s[c] - s[c - 1];
+    if (c >= 2 && c + 1 < n) {
+      // Only a zigzag is the mode, continuously: its depth z (0 unless both neighbouring jumps
+      // have the opposite sign) limits the corrected jump J to kZigzagLimit z, less the tolerance
+      // (a gate made the rod's result jump with a point tolerance's change, docs/mpm.md).
+      const double dl = s[c - 1] - s[c - 2], dr = s[c + 1] - s[c];
+      const double sg = jump < 0.0 ? -1.0 : 1.0;
+      const double z = std::min({std::abs(jump), std::max(0.0, -sg * dl), std::max(0.0, -sg * dr)});
+      const double J = jump - (s[c + 1] - s[c - 2]) / 3.0;
+      const double a = std::max(0.0, std::min(std::abs(J), kZigzagLimit * z) - tol);
+      if (!(a > 0.0)) continue;
+      jump = sg * a;
+    }
+    const double k = E / (2.0 * P_.l[c - 1]) + E / (2.0 * P_.l[c]);
+    shift_[c] = hg_ * jump / k;
+  }
+}
+
+template <class Shape>
+void Kernel<Shape>::move_corners(const double* gv, double dt) {
+  const std::size_t n = P_.size();
+  const std::size_t last = G_.size() - 2;
+  for (std::size_t c = lo_; c <= n; ++c) corner_[c] = move_corner(corner_[c], gv, dt, last);
+  double xmin = 0.5 * (corner_[0] + corner_[1]), xmax = corner_[n];
+  for (std::size_t p = lo_; p < n; ++p) {
+    const double a = corner_[p], b = corner_[p + 1];
+    P_.x[p] = 0.5 * (a + b);
+    P_.l[p] = 0.5 * (b - a);
+    P_.V[p] = area_ * (b - a);
+    xmin = std::min(xmin, P_.x[p]);
+    xmax = std::max(xmax, b);
+  }
+  x_min_ = xmin;
+  x_max_ = xmax;
+}
+
+template <class Shape>
+void Kernel<Shape>::add_traction(double F) {
+  if (F == 0.0) return;
+  if (traction_ == TractionMode::boundary_node) {
+    ext_lo_ = end_node();
+    ext_hi_ = ext_lo_ + 1;
+    ext_[0] = F;
+    G_.f[ext_lo_] += F;
+    return;
+  }
+  if constexpr (has_surface)
+  if (traction_ == TractionMode::surface) {
+    // A surface force at the current end of the rod, mapped with the shape's surface weights:
+    // consistent with the internal force, so a uniform stress equal to the traction is in
+    // equilibrium up to the last particle (no boundary layer).
+    double w[K];
+    const int i0 = Shape::surface(end_position(), G_.inv_h, w);
+    ext_lo_ = static_cast<std::size_t>(i0);
+    ext_hi_ = ext_lo_ + K;
+    for (int k = 0; k < K; ++k) {
+      ext_[static_cast<std::size_t>(k)] = F * w[k];
+      G_.f[ext_lo_ + static_cast<std::size_t>(k)] += F * w[k];
+    }
+    return;
+  }
+  // Eq. (48): the load shared by the particles of the last h cell layers (by mass), mapped
+  // with their shape functions.
+  const std::size_t n = P_.size();
+  int lo = i0_[layer_first_], hi = lo;
+  for (std::size_t p = layer_first_; p < n; ++p) {
+    lo = std::min(lo, i0_[p]);
+    hi = std::max(hi, i0_[p]);
+  }
+  ext_lo_ = static_cast<std::size_t>(lo);
+  ext_hi_ = static_cast<std::size_t>(hi) + K;
+  if (ext_hi_ - ext_lo_ > ext_.size()) ext_.resize(ext_hi_ - ext_lo_);
+  std::fill_n(ext_.begin(), ext_hi_ - ext_lo_, 0.0);
+  for (std::size_t p = layer_first_; p < n; ++p) {
+    const double fp = F * layer_share_[p];
+    const double* w = &w_[p * K];
+    const std::size_t i0 = static_cast<std::size_t>(i0_[p]);
+    for (int k = 0; k < K; ++k) ext_[i0 + k - ext_lo_] += fp * w[k];
+  }
+  for (std::size_t i = ext_lo_; i < ext_hi_; ++i) G_.f[i] += ext_[i - ext_lo_];
+}
+
+template <class Shape>
+void Kernel<Shape>::set_window() {
+  const std::size_t n = P_.size();
+  const std::size_t unit = kBlock * std::max<std::size_t>(1, block_group_);
+  std::size_t lo = rest_end_ > kRestMargin ? rest_end_ - kRestMargin : 0;
+  if (!layer_share_.empty()) lo = std::min(lo, layer_first_);
+  lo = std::min(lo / unit * unit, n);
+  // Particles that join: their centres and extents re-derived from their (unmoved) corners, as
+  // every stress pass before would have (the same value each time).
+  if constexpr (Shape::domains)
+    for (std::size_t q = lo; q < lo_; ++q) {
+      const double a = corner_[q], b = corner_[q + 1];
+      P_.x[q] = 0.5 * (a + b);
+      P_.l[q] = 0.5 * (b - a);
+      P_.V[q] = area_ * (b - a);
+    }
+  lo_ = lo;
+  node_lo_ = 0;
+  if (lo_ > 0) {
+    const double e = (P_.x[lo_] - P_.l[lo_]) * G_.inv_h;
+    node_lo_ = e > 2.0 ? static_cast<std::size_t>(e) - 2 : 0;
   }
 }
 

@@ -196,6 +196,7 @@ class MpmRun {
                 field_due_.every_step() ? static_cast<std::size_t>(steps_est_) + events_.size()
                                         : field_due_.times().size() + 1) {
     kernel_.set_pic_fraction(s.solver.mpm_pic);
+    kernel_.set_skip_rest(s.solver.mpm_skip_rest);
     // None on a purely elastic scene: nothing there splits neighbouring particles (the loader
     // refuses the key there; a Scene built in code keeps the struct's default).
     kernel_.set_hourglass(s.physics.elastic() ? 0.0 : s.solver.mpm_hourglass);
@@ -368,6 +369,8 @@ class MpmRun {
     st["cells"] = s_.rod.cells;
     st["particle_updates"] = np * static_cast<double>(steps_);
     st["particle_updates_per_s"] = cpu > 0.0 ? np * static_cast<double>(steps_) / cpu : 0.0;
+    // The updates the passes made (the particles at rest skipped, solver.mpm_skip_rest).
+    st["particle_updates_active"] = kernel_.active_updates();
     st["grid_nodes"] = static_cast<double>(G_.size());
     st["end_position_m"] = kernel_.end_position();
     st["viscous_dissipated_J_per_m2"] = kernel_.viscous_work();

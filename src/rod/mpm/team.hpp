@@ -150,14 +150,15 @@ class Team {
     }
   }
 
-  // Lane 0, before a stress pass on T lanes: contiguous runs of the blocks of equal cost (the
-  // smoothed ticks per block of the last passes), each starting at a multiple of `align` blocks.
-  void split_blocks(int T, const std::vector<double>& cost, std::size_t align = 1) {
+  // Lane 0, before a stress pass on T lanes: contiguous runs of the blocks [first, end) of equal
+  // cost (the smoothed ticks per block of the last passes), each starting at a multiple of
+  // `align` blocks (first is one).
+  void split_blocks(int T, const std::vector<double>& cost, std::size_t align = 1, std::size_t first = 0) {
     if (T == 1) return;
     const std::size_t nb = cost.size();
     double total = 0.0;
-    for (double c : cost) total += c;
-    std::size_t b = 0;
+    for (std::size_t k = first; k < nb; ++k) total += cost[k];
+    std::size_t b = first;
     double acc = 0.0;
     for (int l = 0; l < T; ++l) {
       Lane& L = lane(l);

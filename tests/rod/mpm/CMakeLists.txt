@@ -5,3 +5,4 @@ smawave_add_test(test_mpm_loaded_end SOURCES test_mpm_loaded_end.cpp LABELS veri
 smawave_add_test(test_mpm_cell_mix SOURCES test_mpm_cell_mix.cpp LABELS verification LIBS smawave_io)
 smawave_add_test(test_mpm_hourglass SOURCES test_mpm_hourglass.cpp LABELS verification LIBS smawave_io)
 smawave_add_test(test_mpm_threads SOURCES test_mpm_threads.cpp LABELS verification LIBS smawave_io)
+smawave_add_test(test_mpm_rest SOURCES test_mpm_rest.cpp LABELS verification LIBS smawave_io)

@@ -121,7 +121,8 @@ BOOST_AUTO_TEST_CASE(every_point_integrator) {
                             << r.stats.at("point_elastic_skips") << ", rhs evals "
                             << r.stats.at("point_rhs_evals") << ", cpu " << r.stats.at("cpu_s"));
     BOOST_TEST(r.method == std::string("musl/gimp/") + name);
-    BOOST_TEST(r.stats.at("point_calls") == r.stats.at("particle_updates"));
+    // One call per update made (the particles still at rest are skipped, solver.mpm_skip_rest).
+    BOOST_TEST(r.stats.at("point_calls") == r.stats.at("particle_updates_active"));
     BOOST_TEST(r.stats.at("point_elastic_skips") > 0.2 * r.stats.at("point_calls"));
     BOOST_TEST(std::abs(e.balance_error) < 0.02);
     // semi-implicit (eq. 46, one fixed-point pass per step) transforms less here: W is 12%
