@@ -41,12 +41,15 @@ Scene fig10(int cells, const std::string& integrator) {
       .scene;
 }
 
-// updates_per_s: per CPU second of all the run's threads; updates_per_wall_s: per wall second.
-void report(benchmark::State& st, const RodResult& r, double& updates, double& cpu, double& wall) {
+// updates_per_s: particles x steps per CPU second of all the run's threads; updates_per_wall_s: per
+// wall second; active_updates_per_s: the updates made (the particles at rest skipped) per CPU second.
+void report(benchmark::State& st, const RodResult& r, double& updates, double& active, double& cpu, double& wall) {
   updates += r.stats.at("particle_updates");
   cpu += r.stats.at("cpu_s");
   wall += r.stats.at("wall_s");
+  active += r.stats.at("particle_updates_active");
   st.counters["updates_per_s"] = updates / cpu;
+  st.counters["active_updates_per_s"] = active / cpu;
   st.counters["updates_per_wall_s"] = updates / wall;
   st.counters["run_wall_s"] = r.stats.at("wall_s");
   st.counters["particles"] = r.stats.at("particles");
@@ -58,11 +61,14 @@ void BM_mpm_elastic(benchmark::State& st, MpmShape shape, int particles, int thr
   Scene s = elastic(particles);
   s.solver.mpm_shape = shape;
   s.solver.threads = threads;
+  // The kernel's throughput: every particle in every step (this scene's 1000 steps reach only the
+  // last 1000 particles: skipping the rest would measure the skip, docs/mpm.md "Particles at rest").
+  s.solver.mpm_skip_rest = false;
   st.SetLabel(name_of(shape));
-  double updates = 0, cpu = 0, wall = 0;
+  double updates = 0, active = 0, cpu = 0, wall = 0;
   for (auto _ : st) {
     const RodResult r = run_mpm(s);
-    report(st, r, updates, cpu, wall);
+    report(st, r, updates, active, cpu, wall);
   }
 }
 
@@ -70,10 +76,10 @@ void BM_mpm_fig10(benchmark::State& st, const std::string& integrator, int cells
   Scene s = fig10(cells, integrator);
   s.solver.threads = threads;
   st.SetLabel(integrator);
-  double updates = 0, cpu = 0, wall = 0;
+  double updates = 0, active = 0, cpu = 0, wall = 0;
   for (auto _ : st) {
     const RodResult r = run_mpm(s);
-    report(st, r, updates, cpu, wall);
+    report(st, r, updates, active, cpu, wall);
   }
 }
 
