@@ -1,5 +1,6 @@
 #include "smawave/io/output.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -151,7 +152,7 @@ void OutputStage::commit() {
 std::ofstream open_out(const fs::path& file) {
   std::ofstream out(file);
   if (!out) throw InputError("", "--out", file.string(), "cannot write the file");
-  return out;  // every number is written by fmt or the JSON library, never by operator<<
+  return out;  // every number is written by fmt, std::to_chars or the JSON library, never by operator<<
 }
 
 double clean(double v, double tiny) {
@@ -267,38 +268,74 @@ void write_manifest(const fs::path& file, const LoadedCase& lc, const RunInfo& i
   write_json_file(file, m);
 }
 
+namespace {
+
+// The lines of a large CSV file in a buffer, each number as printf's %.<digits>g (the characters
+// fmt's {:.<digits>g} writes) by std::to_chars: a formatted string per line cost a third of a
+// 500-cell Fig. 10 run's instructions in its 120 000-line x-t field (docs/perf/mpm.md).
+class CsvLines {
+ public:
+  explicit CsvLines(std::ofstream& out) : out_(out) { buf_.reserve(kFlush + 256); }
+  // A number and its separator (',' or '\n').
+  CsvLines& put(double v, int digits, char sep = ',') {
+    char t[48];
+    const auto res = std::to_chars(t, t + sizeof t, v, std::chars_format::general, digits);
+    buf_.append(t, res.ptr);
+    buf_ += sep;
+    if (sep == '\n' && buf_.size() >= kFlush) flush();
+    return *this;
+  }
+  void flush() {
+    out_.write(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+    buf_.clear();
+  }
+
+ private:
+  static constexpr std::size_t kFlush = 1 << 16;
+  std::ofstream& out_;
+  std::string buf_;
+};
+
+}  // namespace
+
 void write_profiles_csv(const fs::path& file, const RodResult& r) {
   auto out = open_out(file);
   out << "time_ms,x_m,stress_MPa,velocity_m_per_s,strain\n";
+  CsvLines csv(out);
   for (const auto& p : r.profiles)
     for (std::size_t i = 0; i < p.x.size(); ++i)
-      out << fmt::format("{:.6g},{:.8g},{:.8g},{:.8g},{:.8g}\n", units::s_to_ms(finite(p.t, "profile time")),
-                         finite(p.x[i], "profile position"),
-                         clean(units::Pa_to_MPa(finite(p.stress[i], "profile stress")), kTinyMPa),
-                         clean(finite(p.velocity[i], "profile velocity"), kTinyVelocity),
-                         i < p.strain.size() ? clean(finite(p.strain[i], "profile strain"), kTinyStrain) : 0.0);
+      csv.put(units::s_to_ms(finite(p.t, "profile time")), 6)
+          .put(finite(p.x[i], "profile position"), 8)
+          .put(clean(units::Pa_to_MPa(finite(p.stress[i], "profile stress")), kTinyMPa), 8)
+          .put(clean(finite(p.velocity[i], "profile velocity"), kTinyVelocity), 8)
+          .put(i < p.strain.size() ? clean(finite(p.strain[i], "profile strain"), kTinyStrain) : 0.0, 8, '\n');
+  csv.flush();
 }
 
 void write_gauges_csv(const fs::path& file, const RodResult& r) {
   auto out = open_out(file);
   out << "time_ms,gauge_m,stress_MPa,velocity_m_per_s\n";
+  CsvLines csv(out);
   for (const auto& g : r.gauges)
     for (std::size_t i = 0; i < g.t.size(); ++i)
-      out << fmt::format("{:.8g},{:.6g},{:.8g},{:.8g}\n", units::s_to_ms(finite(g.t[i], "gauge time")),
-                         finite(g.x, "gauge position"),
-                         clean(units::Pa_to_MPa(finite(g.stress[i], "gauge stress")), kTinyMPa),
-                         i < g.velocity.size() ? clean(finite(g.velocity[i], "gauge velocity"), kTinyVelocity) : 0.0);
+      csv.put(units::s_to_ms(finite(g.t[i], "gauge time")), 8)
+          .put(finite(g.x, "gauge position"), 6)
+          .put(clean(units::Pa_to_MPa(finite(g.stress[i], "gauge stress")), kTinyMPa), 8)
+          .put(i < g.velocity.size() ? clean(finite(g.velocity[i], "gauge velocity"), kTinyVelocity) : 0.0, 8, '\n');
+  csv.flush();
 }
 
 void write_xt_csv(const fs::path& file, const RodResult& r) {
   auto out = open_out(file);
   out << "time_ms,x_m,stress_MPa\n";
+  CsvLines csv(out);
   const auto& xt = r.xt;
   for (std::size_t it = 0; it < xt.t.size(); ++it)
     for (std::size_t ix = 0; ix < xt.x.size(); ++ix)
-      out << fmt::format("{:.6g},{:.6g},{:.6g}\n", units::s_to_ms(finite(xt.t[it], "x-t time")),
-                         finite(xt.x[ix], "x-t position"),
-                         clean(units::Pa_to_MPa(finite(xt.at(it, ix), "x-t stress")), kTinyMPa));
+      csv.put(units::s_to_ms(finite(xt.t[it], "x-t time")), 6)
+          .put(finite(xt.x[ix], "x-t position"), 6)
+          .put(clean(units::Pa_to_MPa(finite(xt.at(it, ix), "x-t stress")), kTinyMPa), 6, '\n');
+  csv.flush();
 }
 
 json summary_json(const RodResult& r, const analysis::Measurements& m, const Scene& s) {
