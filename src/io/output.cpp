@@ -30,9 +30,7 @@
 #include "smawave/io/process.hpp"
 #include "smawave/reference/reference.hpp"
 
-#ifndef SMAWAVE_GIT_COMMIT
-#define SMAWAVE_GIT_COMMIT "unknown"
-#endif
+#include "smawave_git_commit.hpp"  // generated at build time (cmake/GitCommit.cmake)
 
 namespace smawave::io {
 namespace fs = std::filesystem;
