@@ -5,6 +5,8 @@
 // Results and targets: docs/perf/point.md.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+
 #include <cstdlib>
 #include <vector>
 
@@ -67,7 +69,15 @@ void bench_batch(benchmark::State& st, std::string name, bool batch, int n, int 
   PointIntegratorOptions o;
   o.rtol = 1e-6;
   o.batch = batch;
-  if (const char* t = std::getenv("SMAWAVE_BENCH_TABLE"); t && name == "arkode-dirk") o.butcher_table = t;
+  if (const char* t = std::getenv("SMAWAVE_BENCH_TABLE"); t && name == "arkode-dirk") {
+    // The loader's check (the bench builds its integrators without it).
+    const auto& names = arkode_table_names(true);
+    if (std::find(names.begin(), names.end(), t) == names.end()) {
+      st.SkipWithError((std::string("SMAWAVE_BENCH_TABLE: not a DIRK table: ") + t).c_str());
+      return;
+    }
+    o.butcher_table = t;
+  }
   auto it = make_point_integrator(name, model(), o);
   const State1D tr = state_at(0.03), pl = state_at(0.11);
   std::vector<State1D> base(static_cast<std::size_t>(n)), y;
