@@ -131,6 +131,14 @@ struct PointLaw {
     L.queue_ep.clear();
   }
   double volume(std::size_t p) const { return reference_volume ? P.V0[p] : P.V[p]; }
+  // Whether the points' common initial state stays as it is at zero strain rate (the elastic
+  // trial passes and keeps the stress): the kernel may then skip the particles at rest.
+  bool rest_is_still() const noexcept {
+    if (state.empty()) return true;
+    State1D y = state[0];
+    double E = 0.0;
+    return model.elastic_step(y, 0.0, 1e-9, E) && y.stress == state[0].stress;
+  }
   // How far point p is martensite at rest, in [0, 1]: the kernel's c_X is this fraction of c_X.
   // 1 when fully transformed (|eps_tr| >= eps_m) and its last update did not flow; continuous in
   // the state, so that a tolerance's change of a point's result changes the viscosity by as

@@ -196,7 +196,11 @@ class MpmRun {
                 field_due_.every_step() ? static_cast<std::size_t>(steps_est_) + events_.size()
                                         : field_due_.times().size() + 1) {
     kernel_.set_pic_fraction(s.solver.mpm_pic);
-    kernel_.set_skip_rest(s.solver.mpm_skip_rest);
+    // Only where rest is a fixed point of the law (a point at zero stress and strain rate that
+    // stays elastic): a material whose thresholds put it past a flow at rest would move there.
+    bool rest_is_still = true;
+    if constexpr (requires { law.rest_is_still(); }) rest_is_still = law.rest_is_still();
+    kernel_.set_skip_rest(s.solver.mpm_skip_rest && rest_is_still);
     // None on a purely elastic scene: nothing there splits neighbouring particles (the loader
     // refuses the key there; a Scene built in code keeps the struct's default).
     kernel_.set_hourglass(s.physics.elastic() ? 0.0 : s.solver.mpm_hourglass);

@@ -117,3 +117,19 @@ BOOST_AUTO_TEST_CASE(skipping_the_particles_at_rest_gives_the_same_run) {
     }
   }
 }
+
+// At 100 K the thresholds of transformation are below zero (sigma_s0 + C_A (T - T0) < 0): a point
+// at rest transforms by itself, rest is not a fixed point of the law, and nothing is skipped.
+BOOST_AUTO_TEST_CASE(nothing_is_skipped_where_rest_is_not_still) {
+  Scene all = mpm_case("fig10_three_wave", {"rod.cells=200", "output.end_time_ms=0.05", "output.profile_times_ms=[0.05]",
+                                            "material.temperature_K=100"});
+  all.solver.mpm_skip_rest = false;
+  Scene skip = all;
+  skip.solver.mpm_skip_rest = true;
+  const RodResult a = run_mpm(skip), b = run_mpm(all);
+  BOOST_TEST(a.stats.at("particle_updates_active") == a.stats.at("particle_updates"));
+  require_same_run(a, b);
+  // The stress at the fixed end, which no wave has reached by 0.05 ms, has changed by itself (the
+  // reason; 240 MPa at 0.15 ms).
+  BOOST_TEST(std::abs(b.profiles.back().stress.front()) > 1e6);
+}
