@@ -118,8 +118,7 @@ void Kernel<Shape>::grid_to_particles(int t, double dt, bool remap) {
 // With Corners (tracked domains, MUSL: gv is also the corners' velocity), each particle's
 // corners move with gv in its block and the particle is re-derived from them after its update
 // (move_corners() otherwise). Hg (with Corners): the hourglass corner shifts.
-// The particles go in blocks of kBlock, a contiguous run of blocks per lane split by their
-// cost (team.hpp); the viscous work is summed per block (law.end_block() likewise for the law's
+// The particles go in blocks of kBlock, dealt to the lanes by their cost (team.hpp); the viscous work is summed per block (law.end_block() likewise for the law's
 // sums, and a batched law's solve at the end of its group), then over the blocks in order. Lane
 // 0 then calls law.finish(dt) (the law's sums, the cell mix); `wait`: all lanes wait for it.
 template <class Shape>
@@ -138,7 +137,8 @@ void Kernel<Shape>::stress_pass(int t, int T, const double* gv, double dt, Law& 
       return;
     }
     const Lane& L = team_.lane(t);
-    for (std::size_t blk = L.blk_lo; blk < L.blk_hi && !team_.failed(); ++blk) {
+    for (std::size_t blk : L.blocks) {
+      if (team_.failed()) break;
       const double c0 = ticks();
       stress_block<Corners, Hg>(t, blk, gv, dt, law, bd);
       // Smoothed: the split follows the fronts, not the noise of one step's timing.

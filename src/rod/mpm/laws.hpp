@@ -40,7 +40,7 @@ struct PointLaw {
   // the same totals for any number of threads. A cache line each: the sums are written on every
   // inelastic call.
   // Batched (solver.point_batch): operator() queues the point on its lane; at the end of each
-  // group of batch_blocks blocks (512 particles; cvode-bdf 256) end_block() advances the group's
+  // group of batch_blocks blocks (256 particles; arkode-erk 512) end_block() advances the group's
   // queue in one advance_batch() call of the group's own integrator (a batched solve carries its
   // step controller's history from call to call), from the group's batch step. The kernel gives
   // a group to one lane: the same result for any number of threads.
@@ -55,13 +55,14 @@ struct PointLaw {
   std::vector<Lane> lanes_{};
   std::vector<double> D_block{}, H_block{};  // J, per block of mpm::kBlock particles
   bool batch = false;
-  // Blocks per batch group: 4 (512 particles); cvode-bdf 2. Measured (Fig. 10; docs/perf/point.md,
-  // round 5): with groups of 256 cvode-bdf on two threads 5.50 -> 4.32 s (the inelastic points
-  // sit in a few groups, a group on one thread) at the same error on the 200-cell rod
-  // (1.8864e-4 both); arkode-dirk gained nothing there (5.57 -> 5.43 s) and its error grew
-  // (2.18e-7 -> 2.97e-7), so it keeps 512.
+  // Blocks per batch group: 2 (256 particles); arkode-erk 4. Measured (Fig. 10; docs/perf/point.md,
+  // rounds 5 and 6): with groups of 256 cvode-bdf on two threads 5.50 -> 4.32 s (the inelastic
+  // points sit in a few groups, a group on one thread) at the same error on the 200-cell rod
+  // (1.8864e-4 both); arkode-dirk, with the groups dealt to the threads by cost (team.hpp), 5.12
+  // -> 4.61 s on two threads and 8.64 -> 8.24 s on one, the 200-cell rod's error 4.40e-7 -> 3.30e-7
+  // (per point 6.00e-7).
   std::size_t batch_blocks = 4;
-  static std::size_t batch_blocks_for(PointMethod m) noexcept { return m == PointMethod::cvode_bdf ? 2 : 4; }
+  static std::size_t batch_blocks_for(PointMethod m) noexcept { return m == PointMethod::arkode_erk ? 4 : 2; }
   std::vector<PointHint> group_hint{};  // the batch step of each group of blocks
   std::vector<PointIntegrator*> group_integ{};  // the integrator of each group
   // Blocks the kernel keeps on one lane (a batch group).

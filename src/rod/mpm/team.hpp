@@ -8,9 +8,10 @@
 //   its list (Deferred), which lane 0 adds after the lower lanes' sums, in lane order
 //   (apply_deferred): each node's sum is in particle order, as on one thread.
 // - The grid loops split the nodes; extrema (max, min) are exact in any order.
-// - The stress pass goes in blocks of kBlock particles; each lane takes a contiguous run of
-//   blocks, split by the blocks' cost in the last step (split_blocks), and every sum of the pass
-//   (viscous work, the law's dissipation) is kept per block and added over the blocks in order.
+// - The stress pass goes in blocks of kBlock particles; the blocks (in units of a law's batch
+//   group) are dealt to the lanes by their cost in the last steps (split_blocks), and every sum
+//   of the pass (viscous work, the law's dissipation) is kept per block and added over the blocks
+//   in order.
 // An exception on a lane is kept (none may leave a parallel region), stops every lane at its next
 // check and is rethrown by run(), the lowest lane's first: the failure of the first failing
 // particle, as on one thread.
@@ -57,7 +58,7 @@ struct alignas(64) Lane {
   std::size_t below = 0;  // nodes [0, below) are lower lanes' (their shares go to list)
   std::size_t top = 0;    // highest node + 1 of the lane's particles
   double vmax = 0.0, xmin = 0.0, xmax = 0.0, dmax = 0.0;
-  std::size_t blk_lo = 0, blk_hi = 0;  // the lane's blocks of the stress pass
+  std::vector<std::size_t> blocks;  // the lane's blocks of the stress pass, ascending
   double cpu = 0.0;  // s, thread CPU time of lanes 1.. (lane 0 is the caller's thread)
   std::exception_ptr error;
 };
@@ -150,39 +151,42 @@ class Team {
     }
   }
 
-  // Lane 0, before a stress pass on T lanes: contiguous runs of the blocks [first, end) of equal
-  // cost (the smoothed ticks per block of the last passes), each starting at a multiple of
-  // `align` blocks (first is one).
+  // Lane 0, before a stress pass on T lanes: the blocks [first, end) in units of `align` blocks
+  // (first is a multiple of it; a batch group is a unit), dealt by their cost (the smoothed ticks
+  // per block of the last passes) so that the lanes' totals are even: the dearest unit first, each
+  // to the lane with the least so far (a contiguous run per lane left one lane with two of the few
+  // groups that hold the inelastic points). Each lane's blocks ascending: a unit's blocks in a
+  // row, in order. The result does not depend on the deal (every sum of the pass is per block).
   void split_blocks(int T, const std::vector<double>& cost, std::size_t align = 1, std::size_t first = 0) {
     if (T == 1) return;
     const std::size_t nb = cost.size();
-    double total = 0.0;
-    for (std::size_t k = first; k < nb; ++k) total += cost[k];
-    std::size_t b = first;
-    double acc = 0.0;
-    for (int l = 0; l < T; ++l) {
-      Lane& L = lane(l);
-      L.blk_lo = b;
-      const double target = total * static_cast<double>(l + 1) / static_cast<double>(T);
-      if (l + 1 == T) {
-        b = nb;
-      } else {
-        // Whole units of `align` blocks, up to the unit whose cost crosses the target, if it lies
-        // mostly below it (a unit's cost may sit in one block: a batch group's solve in its last).
-        while (b < nb) {
-          const std::size_t e = std::min(nb, b + align);
-          double unit = 0.0;
-          for (std::size_t k = b; k < e; ++k) unit += cost[k];
-          if (!(acc + 0.5 * unit < target)) break;
-          acc += unit;
-          b = e;
-        }
-      }
-      L.blk_hi = b;
+    align = std::max<std::size_t>(1, align);
+    units_.clear();
+    for (std::size_t b = first; b < nb; b += align) {
+      double c = 0.0;
+      for (std::size_t k = b; k < std::min(nb, b + align); ++k) c += cost[k];
+      units_.push_back({c, b});
     }
+    std::sort(units_.begin(), units_.end(), [](const Unit& x, const Unit& y) {
+      return x.cost > y.cost || (x.cost == y.cost && x.first < y.first);
+    });
+    load_.assign(static_cast<std::size_t>(T), 0.0);
+    for (int l = 0; l < T; ++l) lane(l).blocks.clear();
+    for (const Unit& u : units_) {
+      const auto l = static_cast<std::size_t>(std::min_element(load_.begin(), load_.end()) - load_.begin());
+      load_[l] += u.cost;
+      for (std::size_t k = u.first; k < std::min(nb, u.first + align); ++k) lanes_[l].blocks.push_back(k);
+    }
+    for (int l = 0; l < T; ++l) std::sort(lane(l).blocks.begin(), lane(l).blocks.end());
   }
 
  private:
+  struct Unit {
+    double cost;
+    std::size_t first;
+  };
+  std::vector<Unit> units_;  // split_blocks' scratch
+  std::vector<double> load_;
   int threads_ = 1, in_use_ = 1;
   std::vector<Lane> lanes_ = std::vector<Lane>(1);
   std::atomic<bool> failed_{false};
