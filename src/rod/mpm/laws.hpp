@@ -40,7 +40,7 @@ struct PointLaw {
   // the same totals for any number of threads. A cache line each: the sums are written on every
   // inelastic call.
   // Batched (solver.point_batch): operator() queues the point on its lane; at the end of each
-  // group of batch_blocks blocks (256 particles; arkode-erk 512) end_block() advances the group's
+  // group of batch_blocks blocks (128 particles; cvode-bdf 256) end_block() advances the group's
   // queue in one advance_batch() call of the group's own integrator (a batched solve carries its
   // step controller's history from call to call), from the group's batch step. The kernel gives
   // a group to one lane: the same result for any number of threads.
@@ -55,14 +55,17 @@ struct PointLaw {
   std::vector<Lane> lanes_{};
   std::vector<double> D_block{}, H_block{};  // J, per block of mpm::kBlock particles
   bool batch = false;
-  // Blocks per batch group: 2 (256 particles); arkode-erk 4. Measured (Fig. 10; docs/perf/point.md,
-  // rounds 5 and 6): with groups of 256 cvode-bdf on two threads 5.50 -> 4.32 s (the inelastic
-  // points sit in a few groups, a group on one thread) at the same error on the 200-cell rod
-  // (1.8864e-4 both); arkode-dirk, with the groups dealt to the threads by cost (team.hpp), 5.12
-  // -> 4.61 s on two threads and 8.64 -> 8.24 s on one, the 200-cell rod's error 4.40e-7 -> 3.30e-7
-  // (per point 6.00e-7).
+  // Blocks per batch group: 1 (128 particles); cvode-bdf 2. Measured (Fig. 10 at 2000 cells;
+  // docs/perf/point.md, rounds 5 and 6): cvode-bdf in groups of 256 on two threads 5.50 -> 4.32 s
+  // (the inelastic points sit in a few groups, a group on one thread) at the same error on the
+  // 200-cell rod; in groups of 128 faster still (3.31 -> 2.73 s) but its rod error 5.2e-5 above
+  // per point's 4.1e-5. With the groups dealt to the threads by cost (team.hpp), arkode-dirk in
+  // groups of 512 / 256 / 128: 5.12 / 4.61 / 4.34 s on two threads, 8.64 / 8.24 / 7.88 s on one
+  // (a group's step follows its worst point: smaller groups, fewer points held back), rod error
+  // 4.40e-7 / 3.30e-7 / 2.90e-7 (per point 6.00e-7); arkode-erk 512 -> 128: 1.75 -> 1.37 s, 5.7e-7
+  // / 5.9e-7 (per point 1.77e-6).
   std::size_t batch_blocks = 4;
-  static std::size_t batch_blocks_for(PointMethod m) noexcept { return m == PointMethod::arkode_erk ? 4 : 2; }
+  static std::size_t batch_blocks_for(PointMethod m) noexcept { return m == PointMethod::cvode_bdf ? 2 : 1; }
   std::vector<PointHint> group_hint{};  // the batch step of each group of blocks
   std::vector<PointIntegrator*> group_integ{};  // the integrator of each group
   // Blocks the kernel keeps on one lane (a batch group).

@@ -65,7 +65,8 @@ const std::vector<Variant> variants = {
     {"Fig. 10, return map", "fig10_three_wave", {"rod.cells=300", "output.end_time_ms=0.15", "output.profile_times_ms=[0.1,0.15]"}},
     {"Fig. 10, arkode-erk per point", "fig10_three_wave",
      {"rod.cells=100", "output.end_time_ms=0.1", "output.profile_times_ms=[0.1]", "solver.point_integrator=\"arkode-erk\""}},
-    // Batched: a group of 256 particles per batch, with its own integrator; 1200 particles: 5 groups.
+    // Batched: a group of 128 particles per batch (cvode-bdf 256), with its own integrator; 1200
+    // particles: 10 groups (5).
     {"Fig. 10, arkode-dirk batched", "fig10_three_wave",
      {"rod.cells=600", "output.end_time_ms=0.08", "output.profile_times_ms=[0.08]",
       "solver.point_integrator=\"arkode-dirk\"", "solver.point_batch=true"}},
