@@ -11,11 +11,14 @@
 # jump of `behind` or first fall back by more than that): it counts the tail and any cell-scale
 # oscillation, and leaves out the split between a cell's two particles (the odd-even mode,
 # largest inside the shock's own cells).
+# `fallback`: the largest fall back of the cell means anywhere behind the shock's mid level,
+# against the jump's direction: the peak-to-trough height of a swing, 0 for a monotone tail.
 import sys
 import numpy as np
 d=np.genfromtxt(sys.argv[1]+'/profiles.csv',delimiter=',',names=True)
 t,ah,bh,xlo,xhi=map(float,sys.argv[2:7])
-cells = len(sys.argv) > 7 and sys.argv[7] == 'cells'
+mode = sys.argv[7] if len(sys.argv) > 7 else ''
+cells = mode in ('cells', 'fallback')
 m=(abs(d['time_ms']-t)<1e-9)
 x=d['x_m'][m]; s=d['stress_MPa'][m]
 if cells:
@@ -27,6 +30,12 @@ sel=(x>=xlo)&(x<=xhi)
 xs, ss = x[sel], s[sel]
 mid=ah+0.5*J
 i=np.argmax(sg*(ss-mid)>0)  # first point past mid level
+if mode == 'fallback':
+    # the largest fall back of the cell means behind the mid-level crossing, against the jump's
+    # direction (peak to trough of a swing; a monotone tail gives 0)
+    z = sg * ss[i:]
+    print('%s t=%.3f fallback -> %.2f%% of jump %.1f' % (sys.argv[1], t, 100 * np.max(np.maximum.accumulate(z) - z) / abs(J), J))
+    sys.exit(0)
 if cells:
     j = i
     # the end of the rise: within 0.5% of the jump of `behind`, or its first fall back by more
