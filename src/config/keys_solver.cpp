@@ -106,7 +106,7 @@ void add_mpm_keys(std::vector<Key>& k) {
   k.push_back(choice("solver", "mpm_strain", "reference (dv/dX, small strain) | current (dv/dx, eq. 61)",
                      std::function([](S& s) -> MpmStrain& { return s.solver.mpm_strain; }), mpm_strains()));
   k.push_back(boolean("solver", "mpm_skip_rest",
-                      "MPM: skip the particles ahead of the first wave, still at rest (the same result bit for bit; "
+                      "MPM: skip the particles ahead of the first wave, still at rest (the same result up to round-off; "
                       "default true; false: every particle every step, the kernel's throughput)",
                       [](S& s) -> bool& { return s.solver.mpm_skip_rest; }));
   k.push_back(number("solver", "mpm_pic", "-, PIC fraction of the MPM particle velocity update (0: FLIP)",

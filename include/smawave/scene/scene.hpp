@@ -68,8 +68,8 @@ struct SolverOptions {
   // Strain rate handed to the points: "reference" dv/dX (small strain, as section 3.1 and
   // [reference]); "current" dv/dx (eq. 61 literally, a logarithmic strain). docs/mpm.md.
   MpmStrain mpm_strain = MpmStrain::reference;
-  // Skip the particles that have never left rest (ahead of the first wave): the same result bit
-  // for bit (docs/mpm.md, "Particles at rest"); false: every particle in every step.
+  // Skip the particles that have not left rest (ahead of the first wave): the same result up to
+  // round-off (docs/mpm.md, "Particles at rest"); false: every particle in every step.
   bool mpm_skip_rest = true;
   double mpm_pic = 0.0;                       // PIC fraction of the particle velocity update
                                               // (0 = FLIP as eq. 57; 1 = PIC)

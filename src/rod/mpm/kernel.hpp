@@ -191,14 +191,13 @@ class Kernel {
   }
 
   // Particles at rest (solver.mpm_skip_rest): the run starts at rest (every particle's velocity
-  // and stress 0) and the load acts at the far end, so the particles [0, rest_end_) have never
-  // moved; a step changes nothing there (no velocity, force or strain rate: P2G, G2P and the
-  // stress pass give exact zeros and the law keeps its state), so the passes skip them, and the
-  // grid nodes only they touch, up to a margin (kRestMargin particles, far beyond the cells a step
-  // can reach: the nodes the skipped particles share with the processed ones carry no momentum or
-  // force, so their velocities are the exact zeros either way). The same result bit for bit as
-  // processing every particle (tests/rod/test_mpm_rest.cpp). Off: every particle every step.
-  // Before the first step.
+  // and stress 0) and the load acts at the far end, so the particles [0, rest_end_) have not left
+  // rest (by kRestTolerance: the explicit scheme's precursor runs ahead of the front, exponentially
+  // small); the passes skip them, and the grid nodes only they touch, up to a margin (kRestMargin
+  // particles, far beyond the cells a step can reach: the nodes the skipped particles share with
+  // the processed ones carry no momentum or force worth a bit). The same result as processing
+  // every particle up to round-off (tests/rod/mpm/test_mpm_rest.cpp; docs/mpm.md). Off: every
+  // particle every step. Before the first step.
   void set_skip_rest(bool on) noexcept { rest_end_ = on && start_at_rest_ ? P_.size() : 0; }
   // Particle updates the passes made so far (particles x steps, less the skipped ones).
   double active_updates() const noexcept { return active_updates_; }
@@ -509,6 +508,12 @@ class Kernel {
   // nothing restores them and on Fig. 10 at 4000 cells they grew from 1e-3 h to detachment of the
   // loaded end within 0.15 ms (docs/mpm.md).
   void move_corners(const double* gv, double dt);
+  // Particle p's centre, half-length and volume from its domain's corners a < b.
+  [[gnu::always_inline]] void from_corners(std::size_t p, double a, double b) noexcept {
+    P_.x[p] = 0.5 * (a + b);
+    P_.l[p] = 0.5 * (b - a);
+    P_.V[p] = area_ * (b - a);
+  }
 
   void add_traction(double F);
 

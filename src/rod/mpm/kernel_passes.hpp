@@ -258,11 +258,8 @@ void Kernel<Shape>::stress_block(int t, std::size_t blk, const double* gv, doubl
       const double a = c_left, b = moved_corner<Hg>(p + 1, gv, dt);
       newc_[p + 1] = b;
       c_left = b;
-      const double xp = 0.5 * (a + b);
-      P_.x[p] = xp;
-      P_.l[p] = 0.5 * (b - a);
-      P_.V[p] = area_ * (b - a);
-      bd.xmin = std::min(bd.xmin, xp);
+      from_corners(p, a, b);
+      bd.xmin = std::min(bd.xmin, P_.x[p]);
       bd.xmax = std::max(bd.xmax, b);
     } else if constexpr (!Shape::domains) {
       const double s = 1.0 + d * dt;
@@ -332,12 +329,9 @@ void Kernel<Shape>::move_corners(const double* gv, double dt) {
   for (std::size_t c = lo_; c <= n; ++c) corner_[c] = move_corner(corner_[c], gv, dt, last);
   double xmin = 0.5 * (corner_[0] + corner_[1]), xmax = corner_[n];
   for (std::size_t p = lo_; p < n; ++p) {
-    const double a = corner_[p], b = corner_[p + 1];
-    P_.x[p] = 0.5 * (a + b);
-    P_.l[p] = 0.5 * (b - a);
-    P_.V[p] = area_ * (b - a);
+    from_corners(p, corner_[p], corner_[p + 1]);
     xmin = std::min(xmin, P_.x[p]);
-    xmax = std::max(xmax, b);
+    xmax = std::max(xmax, corner_[p + 1]);
   }
   x_min_ = xmin;
   x_max_ = xmax;
@@ -399,12 +393,7 @@ void Kernel<Shape>::set_window() {
   // Particles that join: their centres and extents re-derived from their (unmoved) corners, as
   // every stress pass before would have (the same value each time).
   if constexpr (Shape::domains)
-    for (std::size_t q = lo; q < lo_; ++q) {
-      const double a = corner_[q], b = corner_[q + 1];
-      P_.x[q] = 0.5 * (a + b);
-      P_.l[q] = 0.5 * (b - a);
-      P_.V[q] = area_ * (b - a);
-    }
+    for (std::size_t q = lo; q < lo_; ++q) from_corners(q, corner_[q], corner_[q + 1]);
   lo_ = lo;
   node_lo_ = 0;
   if (lo_ > 0) {
