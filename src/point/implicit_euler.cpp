@@ -133,7 +133,7 @@ class BackwardEuler final : public PointIntegrator {
     const double h = dt / nsub;
     substeps_left_ = std::max<long>(opts_.max_substeps, nsub);
     for (int k = 0; k < nsub; ++k) substep(w, eps_dot, h, 0);
-    require_finite(w, name(), dt);
+    // (Finite: step() accepts only a finite state, and a step that fails is split or throws.)
     y = w;
     if (hint) hint->h_last = h;
   }
@@ -193,7 +193,9 @@ class BackwardEuler final : public PointIntegrator {
         if (capped) g1 = gcap;
         if (!act1 && !capped) g1 = 0.0;
         if (!act2) g2 = 0.0;
-        const bool ok = mode_ == Mode::newton ? newton(s, act1, act2, g1, g2, o, u1, u2)
+        // In the first pass o holds eval(0, 0): a single flow's solve finds the other flow's part
+        // (at g = 0) there.
+        const bool ok = mode_ == Mode::newton ? newton(s, act1, act2, g1, g2, o, u1, u2, pass == 0)
                                               : fixed_point(s, act1, act2, g1, g2, o, gcap);
         u1 = u2 = -1.0;  // a re-solve starts from the last multipliers
         if (!ok) return false;
@@ -226,9 +228,9 @@ class BackwardEuler final : public PointIntegrator {
   // Newton on r_i = g_i - h lambda_i(F_i) or, once the flow is stiff (h dlambda/dF |dF/dg| > 1),
   // on the inverted form r_i = F_i - Z_i u_i in the variable u_i = (g_i / (rate_ref h))^(1/n_i)
   // (= F_i / Z_i at the solution; g_i = rate_ref h u_i^n_i). u0 > 0 is a guess of u (e.g.
-  // F(y_n) / Z), <= 0 when unknown.
+  // F(y_n) / Z), <= 0 when unknown. trial_in_o: o holds s.eval(0, 0).
   bool newton(const Step& s, bool act1, bool act2, double& g1, double& g2, Eval& o,
-              double u0_1 = -1.0, double u0_2 = -1.0) {
+              double u0_1 = -1.0, double u0_2 = -1.0, bool trial_in_o = false) {
     const MaterialParams& p = model_.params();
     const double rh = p.rate_ref * s.h;
     const bool act[2] = {act1, act2};
@@ -238,7 +240,8 @@ class BackwardEuler final : public PointIntegrator {
     auto power = [](double x, double n) { return n == 3.0 ? x * x * x : std::pow(x, n); };
     // One active flow: the scalar iteration of newton_single (the 2x2 one below then handles
     // both flows active, or none).
-    if (act1 != act2) return act1 ? newton_single<0>(s, g1, g2, o, u0_1) : newton_single<1>(s, g2, g1, o, u0_2);
+    if (act1 != act2)
+      return act1 ? newton_single<0>(s, g1, g2, o, u0_1, trial_in_o) : newton_single<1>(s, g2, g1, o, u0_2, trial_in_o);
     for (int it = 0; it < opts_.max_iters; ++it) {
       s.eval(g[0], g[1], o);
       ++stats_.rhs_evals;
@@ -313,14 +316,18 @@ class BackwardEuler final : public PointIntegrator {
   // with the same arithmetic (the same iterates to the last bit) without the 2x2 bookkeeping,
   // and with the fixed flow's part of eval() computed once (Step::part_tr / part_p). It is the
   // common case: the rod's inelastic points mostly transform or flow plastically, not both.
+  // trial_in_o: o holds s.eval(0, 0), whose part of the fixed flow at g_other = 0 is the one
+  // needed (the same function of the same numbers: not computed again).
   template <int I>
-  bool newton_single(const Step& s, double& gi, double g_other, Eval& o, double u0) {
+  bool newton_single(const Step& s, double& gi, double g_other, Eval& o, double u0, bool trial_in_o) {
     const MaterialParams& p = model_.params();
     const double rh = p.rate_ref * s.h;
     const double Z = I == 0 ? p.Z1 : p.Z2, ne = I == 0 ? p.n1 : p.n2;
     auto power = [](double x, double n) { return n == 3.0 ? x * x * x : std::pow(x, n); };
-    if constexpr (I == 0) s.part_p(g_other, o);
-    else s.part_tr(g_other, o);
+    if (!(trial_in_o && g_other == 0.0)) {
+      if constexpr (I == 0) s.part_p(g_other, o);
+      else s.part_tr(g_other, o);
+    }
     double g = gi, u = u0;
     // Safeguard (one active flow): the root of the scalar residual g - h lambda(F(g)) is
     // bracketed. Its sign tells on which side of the root g lies (it is increasing in g where

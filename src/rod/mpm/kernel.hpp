@@ -487,7 +487,7 @@ class Kernel {
   // points (the domains and the strains stay consistent) and the stress power they take is counted
   // as dissipated with the viscosity's. The odd-even mode decays by 1 - (8/3) hg E_t / E per step.
   static constexpr double kHourglassTolerance = 5e-3, kZigzagLimit = 4.0;
-  void corner_shifts();
+  void corner_shifts(int t, int T);
 
   // A corner c moved with the hat-interpolated grid velocity gv; a corner outside the grid (an
   // unstable run, caught at the next step) holds still.

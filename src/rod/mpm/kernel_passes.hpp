@@ -118,7 +118,7 @@ void Kernel<Shape>::grid_to_particles(int t, double dt, bool remap) {
 // With Corners (tracked domains, MUSL: gv is also the corners' velocity), each particle's
 // corners move with gv in its block and the particle is re-derived from them after its update
 // (move_corners() otherwise). Hg (with Corners): the hourglass corner shifts.
-// The particles go in blocks of kBlock, dealt to the lanes by their cost (team.hpp); the viscous work is summed per block (law.end_block() likewise for the law's
+// The particles go in blocks of kBlock, taken by the lanes dearest first (team.hpp); the viscous work is summed per block (law.end_block() likewise for the law's
 // sums, and a batched law's solve at the end of its group), then over the blocks in order. Lane
 // 0 then calls law.finish(dt) (the law's sums, the cell mix); `wait`: all lanes wait for it.
 template <class Shape>
@@ -136,13 +136,15 @@ void Kernel<Shape>::stress_pass(int t, int T, const double* gv, double dt, Law& 
       for (std::size_t blk = lo_ / kBlock; blk < nb; ++blk) stress_block<Corners, Hg>(t, blk, gv, dt, law, bd);
       return;
     }
-    const Lane& L = team_.lane(t);
-    for (std::size_t blk : L.blocks) {
-      if (team_.failed()) break;
-      const double c0 = ticks();
-      stress_block<Corners, Hg>(t, blk, gv, dt, law, bd);
-      // Smoothed: the split follows the fronts, not the noise of one step's timing.
-      block_cost_[blk] = 0.5 * (block_cost_[blk] + (ticks() - c0));
+    for (;;) {
+      const auto [b0, b1] = team_.next_unit();
+      if (b0 >= b1 || team_.failed()) break;
+      for (std::size_t blk = b0; blk < b1; ++blk) {
+        const double c0 = ticks();
+        stress_block<Corners, Hg>(t, blk, gv, dt, law, bd);
+        // Smoothed: the order follows the fronts, not the noise of one step's timing.
+        block_cost_[blk] = 0.5 * (block_cost_[blk] + (ticks() - c0));
+      }
     }
   });
   team_.lane(t).xmin = bd.xmin;
@@ -175,14 +177,15 @@ void Kernel<Shape>::stress_prepare(int t, int T, const double* gv, double /*dt*/
   const std::size_t n = P_.size(), nn = G_.size();
   if (t == 0) {
     if (cE_ > 0.0) extremum_.resize(nn);
-    if constexpr (Corners && Hg) corner_shifts();
     // (A copy at first: the corners below lo_ never move, in either buffer.)
     if constexpr (Corners)
       if (newc_.size() != n + 1) newc_ = corner_;
     block_visc_.resize(nb);
     if (block_cost_.size() != nb) block_cost_.assign(nb, 1.0);
-    team_.split_blocks(T, block_cost_, block_group_, lo_ / kBlock);
+    team_.order_units(T, block_cost_, block_group_, lo_ / kBlock);
+    if constexpr (Corners && Hg) shift_.resize(n + 1);
   }
+  if constexpr (Corners && Hg) corner_shifts(t, T);
   if (cE_ > 0.0) mark_extrema(t, T, gv, nn);
   sync(T);
 }
@@ -292,18 +295,25 @@ void Kernel<Shape>::mark_extrema(int t, int T, const double* gv, std::size_t nn)
   }
 }
 
+// On lane t of T (lane 0 has sized shift_ before the pass's first barrier): the largest stress
+// of the lane's particles, then, after every lane's, the shifts of the lane's corners.
 template <class Shape>
-void Kernel<Shape>::corner_shifts() {
+void Kernel<Shape>::corner_shifts(int t, int T) {
   const std::size_t n = P_.size();
   // (Below lo_ every stress is 0 and every shift stays 0.)
-  shift_.resize(n + 1);
-  std::fill(shift_.begin() + static_cast<std::ptrdiff_t>(lo_), shift_.end(), 0.0);
+  const auto [c_lo, c_hi] = chunk(t);
   const double* s = P_.sigma.data();
   const double E = P_.m[0] * inv_V0_[0] * C_ * C_;
   double smax = 0.0;
-  for (std::size_t p = lo_; p < n; ++p) smax = std::max(smax, std::abs(s[p]));
+  for (std::size_t p = c_lo; p < c_hi; ++p) smax = std::max(smax, std::abs(s[p]));
+  team_.lane(t).smax = smax;
+  sync(T);
+  for (int l = 0; l < T; ++l) smax = std::max(smax, team_.lane(l).smax);
   const double tol = kHourglassTolerance * smax;
-  for (std::size_t c = std::max<std::size_t>(1, lo_); c < n; ++c) {
+  if (t == T - 1) shift_[n] = 0.0;
+  for (std::size_t c = c_lo; c < c_hi; ++c) {
+    shift_[c] = 0.0;
+    if (c == 0) continue;
     double jump = s[c] - s[c - 1];
     if (c >= 2 && c + 1 < n) {
       // Only a zigzag is the mode, continuously: its depth z (0 unless both neighbouring jumps

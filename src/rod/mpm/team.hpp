@@ -8,10 +8,10 @@
 //   its list (Deferred), which lane 0 adds after the lower lanes' sums, in lane order
 //   (apply_deferred): each node's sum is in particle order, as on one thread.
 // - The grid loops split the nodes; extrema (max, min) are exact in any order.
-// - The stress pass goes in blocks of kBlock particles; the blocks (in units of a law's batch
-//   group) are dealt to the lanes by their cost in the last steps (split_blocks), and every sum
-//   of the pass (viscous work, the law's dissipation) is kept per block and added over the blocks
-//   in order.
+// - The stress pass goes in blocks of kBlock particles; the lanes take the blocks (in units of a
+//   law's batch group) one unit at a time, the dearest in the last steps first (order_units), and
+//   every sum of the pass (viscous work, the law's dissipation) is kept per block and added over
+//   the blocks in order.
 // An exception on a lane is kept (none may leave a parallel region), stops every lane at its next
 // check and is rethrown by run(), the lowest lane's first: the failure of the first failing
 // particle, as on one thread.
@@ -57,8 +57,7 @@ struct alignas(64) Lane {
   std::vector<Deferred> list;
   std::size_t below = 0;  // nodes [0, below) are lower lanes' (their shares go to list)
   std::size_t top = 0;    // highest node + 1 of the lane's particles
-  double vmax = 0.0, xmin = 0.0, xmax = 0.0, dmax = 0.0;
-  std::vector<std::size_t> blocks;  // the lane's blocks of the stress pass, ascending
+  double vmax = 0.0, xmin = 0.0, xmax = 0.0, dmax = 0.0, smax = 0.0;
   double cpu = 0.0;  // s, thread CPU time of lanes 1.. (lane 0 is the caller's thread)
   std::exception_ptr error;
 };
@@ -152,32 +151,35 @@ class Team {
   }
 
   // Lane 0, before a stress pass on T lanes: the blocks [first, end) in units of `align` blocks
-  // (first is a multiple of it; a batch group is a unit), dealt by their cost (the smoothed ticks
-  // per block of the last passes) so that the lanes' totals are even: the dearest unit first, each
-  // to the lane with the least so far (a contiguous run per lane left one lane with two of the few
-  // groups that hold the inelastic points). Each lane's blocks ascending: a unit's blocks in a
-  // row, in order. The result does not depend on the deal (every sum of the pass is per block).
-  void split_blocks(int T, const std::vector<double>& cost, std::size_t align = 1, std::size_t first = 0) {
+  // (first is a multiple of it; a batch group is a unit), ordered by their cost (the smoothed
+  // ticks per block of the last passes), the dearest first; the lanes then take the units in this
+  // order, each the next one not yet taken when it is free (next_unit()): the dearest go first
+  // and the cheap ones even out the lanes' totals at the end, whatever the estimate's error (a
+  // deal fixed before the pass, by the estimate, left 8 % of a two-thread Fig. 10 run waiting
+  // at the pass's end). A unit's blocks go in a row, in order. The result does not depend on
+  // who takes what (every sum of the pass is per block).
+  void order_units(int T, const std::vector<double>& cost, std::size_t align = 1, std::size_t first = 0) {
     if (T == 1) return;
     const std::size_t nb = cost.size();
-    align = std::max<std::size_t>(1, align);
+    align_ = std::max<std::size_t>(1, align);
+    nb_ = nb;
     units_.clear();
-    for (std::size_t b = first; b < nb; b += align) {
+    for (std::size_t b = first; b < nb; b += align_) {
       double c = 0.0;
-      for (std::size_t k = b; k < std::min(nb, b + align); ++k) c += cost[k];
+      for (std::size_t k = b; k < std::min(nb, b + align_); ++k) c += cost[k];
       units_.push_back({c, b});
     }
     std::sort(units_.begin(), units_.end(), [](const Unit& x, const Unit& y) {
       return x.cost > y.cost || (x.cost == y.cost && x.first < y.first);
     });
-    load_.assign(static_cast<std::size_t>(T), 0.0);
-    for (int l = 0; l < T; ++l) lane(l).blocks.clear();
-    for (const Unit& u : units_) {
-      const auto l = static_cast<std::size_t>(std::min_element(load_.begin(), load_.end()) - load_.begin());
-      load_[l] += u.cost;
-      for (std::size_t k = u.first; k < std::min(nb, u.first + align); ++k) lanes_[l].blocks.push_back(k);
-    }
-    for (int l = 0; l < T; ++l) std::sort(lane(l).blocks.begin(), lane(l).blocks.end());
+    next_.store(0, std::memory_order_relaxed);
+  }
+  // The blocks of the next unit not yet taken, as [begin, end); empty when none is left.
+  std::pair<std::size_t, std::size_t> next_unit() noexcept {
+    const std::size_t u = next_.fetch_add(1, std::memory_order_relaxed);
+    if (u >= units_.size()) return {0, 0};
+    const std::size_t b = units_[u].first;
+    return {b, std::min(nb_, b + align_)};
   }
 
  private:
@@ -185,8 +187,9 @@ class Team {
     double cost;
     std::size_t first;
   };
-  std::vector<Unit> units_;  // split_blocks' scratch
-  std::vector<double> load_;
+  std::vector<Unit> units_;  // the units of the stress pass, dearest first (order_units)
+  std::size_t align_ = 1, nb_ = 0;
+  std::atomic<std::size_t> next_{0};  // the next unit to take
   int threads_ = 1, in_use_ = 1;
   std::vector<Lane> lanes_ = std::vector<Lane>(1);
   std::atomic<bool> failed_{false};
