@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <sstream>
 
@@ -284,10 +285,40 @@ void check_keys(const Scene& s, const Origins& origins) {
   read_keys(t, scratch, loading, origins);
 }
 
-// After a typed edit: an hourglass control at its default (at_default; `before` its value) that the
-// edit left alone follows the edited shape, update and physics.
-void follow_hourglass_default(bool at_default, double before, Scene& s) {
-  if (at_default && s.solver.mpm_hourglass == before) s.solver.mpm_hourglass = default_hourglass(s.solver, s.physics);
+// The MPM keys whose default depends on the shape, update and physics (scene.hpp): the key, its
+// member and its default.
+struct SchemeDefault {
+  const char* key;
+  double SolverOptions::*member;
+  double (*value)(const SolverOptions&, const Physics&) noexcept;
+};
+constexpr SchemeDefault kSchemeDefaults[] = {
+    {"solver.mpm_hourglass", &SolverOptions::mpm_hourglass, default_hourglass},
+    {"solver.mpm_viscosity_linear", &SolverOptions::mpm_viscosity_linear, default_viscosity_linear},
+    {"solver.mpm_viscosity_quadratic", &SolverOptions::mpm_viscosity_quadratic, default_viscosity_quadratic},
+};
+constexpr std::size_t kNumSchemeDefaults = std::size(kSchemeDefaults);
+// Which of them a scene has at its default, and their values.
+struct AtDefault {
+  bool at[kNumSchemeDefaults] = {};
+  double value[kNumSchemeDefaults] = {};
+};
+AtDefault at_default(const Scene& s, const bool* given = nullptr) {
+  AtDefault a;
+  for (std::size_t k = 0; k < kNumSchemeDefaults; ++k) {
+    const SchemeDefault& d = kSchemeDefaults[k];
+    a.value[k] = s.solver.*d.member;
+    a.at[k] = given ? !given[k] : a.value[k] == d.value(s.solver, s.physics);
+  }
+  return a;
+}
+// After a typed edit: a key at its default (`before`) that the edit left alone follows the edited
+// shape, update and physics.
+void follow_scheme_defaults(const AtDefault& before, Scene& s) {
+  for (std::size_t k = 0; k < kNumSchemeDefaults; ++k) {
+    const SchemeDefault& d = kSchemeDefaults[k];
+    if (before.at[k] && s.solver.*d.member == before.value[k]) s.solver.*d.member = d.value(s.solver, s.physics);
+  }
 }
 
 LoadedCase load_table(toml::table root, Origins& origins, const std::vector<std::string>& overrides,
@@ -331,13 +362,17 @@ LoadedCase load_table(toml::table root, Origins& origins, const std::vector<std:
   // solver.rtol also sets the point integrator's, unless point_rtol is given.
   if (!root.at_path("solver.point_rtol").node() && root.at_path("solver.rtol").node())
     s.solver.point.rtol = s.solver.rtol;
-  // solver.mpm_hourglass not given: the default of the scene's shape, update and physics.
-  const bool hg_default = !origins.node("solver.mpm_hourglass");
-  if (hg_default) s.solver.mpm_hourglass = default_hourglass(s.solver, s.physics);
+  // solver.mpm_hourglass, mpm_viscosity_linear, mpm_viscosity_quadratic not given: the defaults of
+  // the scene's shape, update and physics.
+  bool given[kNumSchemeDefaults];
+  for (std::size_t k = 0; k < kNumSchemeDefaults; ++k) {
+    given[k] = origins.node(kSchemeDefaults[k].key) != nullptr;
+    if (!given[k]) s.solver.*kSchemeDefaults[k].member = kSchemeDefaults[k].value(s.solver, s.physics);
+  }
   if (edit) {  // typed edits: after every override, checked as the file's values are
-    const double hg = s.solver.mpm_hourglass;
+    const AtDefault before = at_default(s, given);
     edit(s);
-    follow_hourglass_default(hg_default, hg, s);
+    follow_scheme_defaults(before, s);
     check_keys(s, Origins{file + " (edited)", {}, {}, nullptr});
   }
   validate(s, origins);
@@ -364,8 +399,7 @@ LoadedCase load_case(const std::string& path, const std::vector<std::string>& ov
 Scene edit_scene(const Scene& base, const SceneEdit& edit, const std::string& who) {
   Scene s = base;
   edit(s);
-  follow_hourglass_default(base.solver.mpm_hourglass == default_hourglass(base.solver, base.physics),
-                           base.solver.mpm_hourglass, s);
+  follow_scheme_defaults(at_default(base), s);
   const Origins origins{(base.source.empty() ? base.name : base.source) + " (" + who + ")", {}, {}, nullptr};
   check_keys(s, origins);
   validate(s, origins);

@@ -74,9 +74,17 @@ struct SolverOptions {
   double mpm_pic = 0.0;                       // PIC fraction of the particle velocity update
                                               // (0 = FLIP as eq. 57; 1 = PIC)
   // Artificial viscosity q = rho h (c_L C + c_Q h |eps_dot|) eps_dot added to the stress in
-  // the MPM momentum balance (not in the material state); 0 = off. docs/mpm.md.
-  double mpm_viscosity_linear = 0.1;          // c_L
-  double mpm_viscosity_quadratic = 0.0;       // c_Q
+  // the MPM momentum balance (not in the material state); 0 = off. The quadratic term acts in
+  // the shocks (|eps_dot| h of the order of the jump in strain) and hardly anywhere else: it
+  // removes the overshoot at the top of a rate-dependent composite shock (Fig. 17) that c_E
+  // and c_X do not reach, and with it c_L can be lower, which the slow fronts want
+  // (docs/mpm.md, "Quadratic viscosity", round 2 session 9). These are the defaults of MUSL and
+  // USF; USL has kUslViscosityLinear and no quadratic term (default_viscosity_linear(),
+  // default_viscosity_quadratic(), applied by the loader as the hourglass control's default).
+  static constexpr double kDefaultViscosityLinear = 0.07, kDefaultViscosityQuadratic = 8.0;
+  static constexpr double kUslViscosityLinear = 0.1;
+  double mpm_viscosity_linear = kDefaultViscosityLinear;        // c_L
+  double mpm_viscosity_quadratic = kDefaultViscosityQuadratic;  // c_Q
   double mpm_viscosity_extrema = 0.5;         // c_E: extra linear viscosity next to a local extremum of the grid velocity (docs/mpm.md)
   double mpm_viscosity_martensite = 0.5;      // c_X: extra linear viscosity on the particles of martensite at rest (ringing; docs/mpm.md)
   // Fraction a of the intra-cell difference of the constitutive state removed per step: after
@@ -126,6 +134,18 @@ inline double default_hourglass(const SolverOptions& o, const Physics& ph) noexc
   return o.mpm_shape == MpmShape::gimp && o.mpm_update == MpmUpdate::musl && !ph.elastic()
              ? SolverOptions::kDefaultHourglass
              : 0.0;
+}
+// The artificial viscosity's defaults for these settings. USL takes its strain rate from the
+// updated grid velocities, where a node the loaded end has just reached (little mass, the full
+// force) gives the last particle a spike of strain rate: with the quadratic term, or with c_L
+// below 0.1, the elastic rod under USL and GIMP ran away within 3 us (measured: NON_FINITE with
+// c_Q = 2 or 8, a step shrinking to 6e-16 s with c_L = 0.07), so USL keeps round 1's c_L = 0.1
+// and no quadratic term.
+inline double default_viscosity_linear(const SolverOptions& o, const Physics& /*ph*/) noexcept {
+  return o.mpm_update == MpmUpdate::usl ? SolverOptions::kUslViscosityLinear : SolverOptions::kDefaultViscosityLinear;
+}
+inline double default_viscosity_quadratic(const SolverOptions& o, const Physics& /*ph*/) noexcept {
+  return o.mpm_update == MpmUpdate::usl ? 0.0 : SolverOptions::kDefaultViscosityQuadratic;
 }
 
 // The extra linear viscosity a particle can carry: the larger of c_E and c_X (the MPM kernel

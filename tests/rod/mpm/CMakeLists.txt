@@ -6,3 +6,4 @@ smawave_add_test(test_mpm_cell_mix SOURCES test_mpm_cell_mix.cpp LABELS verifica
 smawave_add_test(test_mpm_hourglass SOURCES test_mpm_hourglass.cpp LABELS verification LIBS smawave_io)
 smawave_add_test(test_mpm_threads SOURCES test_mpm_threads.cpp LABELS verification LIBS smawave_io)
 smawave_add_test(test_mpm_rest SOURCES test_mpm_rest.cpp LABELS verification LIBS smawave_io)
+smawave_add_test(test_mpm_viscosity SOURCES test_mpm_viscosity.cpp LABELS verification LIBS smawave_io)

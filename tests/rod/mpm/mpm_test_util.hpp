@@ -86,17 +86,23 @@ inline double composite_speed_of(const std::vector<Wave>& waves) {
 // reaches 700 MPa after passing the mid level (540 MPa; the shock, 380 -> 700 MPa, runs toward
 // x = 0), the largest |sigma - median| over the jump (320 MPa). NaN without that profile or with
 // at most 10 particles in the zone.
-inline double composite_ringing(const RodResult& r) {
+// The ringing behind a shock from `ahead` to `behind` (Pa, either sign) in the profile at t (s):
+// over the particles in [x_lo, x_hi] m, from the first that is past the mid level and reaches
+// the behind level, the largest deviation from the median of the zone, over the jump
+// (scripts/mpm/ringing.py's particle measure, docs/mpm.md). NaN when the profile or the zone is
+// missing.
+inline double shock_ringing(const RodResult& r, double t, double ahead, double behind, double x_lo, double x_hi) {
   const auto pr = std::find_if(r.profiles.begin(), r.profiles.end(),
-                               [](const Profile& p) { return std::abs(p.t - 2e-4) < 1e-12; });
+                               [t](const Profile& p) { return std::abs(p.t - t) < 1e-12; });
   if (pr == r.profiles.end()) return std::nan("");
+  const double sg = behind < ahead ? -1.0 : 1.0, mid = 0.5 * (ahead + behind);
   std::vector<double> zone;
   bool past_mid = false, reached = false;
   for (std::size_t k = 0; k < pr->x.size(); ++k) {
     const double x = pr->x[k], s = pr->stress[k];
-    if (x < 0.6 || x > 0.98) continue;
-    past_mid = past_mid || s > 540e6;
-    reached = reached || (past_mid && s >= 700e6);
+    if (x < x_lo || x > x_hi) continue;
+    past_mid = past_mid || sg * (s - mid) > 0.0;
+    reached = reached || (past_mid && sg * (s - behind) >= 0.0);
     if (reached) zone.push_back(s);
   }
   if (zone.size() <= 10) return std::nan("");
@@ -105,7 +111,10 @@ inline double composite_ringing(const RodResult& r) {
   const double plateau = sorted[sorted.size() / 2];
   double dev = 0.0;
   for (double s : zone) dev = std::max(dev, std::abs(s - plateau));
-  return dev / 320e6;
+  return dev / std::abs(behind - ahead);
 }
+
+// Behind the composite shock of verify_rate_independent (380 -> 700 MPa) at 0.2 ms.
+inline double composite_ringing(const RodResult& r) { return shock_ringing(r, 2e-4, 380e6, 700e6, 0.6, 0.98); }
 
 }  // namespace smawave::test

@@ -51,6 +51,9 @@ BOOST_DATA_TEST_CASE(front_speed_every_variant,
   Scene s = test::elastic_rod(600, 0.0);
   s.solver.mpm_update = parse_name<MpmUpdate>(update);
   s.solver.mpm_shape = parse_name<MpmShape>(shape);
+  // The scheme's own viscosity defaults (USL's, scene.hpp), as the loader gives them.
+  s.solver.mpm_viscosity_linear = default_viscosity_linear(s.solver, s.physics);
+  s.solver.mpm_viscosity_quadratic = default_viscosity_quadratic(s.solver, s.physics);
   const double C = test::elastic_speed();
   const double c = measured_speed(s);
   BOOST_TEST_MESSAGE(update << "/" << shape << ": front speed " << c << " m/s, rel. error "
