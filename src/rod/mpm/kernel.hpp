@@ -226,8 +226,10 @@ class Kernel {
   // Hourglass control of the tracked domains (MUSL): see corner_shifts(). 0 = off.
   void set_hourglass(double hg) noexcept { hg_ = hg; }
 
-  // Strain rate (chosen measure) of the last step, per particle.
+  // Strain rate (chosen measure) of the last step, per particle, and the largest |rate| over all
+  // of them (taken per block in the stress pass: the quadratic viscosity's share of the stable step).
   const std::vector<double>& rates() const noexcept { return rate_; }
+  double max_rate() const noexcept { return rate_max_; }
 
  private:
   // Every particle centre must lie in [0, max_end): a particle beyond the fixed end or far beyond
@@ -536,6 +538,8 @@ class Kernel {
   std::vector<double> newc_;   // moved corners of the stress pass (Shape::domains, MUSL)
   std::vector<double> block_visc_;  // J, viscous work of each block of the last stress pass
   std::vector<double> block_cost_;  // ticks of each block in the last stress pass (its split)
+  std::vector<double> block_rate_;  // 1/s, largest |rate| of each block in the last stress pass
+  double rate_max_ = 0.0;           // 1/s, the largest of them (max_rate())
   std::vector<double> extra_;  // fold_wall's extra node-1 mass weight per particle (has_fold)
   bool visc_ = false;
   double cL_ = 0.0, cQ_ = 0.0, cE_ = 0.0, cX_ = 0.0, C_ = 0.0, visc_work_ = 0.0;

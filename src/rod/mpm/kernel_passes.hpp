@@ -152,6 +152,9 @@ void Kernel<Shape>::stress_pass(int t, int T, const double* gv, double dt, Law& 
   sync(T);
   if (t == 0 && !team_.failed()) {
     for (std::size_t blk = 0; blk < nb; ++blk) visc_work_ += block_visc_[blk];
+    // (The blocks below lo_ have never been in a pass: their rates are 0.)
+    rate_max_ = 0.0;
+    for (std::size_t blk = lo_ / kBlock; blk < nb; ++blk) rate_max_ = std::max(rate_max_, block_rate_[blk]);
     if constexpr (Corners) {
       corner_.swap(newc_);
       for (int l = 1; l < T; ++l) {
@@ -181,6 +184,7 @@ void Kernel<Shape>::stress_prepare(int t, int T, const double* gv, double /*dt*/
     if constexpr (Corners)
       if (newc_.size() != n + 1) newc_ = corner_;
     block_visc_.resize(nb);
+    block_rate_.resize(nb, 0.0);
     if (block_cost_.size() != nb) block_cost_.assign(nb, 1.0);
     team_.order_units(T, block_cost_, block_group_, lo_ / kBlock);
     if constexpr (Corners && Hg) shift_.resize(n + 1);
@@ -211,7 +215,7 @@ void Kernel<Shape>::stress_block(int t, std::size_t blk, const double* gv, doubl
   // q V_p = m_p h (c C + c_Q h |d|) d: no division by the volume.
   const double hC = G_.h * C_, hhQ = G_.h * G_.h * cQ_;
   const std::size_t lo = blk * kBlock, hi = std::min(P_.size(), lo + kBlock);
-  double visc = 0.0;
+  double visc = 0.0, rmax = 0.0;
   // The moved left corner of the block's first particle (the previous block, maybe another
   // lane's, stores it; here it is only recomputed), then each particle's right corner.
   double c_left = 0.0;
@@ -232,6 +236,7 @@ void Kernel<Shape>::stress_block(int t, std::size_t blk, const double* gv, doubl
     }
     const double e = ref_strain_ ? dd * (P_.V[p] * inv_V0_[p]) : dd;  // measure handed on
     rate_[p] = e;
+    rmax = std::max(rmax, std::abs(e));
     // c_X: on a particle of martensite at rest (after its last step: read before this step's
     // update, so that a batched law, which updates at the end of its group, gives the same).
     double resting = 0.0;
@@ -271,6 +276,7 @@ void Kernel<Shape>::stress_block(int t, std::size_t blk, const double* gv, doubl
     }
   }
   block_visc_[blk] = visc;
+  block_rate_[blk] = rmax;
   if constexpr (requires { law.end_block(t, blk, dt); }) law.end_block(t, blk, dt);
 }
 

@@ -294,10 +294,7 @@ class MpmRun {
     const mpm::StepReport r = kernel_.step(t_, dt, load, law_);
     W_ += r.work;
     vmax_ = r.v_max;
-    if (rule_.cQ > 0.0) {
-      rule_.rate_scale = 0.0;
-      for (double e : kernel_.rates()) rule_.rate_scale = std::max(rule_.rate_scale, std::abs(e));
-    }
+    if (rule_.cQ > 0.0) rule_.rate_scale = kernel_.max_rate();
     t_ = hit ? t_ev : t_ + dt;
     ++steps_;
     // The step budget (limits.budget_factor times the estimate): a step that shrank without end
