@@ -59,7 +59,7 @@ struct PointLaw {
   // docs/perf/point.md, rounds 5 and 6): cvode-bdf in groups of 256 on two threads 5.50 -> 4.32 s
   // (the inelastic points sit in a few groups, a group on one thread) at the same error on the
   // 200-cell rod; in groups of 128 faster still (3.31 -> 2.73 s) but its rod error 5.2e-5 above
-  // per point's 4.1e-5. With the groups dealt to the threads by cost (team.hpp), arkode-dirk in
+  // per point's 4.1e-5. With the groups dealt to the threads by cost (team.hpp, session 8), arkode-dirk in
   // groups of 512 / 256 / 128: 5.12 / 4.61 / 4.34 s on two threads, 8.64 / 8.24 / 7.88 s on one
   // (a group's step follows its worst point: smaller groups, fewer points held back), rod error
   // 4.40e-7 / 3.30e-7 / 2.90e-7 (per point 6.00e-7); arkode-erk 512 -> 128: 1.75 -> 1.37 s, 5.7e-7

@@ -155,9 +155,9 @@ class Team {
   // ticks per block of the last passes), the dearest first; the lanes then take the units in this
   // order, each the next one not yet taken when it is free (next_unit()): the dearest go first
   // and the cheap ones even out the lanes' totals at the end, whatever the estimate's error (a
-  // deal fixed before the pass, by the estimate, left 8 % of a two-thread Fig. 10 run waiting
-  // at the pass's end). A unit's blocks go in a row, in order. The result does not depend on
-  // who takes what (every sum of the pass is per block).
+  // deal fixed before the pass by the estimate left ~4 % of a two-thread Fig. 10 run's samples
+  // spinning at the pass's barriers, perf). A unit's blocks go in a row, in order. The result
+  // does not depend on who takes what (every sum of the pass is per block).
   void order_units(int T, const std::vector<double>& cost, std::size_t align = 1, std::size_t first = 0) {
     if (T == 1) return;
     const std::size_t nb = cost.size();
