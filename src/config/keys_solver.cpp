@@ -130,7 +130,7 @@ void add_mpm_keys(std::vector<Key>& k) {
                      [](S& s) -> double& { return s.solver.mpm_viscosity_martensite; }, 1.0, nonnegative));
   k.push_back(number("solver", "mpm_cell_mix",
                      "-, fraction of the intra-cell difference of the MPM particles' constitutive state removed per step "
-                     "(0: off, 1: one state per reference cell)",
+                     "(0: off, 1: one state per reference cell; default 0.5 with GIMP and MUSL on an inelastic scene, else 0)",
                      [](S& s) -> double& { return s.solver.mpm_cell_mix; }, 1.0,
                      [](double v) { return v >= 0.0 && v <= 1.0 ? std::string{} : std::string{"must be in [0, 1]"}; }));
   k.push_back(integer("solver", "threads",

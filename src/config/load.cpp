@@ -296,6 +296,7 @@ constexpr SchemeDefault kSchemeDefaults[] = {
     {"solver.mpm_hourglass", &SolverOptions::mpm_hourglass, default_hourglass},
     {"solver.mpm_viscosity_linear", &SolverOptions::mpm_viscosity_linear, default_viscosity_linear},
     {"solver.mpm_viscosity_quadratic", &SolverOptions::mpm_viscosity_quadratic, default_viscosity_quadratic},
+    {"solver.mpm_cell_mix", &SolverOptions::mpm_cell_mix, default_cell_mix},
 };
 constexpr std::size_t kNumSchemeDefaults = std::size(kSchemeDefaults);
 // Which of them a scene has at its default, and their values.
@@ -362,8 +363,8 @@ LoadedCase load_table(toml::table root, Origins& origins, const std::vector<std:
   // solver.rtol also sets the point integrator's, unless point_rtol is given.
   if (!root.at_path("solver.point_rtol").node() && root.at_path("solver.rtol").node())
     s.solver.point.rtol = s.solver.rtol;
-  // solver.mpm_hourglass, mpm_viscosity_linear, mpm_viscosity_quadratic not given: the defaults of
-  // the scene's shape, update and physics.
+  // solver.mpm_hourglass, mpm_viscosity_linear, mpm_viscosity_quadratic, mpm_cell_mix not given:
+  // the defaults of the scene's shape, update and physics.
   bool given[kNumSchemeDefaults];
   for (std::size_t k = 0; k < kNumSchemeDefaults; ++k) {
     given[k] = origins.node(kSchemeDefaults[k].key) != nullptr;

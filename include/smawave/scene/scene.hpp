@@ -89,8 +89,12 @@ struct SolverOptions {
   double mpm_viscosity_martensite = 0.5;      // c_X: extra linear viscosity on the particles of martensite at rest (ringing; docs/mpm.md)
   // Fraction a of the intra-cell difference of the constitutive state removed per step: after
   // the update the particles of one reference cell move a of the way to their volume-weighted
-  // mean state (0 = off; docs/mpm.md, "Ringing behind a shock").
-  double mpm_cell_mix = 0.0;
+  // mean state (0 = off; docs/mpm.md, "Cell-state mixing"). kDefaultCellMix with GIMP and MUSL
+  // on an inelastic scene, 0 otherwise (default_cell_mix(), as the hourglass control's default;
+  // session 9: with the hourglass control it removes the split of the two particles of a rate-
+  // dependent shock's top cell, docs/mpm.md "Quadratic viscosity").
+  static constexpr double kDefaultCellMix = 0.5;
+  double mpm_cell_mix = kDefaultCellMix;
   // Hourglass control of the GIMP domains (MUSL): each inner domain corner moves by this
   // fraction of the shift that evens out the two particles' stresses beyond the local stress
   // gradient; 0 = off. docs/mpm.md, "Odd-even mode". Needs GIMP and MUSL: a case that does not
@@ -134,6 +138,10 @@ inline double default_hourglass(const SolverOptions& o, const Physics& ph) noexc
   return o.mpm_shape == MpmShape::gimp && o.mpm_update == MpmUpdate::musl && !ph.elastic()
              ? SolverOptions::kDefaultHourglass
              : 0.0;
+}
+// The cell mixing's default for these settings: the scenes of the hourglass control's default.
+inline double default_cell_mix(const SolverOptions& o, const Physics& ph) noexcept {
+  return default_hourglass(o, ph) > 0.0 ? SolverOptions::kDefaultCellMix : 0.0;
 }
 // The artificial viscosity's defaults for these settings. USL takes its strain rate from the
 // updated grid velocities, where a node the loaded end has just reached (little mass, the full

@@ -21,14 +21,38 @@ struct CellMix {
 
   bool on() const noexcept { return fraction > 0.0; }
 
+  // Whether the cells of particles [0, n) fall whole into blocks of `block` particles (then
+  // apply_range() can run per block, on the block's thread).
+  bool whole_cells_in(std::size_t block) const noexcept { return group > 0 && block % group == 0; }
+
   // Mixes state (weights V, the current volumes), writes the new stresses into sigma and returns
   // the largest modulus of the mixed states; energy_volume(p) is the volume of the energy audit.
   template <class EnergyVolume>
   double apply(std::vector<State1D>& state, const std::vector<double>& V, EnergyVolume&& energy_volume,
                std::vector<double>& sigma, const Model1D& model) {
+    double removed = 0.0;
+    const double E_max = apply_range(state, V, energy_volume, sigma, model, 0, state.size(), removed);
+    dissipated += removed;
+    return E_max;
+  }
+  // The same on the cells that start in [lo, hi) (lo a multiple of group); the stored energy it
+  // takes away is added to `removed` (J), not to `dissipated`.
+  template <class EnergyVolume>
+  double apply_range(std::vector<State1D>& state, const std::vector<double>& V, EnergyVolume&& energy_volume,
+                     std::vector<double>& sigma, const Model1D& model, std::size_t lo, std::size_t hi,
+                     double& removed) const {
     const std::size_t n = state.size();
+    // The stored energy of model.stored_energy() with its quotients as products (the energy the
+    // mixing takes away is an audit value: its last digits, not the run, depend on this), from
+    // the exact modulus, which the step is bounded with.
+    const MaterialParams& mp = model.params();
+    const double H1 = 1.5 * mp.k1, H3 = 1.5 * mp.k3, HR = mp.m * mp.R1;
+    const double ca = H1 > 0.0 ? 0.5 / H1 : 0.0, cb = H3 > 0.0 ? 0.5 / H3 : 0.0, cR = HR > 0.0 ? 0.5 / HR : 0.0;
+    auto stored = [&](const State1D& y, double E) {
+      return 0.5 * y.stress * y.stress / E + ca * y.a * y.a + cb * y.b * y.b + cR * y.R * y.R;
+    };
     double E_max = 0.0;
-    for (std::size_t p0 = 0; p0 < n; p0 += group) {
+    for (std::size_t p0 = lo; p0 < hi; p0 += group) {
       const std::size_t p1 = std::min(n, p0 + group);
       std::array<double, State1D::size> mean{};
       std::array<bool, State1D::size> same;
@@ -47,7 +71,7 @@ struct CellMix {
         E_max = std::max(E_max, model.modulus(state[p0]));
         continue;  // one state already (e.g. the rod ahead of the first wave)
       }
-      for (std::size_t p = p0; p < p1; ++p) U0 += energy_volume(p) * model.stored_energy(state[p]);
+      for (std::size_t p = p0; p < p1; ++p) U0 += energy_volume(p) * stored(state[p], model.modulus(state[p]));
       for (double& v : mean) v /= W;
       for (std::size_t p = p0; p < p1; ++p) {
         auto y = state[p].pack();
@@ -58,10 +82,11 @@ struct CellMix {
           if (!same[k]) y[k] += fraction * (mean[k] - y[k]);
         state[p] = State1D::unpack(y.data());
         sigma[p] = state[p].stress;
-        U1 += energy_volume(p) * model.stored_energy(state[p]);
-        E_max = std::max(E_max, model.modulus(state[p]));
+        const double E = model.modulus(state[p]);
+        U1 += energy_volume(p) * stored(state[p], E);
+        E_max = std::max(E_max, E);
       }
-      dissipated += U0 - U1;
+      removed += U0 - U1;
     }
     return E_max;
   }

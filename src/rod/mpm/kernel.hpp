@@ -483,8 +483,8 @@ class Kernel {
   // particles c - 1 and c) is shifted by hg times the displacement that would even out their
   // stresses with the stiffest modulus E = rho C^2, using the stress jump minus the local mean
   // gradient (s_{c+1} - s_{c-2}) / 3, so that a linear stress field is left alone, and only where
-  // the stresses zigzag (s_c - s_{c-1} of the opposite sign to both neighbouring differences, by
-  // more than kHourglassTolerance of the largest stress, docs/mpm.md "The defaults"); the two
+  // the stresses zigzag or spike (s_c - s_{c-1} of the opposite sign to a neighbouring difference,
+  // by more than kHourglassTolerance of the largest stress, docs/mpm.md "The defaults"); the two
   // corners next to the ends use the plain jump. The shifts enter the strain rates handed to the
   // points (the domains and the strains stay consistent) and the stress power they take is counted
   // as dissipated with the viscosity's. The odd-even mode decays by 1 - (8/3) hg E_t / E per step.

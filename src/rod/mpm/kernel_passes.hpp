@@ -322,12 +322,16 @@ void Kernel<Shape>::corner_shifts(int t, int T) {
     if (c == 0) continue;
     double jump = s[c] - s[c - 1];
     if (c >= 2 && c + 1 < n) {
-      // Only a zigzag is the mode, continuously: its depth z (0 unless both neighbouring jumps
-      // have the opposite sign) limits the corrected jump J to kZigzagLimit z, less the tolerance
-      // (a gate made the rod's result jump with a point tolerance's change, docs/mpm.md).
+      // Only a zigzag or a spike is the mode, continuously: its depth z (the jump, at most the
+      // larger neighbouring jump of the opposite sign; 0 unless one has it) limits the corrected
+      // jump J to kZigzagLimit z, less the tolerance (a gate made the rod's result jump with a
+      // point tolerance's change, docs/mpm.md). The larger, not the smaller (session 9): a single
+      // particle beyond both neighbours, at the top of a rate-dependent shock, has a small jump
+      // on its far side and none of the opposite sign on its near side, and the smaller left it
+      // alone (docs/mpm.md, "Quadratic viscosity" and "Cell-state mixing").
       const double dl = s[c - 1] - s[c - 2], dr = s[c + 1] - s[c];
       const double sg = jump < 0.0 ? -1.0 : 1.0;
-      const double z = std::min({std::abs(jump), std::max(0.0, -sg * dl), std::max(0.0, -sg * dr)});
+      const double z = std::min(std::abs(jump), std::max({0.0, -sg * dl, -sg * dr}));
       const double J = jump - (s[c + 1] - s[c - 2]) / 3.0;
       const double a = std::max(0.0, std::min(std::abs(J), kZigzagLimit * z) - tol);
       if (!(a > 0.0)) continue;

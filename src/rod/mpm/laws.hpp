@@ -54,6 +54,7 @@ struct PointLaw {
   };
   std::vector<Lane> lanes_{};
   std::vector<double> D_block{}, H_block{};  // J, per block of mpm::kBlock particles
+  std::vector<double> M_block{};  // J, the cell mix's removed stored energy per block (mix_per_block())
   bool batch = false;
   // Blocks per batch group: 1 (128 particles); cvode-bdf 2. Measured (Fig. 10 at 2000 cells;
   // docs/perf/point.md, rounds 5 and 6): cvode-bdf in groups of 256 on two threads 5.50 -> 4.32 s
@@ -101,7 +102,21 @@ struct PointLaw {
     D_block[b] = L.D;
     H_block[b] = L.H;
     L.D = L.H = 0.0;
+    // The cell mix of this block's cells, on this block's thread, once all of them are updated (a
+    // batch group's at its end): the same as mixing every cell after the pass (no cell reads
+    // another's state), with its energy kept per block.
+    // Batched, a group's points are all updated at its end (its blocks on this thread, in order).
+    if (mix_per_block() && (!batch || group_end)) {
+      const std::size_t g0 = batch ? (b / batch_blocks) * batch_blocks : b;  // the first block to mix
+      for (std::size_t k = g0; k <= b; ++k) {
+        const std::size_t lo = k * kBlock, hi = std::min(state.size(), lo + kBlock);
+        L.E_max = std::max(L.E_max, mix.apply_range(state, P.V, [this](std::size_t p) { return volume(p); }, P.sigma,
+                                                    model, lo, hi, M_block[k]));
+      }
+    }
   }
+  // The cell mix per block (its cells whole in a block): in end_block(); otherwise in finish().
+  bool mix_per_block() const noexcept { return mix.on() && mix.whole_cells_in(kBlock); }
   // The kernel's threads for the stress pass: one per integrator.
   int lanes() const noexcept { return static_cast<int>(lanes_.size()); }
   [[gnu::noinline]] void enqueue(Lane& L, std::size_t p, double eps_dot) {
@@ -118,9 +133,15 @@ struct PointLaw {
       dissipated += D_block[b];
       hypoelastic += H_block[b];
     }
-    for (const Lane& L : lanes_) E_max = std::max(E_max, L.E_max);
-    if (mix.on())
+    if (mix_per_block()) {
+      for (double& m : M_block) {
+        mix.dissipated += m;
+        m = 0.0;
+      }
+    } else if (mix.on()) {
       E_max = std::max(E_max, mix.apply(state, P.V, [this](std::size_t p) { return volume(p); }, P.sigma, model));
+    }
+    for (const Lane& L : lanes_) E_max = std::max(E_max, L.E_max);
   }
   void advance_queue(Lane& L, std::size_t group, double dt) {
     group_integ[group]->advance_batch(L.queue_y.data(), L.queue_rate.data(), L.queue_h.data(), L.queue_y.size(), dt,

@@ -446,6 +446,7 @@ RodResult dispatch_law(const Scene& s, Particles& P, mpm::Grid& G, RodResult res
   const std::size_t blocks = (P.size() + mpm::kBlock - 1) / mpm::kBlock;
   law.D_block.assign(blocks, 0.0);
   law.H_block.assign(blocks, 0.0);
+  law.M_block.assign(blocks, 0.0);
   const std::size_t groups = (blocks + law.batch_blocks - 1) / law.batch_blocks;
   law.group_hint.assign(groups, PointHint{});
   // Batched: an integrator per group of blocks (the first is integ).

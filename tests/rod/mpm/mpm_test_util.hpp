@@ -15,7 +15,9 @@ namespace smawave::test {
 // cases/<case_name>.toml on the MPM rod, without figures, with the --set edits `sets`.
 // The ringing remedies of the MPM defaults switched off (the hourglass control and the martensite
 // viscosity c_X; the defaults before them): what the tests of each remedy compare with.
-inline const std::vector<std::string> kNoRemedies = {"solver.mpm_hourglass=0", "solver.mpm_viscosity_martensite=0"};
+// The odd-even mode's remedies off: the hourglass control, c_X and the cell mixing.
+inline const std::vector<std::string> kNoRemedies = {"solver.mpm_hourglass=0", "solver.mpm_viscosity_martensite=0",
+                                                     "solver.mpm_cell_mix=0"};
 
 inline Scene mpm_case(const std::string& case_name, std::vector<std::string> sets) {
   sets.push_back("output.plots=false");

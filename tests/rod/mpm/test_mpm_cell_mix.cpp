@@ -24,8 +24,9 @@ using test::mpm_case;
 // The mixing alone: the defaults' own remedies (hourglass control, c_X) off.
 RodResult ringing_run(int cells, double mix) {
   std::vector<std::string> sets = {"rod.cells=" + std::to_string(cells), "output.end_time_ms=0.2",
-                                   "output.profile_times_ms=[0.2]", "solver.mpm_cell_mix=" + std::to_string(mix)};
+                                   "output.profile_times_ms=[0.2]"};
   sets.insert(sets.end(), test::kNoRemedies.begin(), test::kNoRemedies.end());
+  sets.push_back("solver.mpm_cell_mix=" + std::to_string(mix));  // after kNoRemedies' 0
   return run_mpm(mpm_case("verify_rate_independent", sets));
 }
 

@@ -33,9 +33,11 @@ double composite_speed(const std::vector<std::string>& sets) {
 
 BOOST_AUTO_TEST_CASE(composite_shock_speed_with_and_without_a_threshold_above_the_load) {
   const double exact = composite_speed({"solver.rod=\"reference\"", "solver.reference_segments=100"});
-  // The central update alone: no extrema-switched viscosity, no hourglass control, no c_X.
+  // The central update alone: no extrema-switched viscosity, no hourglass control, no c_X, no cell
+  // mixing.
   const std::vector<std::string> plain = {"solver.rod=\"mpm\"", "rod.cells=800", "solver.mpm_viscosity_extrema=0",
-                                          "solver.mpm_hourglass=0", "solver.mpm_viscosity_martensite=0"};
+                                          "solver.mpm_hourglass=0", "solver.mpm_viscosity_martensite=0",
+                                          "solver.mpm_cell_mix=0"};
   const double with_p = composite_speed(plain);
   std::vector<std::string> no_p_sets = plain;
   no_p_sets.push_back("physics.plasticity=false");
@@ -51,7 +53,7 @@ BOOST_AUTO_TEST_CASE(composite_shock_speed_with_and_without_a_threshold_above_th
   // new extrema of the grid velocity, and the shock gets its exact speed back with the
   // plasticity on; so do the defaults.
   const double with_ce = composite_speed({"solver.rod=\"mpm\"", "rod.cells=800", "solver.mpm_hourglass=0",
-                                          "solver.mpm_viscosity_martensite=0"});
+                                          "solver.mpm_viscosity_martensite=0", "solver.mpm_cell_mix=0"});
   const double with_defaults = composite_speed({"solver.rod=\"mpm\"", "rod.cells=800"});
   BOOST_TEST_MESSAGE("composite with c_E = 0.5 alone: " << with_ce << " m/s, with the defaults " << with_defaults);
   BOOST_TEST(std::abs(with_ce / exact - 1.0) < 0.005);

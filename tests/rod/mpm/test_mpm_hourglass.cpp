@@ -37,11 +37,11 @@ double composite_speed(const RodResult& r) {
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(hourglass_control_removes_the_odd_even_mode_behind_the_composite_shock) {
-  // The hourglass control alone (c_X off) against neither remedy.
+  // The hourglass control alone (c_X and the cell mixing off) against neither remedy.
   const RodResult plain = run_case({"solver.rod=\"mpm\"", "rod.cells=400", "solver.mpm_hourglass=0",
-                                    "solver.mpm_viscosity_martensite=0"});
+                                    "solver.mpm_viscosity_martensite=0", "solver.mpm_cell_mix=0"});
   const RodResult hg = run_case({"solver.rod=\"mpm\"", "rod.cells=400", "solver.mpm_hourglass=0.35",
-                                 "solver.mpm_viscosity_martensite=0"});
+                                 "solver.mpm_viscosity_martensite=0", "solver.mpm_cell_mix=0"});
   const double r0 = test::composite_ringing(plain), r1 = test::composite_ringing(hg);
   BOOST_REQUIRE(std::isfinite(r0));
   BOOST_REQUIRE(std::isfinite(r1));
@@ -115,8 +115,8 @@ BOOST_AUTO_TEST_CASE(martensite_viscosity_acts_on_martensite_at_rest_only) {
     for (std::size_t g = 0; g < a.gauges.size(); ++g) BOOST_TEST(a.gauges[g].stress == b.gauges[g].stress);
   }
   const double hg_only = test::composite_ringing(
-      run_case({"solver.rod=\"mpm\"", "rod.cells=800", "solver.mpm_viscosity_martensite=0"}));
-  const double both = test::composite_ringing(run_case({"solver.rod=\"mpm\"", "rod.cells=800"}));
+      run_case({"solver.rod=\"mpm\"", "rod.cells=800", "solver.mpm_viscosity_martensite=0", "solver.mpm_cell_mix=0"}));
+  const double both = test::composite_ringing(run_case({"solver.rod=\"mpm\"", "rod.cells=800", "solver.mpm_cell_mix=0"}));
   BOOST_TEST_MESSAGE("800 cells: ringing " << 100 * hg_only << "% with the hourglass control alone, " << 100 * both
                                            << "% with c_X too");
   BOOST_TEST(both < 0.02);
