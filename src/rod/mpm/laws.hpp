@@ -102,10 +102,10 @@ struct PointLaw {
     D_block[b] = L.D;
     H_block[b] = L.H;
     L.D = L.H = 0.0;
-    // The cell mix of this block's cells, on this block's thread, once all of them are updated (a
-    // batch group's at its end): the same as mixing every cell after the pass (no cell reads
-    // another's state), with its energy kept per block.
-    // Batched, a group's points are all updated at its end (its blocks on this thread, in order).
+    // The cell mix of this block's cells, on this block's thread, once all of them are updated
+    // (batched: a group's points are updated at its end, its blocks on this thread in order, so
+    // the group's blocks are mixed then): the same as mixing every cell after the pass (no cell
+    // reads another's state), with its energy kept per block.
     if (mix_per_block() && (!batch || group_end)) {
       const std::size_t g0 = batch ? (b / batch_blocks) * batch_blocks : b;  // the first block to mix
       for (std::size_t k = g0; k <= b; ++k) {
