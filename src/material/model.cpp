@@ -36,6 +36,10 @@ std::string_view stage_name(Stage s) noexcept {
 
 Model1D::Model1D(const MaterialParams& p, const Physics& phys) : p_(p), phys_(phys) {
   nominal_ = thresholds(std::abs(p_.nominal_strain_rate));
+  const double H1 = 1.5 * p_.k1, H3 = 1.5 * p_.k3, HR = p_.m * p_.R1;
+  u_a_ = H1 > 0.0 ? 0.5 / H1 : 0.0;
+  u_b_ = H3 > 0.0 ? 0.5 / H3 : 0.0;
+  u_R_ = HR > 0.0 ? 0.5 / HR : 0.0;
 }
 
 Thresholds Model1D::thresholds(double strain_rate) const noexcept {
@@ -190,13 +194,7 @@ double dissipation_of(const MaterialParams& p_, const State1D& y, const Flow& t,
 }
 }  // namespace
 
-double Model1D::stored_energy(const State1D& y) const noexcept {
-  const double H1 = 1.5 * p_.k1, H3 = 1.5 * p_.k3;
-  double U = 0.5 * y.stress * y.stress / modulus(y);
-  U += 0.5 * over(y.a * y.a, H1) + 0.5 * over(y.b * y.b, H3);
-  U += 0.5 * over(y.R * y.R, p_.m * p_.R1);
-  return U;
-}
+double Model1D::stored_energy(const State1D& y) const noexcept { return stored_energy(y, modulus(y)); }
 
 double Model1D::hypoelastic_power(const State1D& y, double eps_dot) const noexcept {
   const double ae = std::abs(y.eps_tr);

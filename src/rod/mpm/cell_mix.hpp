@@ -42,15 +42,6 @@ struct CellMix {
                      std::vector<double>& sigma, const Model1D& model, std::size_t lo, std::size_t hi,
                      double& removed) const {
     const std::size_t n = state.size();
-    // The stored energy of model.stored_energy() with its quotients as products (the energy the
-    // mixing takes away is an audit value: its last digits, not the run, depend on this), from
-    // the exact modulus, which the step is bounded with.
-    const MaterialParams& mp = model.params();
-    const double H1 = 1.5 * mp.k1, H3 = 1.5 * mp.k3, HR = mp.m * mp.R1;
-    const double ca = H1 > 0.0 ? 0.5 / H1 : 0.0, cb = H3 > 0.0 ? 0.5 / H3 : 0.0, cR = HR > 0.0 ? 0.5 / HR : 0.0;
-    auto stored = [&](const State1D& y, double E) {
-      return 0.5 * y.stress * y.stress / E + ca * y.a * y.a + cb * y.b * y.b + cR * y.R * y.R;
-    };
     double E_max = 0.0;
     for (std::size_t p0 = lo; p0 < hi; p0 += group) {
       const std::size_t p1 = std::min(n, p0 + group);
@@ -71,7 +62,7 @@ struct CellMix {
         E_max = std::max(E_max, model.modulus(state[p0]));
         continue;  // one state already (e.g. the rod ahead of the first wave)
       }
-      for (std::size_t p = p0; p < p1; ++p) U0 += energy_volume(p) * stored(state[p], model.modulus(state[p]));
+      for (std::size_t p = p0; p < p1; ++p) U0 += energy_volume(p) * model.stored_energy(state[p]);
       for (double& v : mean) v /= W;
       for (std::size_t p = p0; p < p1; ++p) {
         auto y = state[p].pack();
@@ -82,8 +73,9 @@ struct CellMix {
           if (!same[k]) y[k] += fraction * (mean[k] - y[k]);
         state[p] = State1D::unpack(y.data());
         sigma[p] = state[p].stress;
+        // (The modulus once: the bound of the step and the stored energy's.)
         const double E = model.modulus(state[p]);
-        U1 += energy_volume(p) * stored(state[p], E);
+        U1 += energy_volume(p) * model.stored_energy(state[p], E);
         E_max = std::max(E_max, E);
       }
       removed += U0 - U1;

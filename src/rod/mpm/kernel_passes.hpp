@@ -118,8 +118,9 @@ void Kernel<Shape>::grid_to_particles(int t, double dt, bool remap) {
 // With Corners (tracked domains, MUSL: gv is also the corners' velocity), each particle's
 // corners move with gv in its block and the particle is re-derived from them after its update
 // (move_corners() otherwise). Hg (with Corners): the hourglass corner shifts.
-// The particles go in blocks of kBlock, taken by the lanes dearest first (team.hpp); the viscous work is summed per block (law.end_block() likewise for the law's
-// sums, and a batched law's solve at the end of its group), then over the blocks in order. Lane
+// The particles go in blocks of kBlock, taken by the lanes dearest first (team.hpp); the viscous
+// work is summed per block (law.end_block() likewise for the law's sums, a batched law's solve at
+// the end of its group and the cell mix), then over the blocks in order. Lane
 // 0 then calls law.finish(dt) (the law's sums, the cell mix); `wait`: all lanes wait for it.
 template <class Shape>
 template <bool Corners, bool Hg, class Law>
@@ -316,7 +317,6 @@ void Kernel<Shape>::corner_shifts(int t, int T) {
   sync(T);
   for (int l = 0; l < T; ++l) smax = std::max(smax, team_.lane(l).smax);
   const double tol = kHourglassTolerance * smax;
-  if (t == T - 1) shift_[n] = 0.0;
   for (std::size_t c = c_lo; c < c_hi; ++c) {
     shift_[c] = 0.0;
     if (c == 0) continue;
