@@ -19,6 +19,12 @@ namespace smawave::test {
 inline const std::vector<std::string> kNoRemedies = {"solver.mpm_hourglass=0", "solver.mpm_viscosity_martensite=0",
                                                      "solver.mpm_cell_mix=0"};
 
+// A scene's loaded end as a velocity end: 5 m/s from t = 0 (the variant lists' edit).
+inline void velocity_end(Scene& s) {
+  s.loading.kind = LoadKind::velocity;
+  s.loading.history = History({0.0}, {5.0}, false);  // m/s
+}
+
 inline Scene mpm_case(const std::string& case_name, std::vector<std::string> sets) {
   sets.push_back("output.plots=false");
   sets.push_back("solver.rod=\"mpm\"");

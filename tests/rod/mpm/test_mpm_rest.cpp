@@ -92,10 +92,7 @@ const std::vector<Variant> variants = {
     {"Fig. 15, layers", "fig15_compression",
      {"rod.cells=300", "output.end_time_ms=0.15", "output.profile_times_ms=[0.15]", "solver.mpm_traction=\"layers\""}, false},
     {"Fig. 10, velocity end", "fig10_three_wave", {"rod.cells=300", "output.end_time_ms=0.1", "output.profile_times_ms=[0.1]"}, false,
-     [](Scene& s) {
-       s.loading.kind = LoadKind::velocity;
-       s.loading.history = History({0.0}, {5.0}, false);  // m/s
-     }},
+     test::velocity_end},
 };
 
 }  // namespace

@@ -86,10 +86,7 @@ const std::vector<Variant> variants = {
     {"bilinear soft, USF, quadratic viscosity", "verify_bilinear_soft",
      {"rod.cells=300", "solver.mpm_update=\"usf\"", "solver.mpm_viscosity_quadratic=1"}},
     {"Fig. 10, velocity end", "fig10_three_wave", {"rod.cells=300", "output.end_time_ms=0.1", "output.profile_times_ms=[0.1]"},
-     [](Scene& s) {
-       s.loading.kind = LoadKind::velocity;
-       s.loading.history = History({0.0}, {5.0}, false);  // m/s
-     }},
+     test::velocity_end},
 };
 
 }  // namespace
