@@ -242,7 +242,7 @@ class Kernel {
                             std::to_string(x_max_) + "): the run is unstable");
   }
 
-  static void sync(int T) { Team::sync(T); }
+  void sync(int T) noexcept { team_.sync(T); }
   // The particles of lane t of this step's lanes: a contiguous chunk.
   // (The particles at rest below lo_ are skipped: set_skip_rest().)
   std::pair<std::size_t, std::size_t> chunk(int t) const noexcept {
@@ -319,7 +319,6 @@ class Kernel {
         stress_pass<Shape::domains, false>(t, T, gv, dt, law, false);
     }
   }
-
   template <bool Single>
   void g2p_dispatch(int t, double dt, bool remap, bool positions) {
     if (pic_ > 0.0) {
@@ -537,7 +536,7 @@ class Kernel {
   std::size_t block_group_ = 1;  // blocks of the stress pass that stay on one lane
   std::vector<double> newc_;   // moved corners of the stress pass (Shape::domains, MUSL)
   std::vector<double> block_visc_;  // J, viscous work of each block of the last stress pass
-  std::vector<double> block_cost_;  // ticks of each block in the last stress pass (its split)
+  std::vector<double> block_cost_;  // ticks of each block in the last stress passes (the lanes' split)
   std::vector<double> block_rate_;  // 1/s, largest |rate| of each block in the last stress pass
   double rate_max_ = 0.0;           // 1/s, the largest of them (max_rate())
   std::vector<double> extra_;  // fold_wall's extra node-1 mass weight per particle (has_fold)

@@ -138,12 +138,12 @@ void Kernel<Shape>::stress_pass(int t, int T, const double* gv, double dt, Law& 
       return;
     }
     for (;;) {
-      const auto [b0, b1] = team_.next_unit();
+      const auto [b0, b1] = team_.next_unit(t);
       if (b0 >= b1 || team_.failed()) break;
       for (std::size_t blk = b0; blk < b1; ++blk) {
         const double c0 = ticks();
         stress_block<Corners, Hg>(t, blk, gv, dt, law, bd);
-        // Smoothed: the order follows the fronts, not the noise of one step's timing.
+        // Smoothed: the split follows the fronts, not the noise of one step's timing.
         block_cost_[blk] = 0.5 * (block_cost_[blk] + (ticks() - c0));
       }
     }
@@ -187,7 +187,7 @@ void Kernel<Shape>::stress_prepare(int t, int T, const double* gv, double /*dt*/
     block_visc_.resize(nb);
     block_rate_.resize(nb, 0.0);
     if (block_cost_.size() != nb) block_cost_.assign(nb, 1.0);
-    team_.order_units(T, block_cost_, block_group_, lo_ / kBlock);
+    team_.plan_units(T, block_cost_, block_group_, lo_ / kBlock);
     if constexpr (Corners && Hg) shift_.resize(n + 1);
   }
   if constexpr (Corners && Hg) corner_shifts(t, T);

@@ -9,7 +9,7 @@
 //   (apply_deferred): each node's sum is in particle order, as on one thread.
 // - The grid loops split the nodes; extrema (max, min) are exact in any order.
 // - The stress pass goes in blocks of kBlock particles; the lanes take the blocks (in units of a
-//   law's batch group) one unit at a time, the dearest in the last steps first (order_units), and
+//   law's batch group) one unit at a time, each its own run first, then the others' (plan_units), and
 //   every sum of the pass (viscous work, the law's dissipation) is kept per block and added over
 //   the blocks in order.
 // An exception on a lane is kept (none may leave a parallel region), stops every lane at its next
@@ -34,15 +34,6 @@ namespace smawave::mpm {
 // Particles per block of the stress pass (the unit of its sums and of its work sharing).
 inline constexpr std::size_t kBlock = 128;
 
-// A cheap monotone tick count for the stress pass's cost balance (the time stamp counter on x86).
-inline double ticks() noexcept {
-#if defined(__x86_64__) || defined(__i386__)
-  return static_cast<double>(__rdtsc());
-#else
-  return 1e9 * wall_seconds();
-#endif
-}
-
 // A share of a scatter to a node below the lane's own (applied by lane 0 in lane order).
 struct Deferred {
   enum class Kind : unsigned char { mass_momentum, mass_momentum_force, mass, force, momentum };
@@ -50,6 +41,15 @@ struct Deferred {
   double m, p, f;
   Kind kind;
 };
+
+// A cheap monotone tick count for the stress pass's cost split (the time stamp counter on x86).
+inline double ticks() noexcept {
+#if defined(__x86_64__) || defined(__i386__)
+  return static_cast<double>(__rdtsc());
+#else
+  return 1e9 * wall_seconds();
+#endif
+}
 
 // Per thread of a step: its deferred shares, the nodes below its own, its partial extrema, its
 // blocks of the stress pass, its CPU time and its failure. A cache line of its own.
@@ -59,6 +59,7 @@ struct alignas(64) Lane {
   std::size_t top = 0;    // highest node + 1 of the lane's particles
   double vmax = 0.0, xmin = 0.0, xmax = 0.0, dmax = 0.0, smax = 0.0;
   double cpu = 0.0;  // s, thread CPU time of lanes 1.. (lane 0 is the caller's thread)
+  std::size_t own_begin = 0, own_next = 0, own_end = 0;  // the lane's own units of the stress pass, the next to try
   std::exception_ptr error;
 };
 
@@ -107,11 +108,26 @@ class Team {
     const std::size_t tt = static_cast<std::size_t>(t), TT = static_cast<std::size_t>(T);
     return {N * tt / TT, N * (tt + 1) / TT};
   }
-  // Every lane waits for the others (a no-op on one thread).
-  static void sync(int T) {
-    if (T > 1) {
-#pragma omp barrier
+  // Every lane waits for the others (a no-op on one thread). A counter and a generation: the
+  // last lane to arrive starts the next generation; the others spin on it for a while (a step's
+  // passes are microseconds apart), then sleep on it (C++20 atomic wait: a futex), so that an
+  // oversubscribed machine does not burn the time slices the late lane needs. 0.07-0.19 us per
+  // barrier of two threads on the 2-core machine, against 1.3 us for `omp barrier` (libgomp),
+  // of which a step has a dozen (docs/perf/mpm.md, session 10).
+  void sync(int T) noexcept {
+    if (T <= 1) return;
+    const unsigned g = gen_.load(std::memory_order_acquire);
+    if (count_.fetch_add(1, std::memory_order_acq_rel) == T - 1) {
+      count_.store(0, std::memory_order_relaxed);
+      gen_.store(g + 1, std::memory_order_release);
+      gen_.notify_all();
+      return;
     }
+    for (int i = 0; i < kSpins; ++i) {
+      if (gen_.load(std::memory_order_acquire) != g) return;
+      pause();
+    }
+    while (gen_.load(std::memory_order_acquire) == g) gen_.wait(g, std::memory_order_acquire);
   }
   bool failed() const noexcept { return failed_.load(std::memory_order_relaxed); }
   // Runs f on lane t; an exception is kept for run() and stops every lane at its next check.
@@ -150,49 +166,84 @@ class Team {
     }
   }
 
-  // Lane 0, before a stress pass on T lanes: the blocks [first, end) in units of `align` blocks
-  // (first is a multiple of it; a batch group is a unit), ordered by their cost (the smoothed
-  // ticks per block of the last passes), the dearest first; the lanes then take the units in this
-  // order, each the next one not yet taken when it is free (next_unit()): the dearest go first
-  // and the cheap ones even out the lanes' totals at the end, whatever the estimate's error (a
-  // deal fixed before the pass by the estimate left ~4 % of a two-thread Fig. 10 run's samples
-  // spinning at the pass's barriers, perf). A unit's blocks go in a row, in order. The result
-  // does not depend on who takes what (every sum of the pass is per block).
-  void order_units(int T, const std::vector<double>& cost, std::size_t align = 1, std::size_t first = 0) {
+  // Lane 0, before a stress pass on T lanes: the blocks [first, nb) in units of `align` blocks
+  // (first is a multiple of it; a batch group is a unit). Lane t owns a contiguous run of units,
+  // the runs cut where the blocks' costs (the smoothed ticks per block of the last passes) sum to
+  // equal shares; it takes its own units from the bottom up, then, when it has none left, the
+  // other lanes' from their top down, each unit once (a flag per unit): a lane's blocks stay on
+  // its core from step to step (their particles' and points' data in its cache) and the error of
+  // the estimate evens out at the end. (Session 9 dealt the units dearest first to whichever lane
+  // was free: every step moved most blocks' data between the cores, and the elastic rod ran no
+  // faster on two threads than on one; docs/perf/mpm.md, session 10.) A unit's blocks go in a
+  // row, in order. The result does not depend on who takes what (every sum of the pass is per
+  // block).
+  void plan_units(int T, const std::vector<double>& cost, std::size_t align = 1, std::size_t first = 0) {
     if (T == 1) return;
     const std::size_t nb = cost.size();
     align_ = std::max<std::size_t>(1, align);
     nb_ = nb;
-    units_.clear();
-    for (std::size_t b = first; b < nb; b += align_) {
-      double c = 0.0;
-      for (std::size_t k = b; k < std::min(nb, b + align_); ++k) c += cost[k];
-      units_.push_back({c, b});
+    first_ = first;
+    const std::size_t nu = first < nb ? (nb - first + align_ - 1) / align_ : 0;
+    if (taken_.size() < nu) taken_ = std::vector<std::atomic<unsigned char>>(nu + nu / 4 + 8);
+    for (std::size_t u = 0; u < nu; ++u) taken_[u].store(0, std::memory_order_relaxed);
+    nu_ = nu;
+    double total = 0.0;
+    for (std::size_t b = first; b < nb; ++b) total += cost[b];
+    std::size_t u = 0;
+    double sum = 0.0;
+    for (int l = 0; l < T; ++l) {
+      lane(l).own_begin = lane(l).own_next = u;
+      const double goal = total * static_cast<double>(l + 1) / static_cast<double>(T);
+      while (u < nu && (l + 1 == T || sum < goal)) {
+        const std::size_t b = first + u * align_;
+        double c = 0.0;
+        for (std::size_t k = b; k < std::min(nb, b + align_); ++k) c += cost[k];
+        // (The unit goes to the lane whose share it ends closer to.)
+        if (l + 1 < T && sum + 0.5 * c > goal) break;
+        sum += c;
+        ++u;
+      }
+      lane(l).own_end = u;
     }
-    std::sort(units_.begin(), units_.end(), [](const Unit& x, const Unit& y) {
-      return x.cost > y.cost || (x.cost == y.cost && x.first < y.first);
-    });
-    next_.store(0, std::memory_order_relaxed);
+    T_ = T;
   }
-  // The blocks of the next unit not yet taken, as [begin, end); empty when none is left.
-  std::pair<std::size_t, std::size_t> next_unit() noexcept {
-    const std::size_t u = next_.fetch_add(1, std::memory_order_relaxed);
-    if (u >= units_.size()) return {0, 0};
-    const std::size_t b = units_[u].first;
-    return {b, std::min(nb_, b + align_)};
+  // Lane t's next unit (its own, then another lane's), as blocks [begin, end); empty when none is left.
+  std::pair<std::size_t, std::size_t> next_unit(int t) noexcept {
+    Lane& L = lane(t);
+    while (L.own_next < L.own_end) {
+      const std::size_t u = L.own_next++;
+      if (take(u)) return blocks(u);
+    }
+    for (int k = 1; k < T_; ++k) {
+      const Lane& V = lane((t + k) % T_);
+      for (std::size_t u = V.own_end; u-- > V.own_begin;) {
+        // (A look first: the flag's line stays shared until a unit is free.)
+        if (!taken_[u].load(std::memory_order_relaxed) && take(u)) return blocks(u);
+      }
+    }
+    return {0, 0};
   }
 
  private:
-  struct Unit {
-    double cost;
-    std::size_t first;
-  };
-  std::vector<Unit> units_;  // the units of the stress pass, dearest first (order_units)
-  std::size_t align_ = 1, nb_ = 0;
-  std::atomic<std::size_t> next_{0};  // the next unit to take
+  static constexpr int kSpins = 4000;
+  static void pause() noexcept {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+  }
+  bool take(std::size_t u) noexcept { return taken_[u].exchange(1, std::memory_order_relaxed) == 0; }
+  std::pair<std::size_t, std::size_t> blocks(std::size_t u) const noexcept {
+    const std::size_t b = first_ + u * align_;
+    return {b, std::min(nb_, b + align_)};
+  }
+  std::vector<std::atomic<unsigned char>> taken_;  // per unit of the stress pass (plan_units)
+  std::size_t align_ = 1, nb_ = 0, first_ = 0, nu_ = 0;
+  int T_ = 1;
   int threads_ = 1, in_use_ = 1;
   std::vector<Lane> lanes_ = std::vector<Lane>(1);
   std::atomic<bool> failed_{false};
+  alignas(64) std::atomic<int> count_{0};     // lanes arrived at the barrier (sync)
+  alignas(64) std::atomic<unsigned> gen_{0};  // the barrier's generation
 };
 
 }  // namespace smawave::mpm
