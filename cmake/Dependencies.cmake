@@ -12,9 +12,6 @@ find_package(fmt 9 REQUIRED)
 # nlohmann-json3-dev: JSON output (summary.json, manifest.json) and reading it back in `validate`.
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
-# OpenMP (GCC's libgomp, part of the compiler): the threads of the MPM particle passes
-# (solver.threads, src/rod/mpm/kernel.hpp).
-find_package(OpenMP 4.5 REQUIRED COMPONENTS CXX)
 # libhdf5-dev (serial): output.fields = "hdf5", the full fields of a run (src/io/fields_hdf5.cpp).
 # FindHDF5 test-compiles a C program, so C is enabled for it (smawave itself is C++).
 enable_language(C)

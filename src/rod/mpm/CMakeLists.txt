@@ -1,3 +1,3 @@
 target_sources(smawave_rod PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/mpm.cpp)
-# The threads of the particle passes (solver.threads): OpenMP in kernel.hpp.
-target_link_libraries(smawave_rod PRIVATE OpenMP::OpenMP_CXX)
+# The threads of the particle passes (solver.threads): std::thread workers (team.hpp).
+target_link_libraries(smawave_rod PRIVATE Threads::Threads)

@@ -1,8 +1,8 @@
 #pragma once
 // The threads of one MPM step (internal to src/rod/mpm; solver.threads, docs/mpm.md "Threads").
 //
-// Every pass of a step runs on T lanes (one OpenMP thread each; T = 1 runs without a parallel
-// region). The result does not depend on T, bit for bit:
+// Every pass of a step runs on T lanes (the caller's thread and T - 1 workers of the run; T = 1
+// runs on the caller's alone). The result does not depend on T, bit for bit:
 // - P2G, G2P's re-map and USF's force split the particles into T contiguous chunks. Lane t adds
 //   its particles' shares to the nodes no lower lane touches; its shares to lower nodes wait in
 //   its list (Deferred), which lane 0 adds after the lower lanes' sums, in lane order
@@ -12,10 +12,9 @@
 //   law's batch group) one unit at a time, each its own run first, then the others' (plan_units), and
 //   every sum of the pass (viscous work, the law's dissipation) is kept per block and added over
 //   the blocks in order.
-// An exception on a lane is kept (none may leave a parallel region), stops every lane at its next
+// An exception on a lane is kept (none may leave a worker), stops every lane at its next
 // check and is rethrown by run(), the lowest lane's first: the failure of the first failing
 // particle, as on one thread.
-#include <omp.h>
 #if defined(__x86_64__) || defined(__i386__)
 #include <x86intrin.h>
 #endif
@@ -24,6 +23,8 @@
 #include <atomic>
 #include <cstddef>
 #include <exception>
+#include <thread>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -65,16 +66,29 @@ struct alignas(64) Lane {
 
 class Team {
  public:
+  Team() = default;
+  Team(const Team&) = delete;
+  Team& operator=(const Team&) = delete;
+  ~Team() { stop_workers(); }
+
+  // threads - 1 worker threads, started here and kept for the run: each waits for the next
+  // step's job on the generation go_ (spinning, then asleep) and joins the caller's lane 0 for it.
+  // (An OpenMP parallel region per step cost 2.8 us to open and close, a libgomp barrier 1.3 us,
+  // on the 2-core machine; docs/perf/mpm.md, session 10.)
   void set_threads(int threads) {
+    stop_workers();
     threads_ = std::max(1, threads);
     lanes_.assign(static_cast<std::size_t>(threads_), Lane{});
+    stop_ = false;
+    const unsigned now = go_.load(std::memory_order_relaxed);
+    for (int l = 1; l < threads_; ++l) workers_.emplace_back([this, l, now] { work(l, now); });
   }
   int threads() const noexcept { return threads_; }
   // Lanes of the current step.
   int in_use() const noexcept { return in_use_; }
   Lane& lane(int t) noexcept { return lanes_[static_cast<std::size_t>(t)]; }
   const Lane& lane(int t) const noexcept { return lanes_[static_cast<std::size_t>(t)]; }
-  // s, CPU time of the threads beyond the caller's, so far.
+  // s, CPU time of the threads beyond the caller's in their jobs, so far.
   double worker_cpu() const noexcept {
     double c = 0.0;
     for (const Lane& L : lanes_) c += L.cpu;
@@ -91,13 +105,13 @@ class Team {
     if (T == 1) {
       body(0, 1);
     } else {
-#pragma omp parallel num_threads(T)
-      {
-        const int t = omp_get_thread_num();
-        const double c0 = t > 0 ? thread_cpu_seconds() : 0.0;
-        body(t, T);
-        if (t > 0) lane(t).cpu += thread_cpu_seconds() - c0;
-      }
+      job_ = [](void* b, int t, int lanes) { (*static_cast<std::remove_reference_t<Body>*>(b))(t, lanes); };
+      job_body_ = &body;
+      job_lanes_ = T;
+      go_.fetch_add(1, std::memory_order_release);
+      go_.notify_all();
+      guarded(0, [&] { body(0, T); });
+      sync(T);  // every lane's job done (the workers' writes visible here)
     }
     for (int l = 0; l < T; ++l)
       if (lane(l).error) std::rethrow_exception(lane(l).error);
@@ -123,11 +137,7 @@ class Team {
       gen_.notify_all();
       return;
     }
-    for (int i = 0; i < kSpins; ++i) {
-      if (gen_.load(std::memory_order_acquire) != g) return;
-      pause();
-    }
-    while (gen_.load(std::memory_order_acquire) == g) gen_.wait(g, std::memory_order_acquire);
+    wait_change(gen_, g);
   }
   bool failed() const noexcept { return failed_.load(std::memory_order_relaxed); }
   // Runs f on lane t; an exception is kept for run() and stops every lane at its next check.
@@ -225,6 +235,35 @@ class Team {
   }
 
  private:
+  // Worker l: each new generation of go_ is a job (or the stop); lanes beyond the job's wait.
+  void work(int l, unsigned seen) {
+    for (;;) {
+      wait_change(go_, seen);
+      seen = go_.load(std::memory_order_acquire);
+      if (stop_.load(std::memory_order_acquire)) return;
+      const int T = job_lanes_;
+      if (l >= T) continue;
+      const double c0 = thread_cpu_seconds();
+      guarded(l, [&] { job_(job_body_, l, T); });
+      lane(l).cpu += thread_cpu_seconds() - c0;
+      sync(T);
+    }
+  }
+  void stop_workers() {
+    stop_.store(true, std::memory_order_release);
+    go_.fetch_add(1, std::memory_order_release);
+    go_.notify_all();
+    for (std::thread& w : workers_) w.join();
+    workers_.clear();
+  }
+  // Until a differs from `old`: spinning kSpins times, then asleep (a futex).
+  static void wait_change(const std::atomic<unsigned>& a, unsigned old) noexcept {
+    for (int i = 0; i < kSpins; ++i) {
+      if (a.load(std::memory_order_acquire) != old) return;
+      pause();
+    }
+    while (a.load(std::memory_order_acquire) == old) a.wait(old, std::memory_order_acquire);
+  }
   static constexpr int kSpins = 4000;
   static void pause() noexcept {
 #if defined(__x86_64__) || defined(__i386__)
@@ -244,6 +283,13 @@ class Team {
   std::atomic<bool> failed_{false};
   alignas(64) std::atomic<int> count_{0};     // lanes arrived at the barrier (sync)
   alignas(64) std::atomic<unsigned> gen_{0};  // the barrier's generation
+  // The workers and the current job (run()): set before go_ moves on, read after.
+  std::vector<std::thread> workers_;
+  alignas(64) std::atomic<unsigned> go_{0};
+  std::atomic<bool> stop_{false};
+  void (*job_)(void*, int, int) = nullptr;
+  void* job_body_ = nullptr;
+  int job_lanes_ = 1;
 };
 
 }  // namespace smawave::mpm
