@@ -12,6 +12,8 @@
 #include "smawave/io/output.hpp"
 #include "smawave/rod/mpm.hpp"
 #include "smawave/rod/registry.hpp"
+// The MPM step's threads (internal to src/rod/mpm): their barrier's latency, below.
+#include "../src/rod/mpm/team.hpp"
 
 using namespace smawave;
 
@@ -82,6 +84,26 @@ void BM_mpm_fig10(benchmark::State& st, const std::string& integrator, int cells
     report(st, r, updates, active, cpu, wall);
   }
 }
+
+// The two-thread barrier of the MPM step (src/rod/mpm/team.hpp), per barrier: a step has 12-16 of
+// them. This machine's two cores meet in 0.07 us at some hours and 0.4-0.5 us at others (the
+// two-thread MPM runs vary with it by 20 %): run it beside the MPM benchmarks to tell which.
+void BM_team_barrier(benchmark::State& st) {
+  mpm::Team team;
+  team.set_threads(2);
+  constexpr int kRounds = 100000;
+  double wall = 0.0, rounds = 0.0;
+  for (auto _ : st) {
+    const double w0 = wall_seconds();
+    team.run(2, [&](int, int T) {
+      for (int i = 0; i < kRounds; ++i) team.sync(T);
+    });
+    wall += wall_seconds() - w0;
+    rounds += kRounds;
+  }
+  st.counters["us_per_barrier"] = 1e6 * wall / rounds;
+}
+BENCHMARK(BM_team_barrier)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Registered over the registries, by name: BM_mpm_elastic/<shape>/<particles> for every MPM shape
 // (gimp, the default, first), BM_mpm_fig10/<point integrator>/<cells> for every point integrator:
