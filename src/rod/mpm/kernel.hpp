@@ -21,6 +21,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <exception>
 #include <limits>
 #include <string>
@@ -473,7 +474,7 @@ class Kernel {
   void stress_block(int t, std::size_t blk, const double* gv, double dt, Law& law, Bounds& bd);
   void mark_extrema(int t, int T, const double* gv, std::size_t nn);
   template <bool Hg>
-  double moved_corner(std::size_t c, const double* gv, double dt) const noexcept;
+  double moved_corner(std::size_t c, const double* gv, double dt, double last) const noexcept;
 
   // Hourglass control of the tracked domains. A stress difference between two neighbouring
   // particles whose shared corner lies inside a cell is invisible to the grid (both have the same
@@ -491,16 +492,19 @@ class Kernel {
   void corner_shifts(int t, int T);
 
   // A corner c moved with the hat-interpolated grid velocity gv; a corner outside the grid (an
-  // unstable run, caught at the next step) holds still.
-  [[gnu::always_inline]] double move_corner(double c, const double* gv, double dt,
-                                            std::size_t last) const noexcept {
+  // unstable run, caught at the next step) holds still. `last`: the grid's last cell + 1 as a
+  // double (cell_bound()). (The cell index through a signed integer: double <-> std::size_t is a
+  // dozen instructions each way on x86-64 before AVX-512, one for std::int64_t; the same values in
+  // [0, last). docs/perf/mpm.md, session 10.)
+  [[gnu::always_inline]] double move_corner(double c, const double* gv, double dt, double last) const noexcept {
     const double s = c * G_.inv_h;
-    if (!(s >= 0.0 && s < static_cast<double>(last))) [[unlikely]]
+    if (!(s >= 0.0 && s < last)) [[unlikely]]
       return c;
-    const std::size_t i = static_cast<std::size_t>(s);
+    const std::int64_t i = static_cast<std::int64_t>(s);
     const double f = s - static_cast<double>(i);
     return c + dt * ((1.0 - f) * gv[i] + f * gv[i + 1]);
   }
+  double cell_bound() const noexcept { return static_cast<double>(static_cast<std::int64_t>(G_.size() - 2)); }
 
   // Contiguous particle domains: each corner moves with the grid velocity gv interpolated by the
   // hats at the corner, and every particle is re-derived from its two corners (centre, half-length,

@@ -130,7 +130,7 @@ void Kernel<Shape>::stress_pass(int t, int T, const double* gv, double dt, Law& 
   stress_prepare<Corners, Hg>(t, T, gv, dt, nb);
   Bounds bd;
   if constexpr (Corners) {
-    if (t == 0) bd = {0.5 * (moved_corner<Hg>(0, gv, dt) + corner_[1]), corner_[n]};
+    if (t == 0) bd = {0.5 * (moved_corner<Hg>(0, gv, dt, cell_bound()) + corner_[1]), corner_[n]};
   }
   team_.guarded(t, [&] {
     if (T == 1) {
@@ -199,8 +199,8 @@ void Kernel<Shape>::stress_prepare(int t, int T, const double* gv, double /*dt*/
 // (corner_ is read only until the end of the pass).
 template <class Shape>
 template <bool Hg>
-double Kernel<Shape>::moved_corner(std::size_t c, const double* gv, double dt) const noexcept {
-  double b = move_corner(corner_[c], gv, dt, G_.size() - 2);
+double Kernel<Shape>::moved_corner(std::size_t c, const double* gv, double dt, double last) const noexcept {
+  double b = move_corner(corner_[c], gv, dt, last);
   if constexpr (Hg)
     if (c > 0) b += shift_[c];
   return b;
@@ -220,8 +220,9 @@ void Kernel<Shape>::stress_block(int t, std::size_t blk, const double* gv, doubl
   // The moved left corner of the block's first particle (the previous block, maybe another
   // lane's, stores it; here it is only recomputed), then each particle's right corner.
   double c_left = 0.0;
+  const double last = cell_bound();
   if constexpr (Corners) {
-    c_left = moved_corner<Hg>(lo, gv, dt);
+    c_left = moved_corner<Hg>(lo, gv, dt, last);
     if (lo == 0) newc_[0] = c_left;
   }
   for (std::size_t p = lo; p < hi; ++p) {
@@ -264,7 +265,7 @@ void Kernel<Shape>::stress_block(int t, std::size_t blk, const double* gv, doubl
       visc += qV * d * dt;
     }
     if constexpr (Corners) {
-      const double a = c_left, b = moved_corner<Hg>(p + 1, gv, dt);
+      const double a = c_left, b = moved_corner<Hg>(p + 1, gv, dt, last);
       newc_[p + 1] = b;
       c_left = b;
       from_corners(p, a, b);
@@ -345,7 +346,7 @@ void Kernel<Shape>::corner_shifts(int t, int T) {
 template <class Shape>
 void Kernel<Shape>::move_corners(const double* gv, double dt) {
   const std::size_t n = P_.size();
-  const std::size_t last = G_.size() - 2;
+  const double last = cell_bound();
   for (std::size_t c = lo_; c <= n; ++c) corner_[c] = move_corner(corner_[c], gv, dt, last);
   double xmin = 0.5 * (corner_[0] + corner_[1]), xmax = corner_[n];
   for (std::size_t p = lo_; p < n; ++p) {
