@@ -20,7 +20,7 @@ void Kernel<Shape>::scatter(int t) {
                                   : What == Scatter::force        ? Deferred::Kind::force
                                                                   : Deferred::Kind::mass_momentum_force;
   for (std::size_t p = lo; p < hi; ++p) {
-    if constexpr (Weights) weights(p);
+    if constexpr (Weights) weights_at(p, lo, hi);
     const double* w = &w_[p * K];
     const double* g = &g_[p * K];
     const std::size_t j0 = static_cast<std::size_t>(i0_[p]);

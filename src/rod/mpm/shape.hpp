@@ -12,6 +12,10 @@
 //            velocity image about x = 0, the image method of a rigid wall): the ghost node -1
 //            is folded into node 1 with a minus sign for velocities and forces and a plus sign
 //            for mass (see fold_wall()).
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 
@@ -77,6 +81,51 @@ struct Gimp {
     g[1] = -(gl + gr) * inv_h;
     g[2] = gr * inv_h;
     return i0;
+  }
+  // Two particles at once (x[0..1], l[0..1]; w, g: 2 K values, i0: 2): the same operations as
+  // eval(), lane by lane in one SSE2 register (x86-64's baseline), so the same values bit for
+  // bit; a particle whose nearest node is the fixed end is done again by eval(). (The scalar
+  // eval() is ~50 instructions per particle, a sixth of the elastic rod's step; the pair ~22 per
+  // particle. docs/perf/mpm.md, session 10.)
+  static inline void eval_pair(const double* x, const double* l, double inv_h, double* w, double* g, int* i0) noexcept {
+#if defined(__SSE2__)
+    const __m128d ih = _mm_set1_pd(inv_h), zero = _mm_setzero_pd();
+    const __m128d s = _mm_mul_pd(_mm_loadu_pd(x), ih);
+    const __m128d lh = _mm_mul_pd(_mm_loadu_pd(l), ih);
+    const __m128i n = _mm_cvttpd_epi32(_mm_add_pd(s, _mm_set1_pd(0.5)));  // s + 1/2 > 0: floor
+    const __m128d xi = _mm_sub_pd(s, _mm_cvtepi32_pd(n));
+    const __m128d inv4 = _mm_div_pd(_mm_set1_pd(0.25), lh), l2 = _mm_mul_pd(_mm_set1_pd(2.0), lh);
+    // std::max(0.0, u) = u > 0 ? u : 0 = maxpd(u, 0); std::min(u, l2) = l2 < u ? l2 : u = minpd(l2, u).
+    const __m128d ur = _mm_max_pd(_mm_add_pd(lh, xi), zero), cr = _mm_min_pd(l2, ur);
+    const __m128d ul = _mm_max_pd(_mm_sub_pd(lh, xi), zero), cl = _mm_min_pd(l2, ul);
+    const __m128d wr = _mm_add_pd(_mm_mul_pd(_mm_mul_pd(cr, cr), inv4), _mm_sub_pd(ur, cr));
+    const __m128d gr = _mm_mul_pd(_mm_mul_pd(_mm_set1_pd(2.0), cr), inv4);
+    const __m128d wl = _mm_add_pd(_mm_mul_pd(_mm_mul_pd(cl, cl), inv4), _mm_sub_pd(ul, cl));
+    const __m128d gl = _mm_mul_pd(_mm_mul_pd(_mm_set1_pd(-2.0), cl), inv4);
+    const __m128d w1 = _mm_sub_pd(_mm_sub_pd(_mm_set1_pd(1.0), wl), wr);
+    const __m128d g0 = _mm_mul_pd(gl, ih), g2 = _mm_mul_pd(gr, ih);
+    // -(gl + gr) * inv_h: the sign flipped exactly (xor of the sign bit), as the scalar negation.
+    const __m128d g1 = _mm_mul_pd(_mm_xor_pd(_mm_add_pd(gl, gr), _mm_set1_pd(-0.0)), ih);
+    _mm_storel_pd(w + 0, wl);
+    _mm_storel_pd(w + 1, w1);
+    _mm_storel_pd(w + 2, wr);
+    _mm_storeh_pd(w + 3, wl);
+    _mm_storeh_pd(w + 4, w1);
+    _mm_storeh_pd(w + 5, wr);
+    _mm_storel_pd(g + 0, g0);
+    _mm_storel_pd(g + 1, g1);
+    _mm_storel_pd(g + 2, g2);
+    _mm_storeh_pd(g + 3, g0);
+    _mm_storeh_pd(g + 4, g1);
+    _mm_storeh_pd(g + 5, g2);
+    i0[0] = _mm_cvtsi128_si32(n) - 1;
+    i0[1] = _mm_cvtsi128_si32(_mm_shuffle_epi32(n, 1)) - 1;
+    for (int q = 0; q < 2; ++q)
+      if (i0[q] < 0) [[unlikely]]
+        i0[q] = eval(x[q], l[q], inv_h, w + K * q, g + K * q);
+#else
+    for (int q = 0; q < 2; ++q) i0[q] = eval(x[q], l[q], inv_h, w + K * q, g + K * q);
+#endif
   }
   // Weights of a surface point (a traction) at x: the limit l -> 0 of S_ip, the hats, which is
   // what the internal force of a uniform stress sums to at the rod's end
