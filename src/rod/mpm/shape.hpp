@@ -106,18 +106,17 @@ struct Gimp {
     const __m128d g0 = _mm_mul_pd(gl, ih), g2 = _mm_mul_pd(gr, ih);
     // -(gl + gr) * inv_h: the sign flipped exactly (xor of the sign bit), as the scalar negation.
     const __m128d g1 = _mm_mul_pd(_mm_xor_pd(_mm_add_pd(gl, gr), _mm_set1_pd(-0.0)), ih);
-    _mm_storel_pd(w + 0, wl);
-    _mm_storel_pd(w + 1, w1);
-    _mm_storel_pd(w + 2, wr);
-    _mm_storeh_pd(w + 3, wl);
-    _mm_storeh_pd(w + 4, w1);
-    _mm_storeh_pd(w + 5, wr);
-    _mm_storel_pd(g + 0, g0);
-    _mm_storel_pd(g + 1, g1);
-    _mm_storel_pd(g + 2, g2);
-    _mm_storeh_pd(g + 3, g0);
-    _mm_storeh_pd(g + 4, g1);
-    _mm_storeh_pd(g + 5, g2);
+    // Lane 0 to d[0..2], lane 1 to d[3..5].
+    auto put = [](double* d, __m128d a, __m128d b, __m128d c) {
+      _mm_storel_pd(d, a);
+      _mm_storel_pd(d + 1, b);
+      _mm_storel_pd(d + 2, c);
+      _mm_storeh_pd(d + K, a);
+      _mm_storeh_pd(d + K + 1, b);
+      _mm_storeh_pd(d + K + 2, c);
+    };
+    put(w, wl, w1, wr);
+    put(g, g0, g1, g2);
     i0[0] = _mm_cvtsi128_si32(n) - 1;
     i0[1] = _mm_cvtsi128_si32(_mm_shuffle_epi32(n, 1)) - 1;
     for (int q = 0; q < 2; ++q)
