@@ -45,6 +45,11 @@ struct CellMix {
     double E_max = 0.0;
     for (std::size_t p0 = lo; p0 < hi; p0 += group) {
       const std::size_t p1 = std::min(n, p0 + group);
+      if (p1 - p0 == 2) {
+        E_max = std::max(E_max, mix_pair(state[p0], state[p0 + 1], V[p0], V[p0 + 1], energy_volume(p0),
+                                         energy_volume(p0 + 1), sigma[p0], sigma[p0 + 1], model, removed));
+        continue;
+      }
       std::array<double, State1D::size> mean{};
       std::array<bool, State1D::size> same;
       same.fill(true);
@@ -62,7 +67,7 @@ struct CellMix {
         E_max = std::max(E_max, model.modulus(state[p0]));
         continue;  // one state already (e.g. the rod ahead of the first wave)
       }
-      for (std::size_t p = p0; p < p1; ++p) U0 += energy_volume(p) * model.stored_energy(state[p]);
+      for (std::size_t p = p0; p < p1; ++p) U0 += energy_volume(p) * model.stored_energy(state[p], model.modulus(state[p]));
       for (double& v : mean) v /= W;
       for (std::size_t p = p0; p < p1; ++p) {
         auto y = state[p].pack();
@@ -80,6 +85,37 @@ struct CellMix {
       }
       removed += U0 - U1;
     }
+    return E_max;
+  }
+
+ private:
+  // apply_range()'s cell of two particles (the default two per cell), its operations in the same
+  // order, the same values bit for bit: fixed-size loops over the six components without the
+  // general cell's arrays of flags (callgrind, Fig. 10 at 1000 cells: docs/perf/mpm.md session 10).
+  double mix_pair(State1D& s0, State1D& s1, double V0, double V1, double ev0, double ev1, double& sigma0,
+                  double& sigma1, const Model1D& model, double& removed) const noexcept {
+    constexpr int N = State1D::size;
+    const auto y0 = s0.pack(), y1 = s1.pack();
+    unsigned differ = 0;  // bit k: component k differs (or is not a number)
+    for (int k = 0; k < N; ++k) differ |= static_cast<unsigned>(!(y0[k] == y0[k] && y1[k] == y0[k])) << k;
+    if (differ == 0) return model.modulus(s0);
+    double mean[N];
+    const double W = (0.0 + V0) + V1;
+    for (int k = 0; k < N; ++k) mean[k] = ((0.0 + V0 * y0[k]) + V1 * y1[k]) / W;
+    const double U0 = (0.0 + ev0 * model.stored_energy(s0, model.modulus(s0))) + ev1 * model.stored_energy(s1, model.modulus(s1));
+    double E_max = 0.0, U1 = 0.0;
+    auto mixed = [&](const std::array<double, N>& y, State1D& s, double& sigma, double ev) {
+      double z[N];
+      for (int k = 0; k < N; ++k) z[k] = (differ >> k) & 1u ? y[k] + fraction * (mean[k] - y[k]) : y[k];
+      s = State1D::unpack(z);
+      sigma = s.stress;
+      const double E = model.modulus(s);
+      U1 += ev * model.stored_energy(s, E);
+      E_max = std::max(E_max, E);
+    };
+    mixed(y0, s0, sigma0, ev0);
+    mixed(y1, s1, sigma1, ev1);
+    removed += U0 - U1;
     return E_max;
   }
 };
