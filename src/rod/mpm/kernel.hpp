@@ -494,6 +494,12 @@ class Kernel {
   template <bool Corners, bool Hg, class Law>
   void stress_block(int t, std::size_t blk, const double* gv, double dt, Law& law, Bounds& bd);
   void mark_extrema(int t, int T, const double* gv, std::size_t nn);
+  // Hooke's law (Law::linear_elastic) with tracked domains and no hourglass shifts: particles p
+  // and p + 1 of stress_block() at once (kernel_passes.hpp); false (nothing written) if a corner
+  // lies outside the grid or SSE2 is missing.
+  [[gnu::always_inline]] inline bool hooke_pair(std::size_t p, const double* gv, double dt, double E, double last,
+                                                double hC, double hhQ, double& c_left, double& visc, double& rmax,
+                                                Bounds& bd) noexcept;
   template <bool Hg>
   double moved_corner(std::size_t c, const double* gv, double dt, double last) const noexcept;
 

@@ -226,6 +226,12 @@ void Kernel<Shape>::stress_block(int t, std::size_t blk, const double* gv, doubl
     if (lo == 0) newc_[0] = c_left;
   }
   for (std::size_t p = lo; p < hi; ++p) {
+    if constexpr (Corners && !Hg && requires { Law::linear_elastic; }) {
+      if (p + 1 < hi && hooke_pair(p, gv, dt, law.E, last, hC, hhQ, c_left, visc, rmax, bd)) {
+        ++p;
+        continue;
+      }
+    }
     const double* g = &g_[p * K];
     const int i0 = i0_[p];
     double d = 0.0;  // dv/dx
@@ -280,6 +286,79 @@ void Kernel<Shape>::stress_block(int t, std::size_t blk, const double* gv, doubl
   block_visc_[blk] = visc;
   block_rate_[blk] = rmax;
   if constexpr (requires { law.end_block(t, blk, dt); }) law.end_block(t, blk, dt);
+}
+
+// stress_block()'s body for Hooke's law, tracked domains, no hourglass shifts, on particles p and
+// p + 1 in the two lanes of SSE2 registers (x86-64's baseline): the same operations in the same
+// order per particle (no fused multiply-add), the sums in particle order, so the same values
+// bit for bit. (The scalar body is ~110 instructions per particle, a third of the elastic rod's
+// step; docs/perf/mpm.md session 10.)
+template <class Shape>
+inline bool Kernel<Shape>::hooke_pair(std::size_t p, const double* gv, double dt, double E, double last, double hC,
+                               double hhQ, double& c_left, double& visc, double& rmax, Bounds& bd) noexcept {
+#if defined(__SSE2__)
+  // The right corners p + 1 and p + 2 first: outside the grid, the scalar body (which holds it).
+  const __m128d c = _mm_loadu_pd(&corner_[p + 1]);
+  const __m128d s = _mm_mul_pd(c, _mm_set1_pd(G_.inv_h));
+  const __m128d in = _mm_and_pd(_mm_cmpge_pd(s, _mm_setzero_pd()), _mm_cmplt_pd(s, _mm_set1_pd(last)));
+  if (_mm_movemask_pd(in) != 3) return false;
+  auto pair = [](const double* a, const double* b) { return _mm_loadh_pd(_mm_load_sd(a), b); };
+  const __m128d sign = _mm_set1_pd(-0.0), dtv = _mm_set1_pd(dt);
+  const int ia = i0_[p], ib = i0_[p + 1];
+  const double* g = &g_[p * K];
+  __m128d d = _mm_setzero_pd();  // dv/dx: ((0 + g0 v0) + g1 v1) + g2 v2, as the scalar loop
+  for (int k = 0; k < K; ++k) d = _mm_add_pd(d, _mm_mul_pd(pair(g + k, g + K + k), pair(gv + ia + k, gv + ib + k)));
+  const __m128d e = ref_strain_ ? _mm_mul_pd(d, _mm_mul_pd(_mm_loadu_pd(&P_.V[p]), _mm_loadu_pd(&inv_V0_[p]))) : d;
+  _mm_storeu_pd(&rate_[p], e);
+  const __m128d ae = _mm_andnot_pd(sign, e);
+  rmax = std::max(rmax, std::max(_mm_cvtsd_f64(ae), _mm_cvtsd_f64(_mm_unpackhi_pd(ae, ae))));
+  // The law: sigma += (E e) dt; the strain: eps += e dt.
+  _mm_storeu_pd(&P_.sigma[p], _mm_add_pd(_mm_loadu_pd(&P_.sigma[p]), _mm_mul_pd(_mm_mul_pd(_mm_set1_pd(E), e), dtv)));
+  _mm_storeu_pd(&P_.eps[p], _mm_add_pd(_mm_loadu_pd(&P_.eps[p]), _mm_mul_pd(e, dtv)));
+  if (visc_) {
+    // The extra linear term c_E next to an extremum (c_X: no martensite under Hooke's law).
+    double cl[2];  // (into the register from the two values: a 16-byte load of two 8-byte stores would stall)
+    for (int q = 0; q < 2; ++q) {
+      const int i0 = q == 0 ? ia : ib;
+      double extra = 0.0 * cX_;
+      if (cE_ > extra) {
+        unsigned char any = 0;
+        for (int k = 0; k < K; ++k) any |= extremum_[static_cast<std::size_t>(i0 + k)];
+        if (any) extra = cE_;
+      }
+      cl[q] = cL_ + extra;
+    }
+    const __m128d ad = _mm_andnot_pd(sign, d);
+    const __m128d qV = _mm_mul_pd(
+        _mm_mul_pd(_mm_loadu_pd(&P_.m[p]), _mm_add_pd(_mm_mul_pd(_mm_set_pd(cl[1], cl[0]), _mm_set1_pd(hC)), _mm_mul_pd(_mm_set1_pd(hhQ), ad))), d);
+    _mm_storeu_pd(&P_.q[p], qV);
+    const __m128d w = _mm_mul_pd(_mm_mul_pd(qV, d), dtv);
+    visc += _mm_cvtsd_f64(w);
+    visc += _mm_cvtsd_f64(_mm_unpackhi_pd(w, w));
+  }
+  // The corners moved: c + dt ((1 - f) v_i + f v_{i+1}), then the two domains from them.
+  const __m128i i = _mm_cvttpd_epi32(s);
+  const __m128d f = _mm_sub_pd(s, _mm_cvtepi32_pd(i));
+  const int j0 = _mm_cvtsi128_si32(i), j1 = _mm_cvtsi128_si32(_mm_shuffle_epi32(i, 1));
+  const __m128d vi = pair(gv + j0, gv + j1), vi1 = pair(gv + j0 + 1, gv + j1 + 1);
+  const __m128d b = _mm_add_pd(c, _mm_mul_pd(dtv, _mm_add_pd(_mm_mul_pd(_mm_sub_pd(_mm_set1_pd(1.0), f), vi), _mm_mul_pd(f, vi1))));
+  _mm_storeu_pd(&newc_[p + 1], b);
+  const __m128d a = _mm_unpacklo_pd(_mm_set_sd(c_left), b);  // (c_left, b_p)
+  const __m128d x = _mm_mul_pd(_mm_set1_pd(0.5), _mm_add_pd(a, b)), len = _mm_sub_pd(b, a);
+  _mm_storeu_pd(&P_.x[p], x);
+  _mm_storeu_pd(&P_.l[p], _mm_mul_pd(_mm_set1_pd(0.5), len));
+  _mm_storeu_pd(&P_.V[p], _mm_mul_pd(_mm_set1_pd(area_), len));
+  c_left = _mm_cvtsd_f64(_mm_unpackhi_pd(b, b));
+  // (From the registers: a load of half a 16-byte store just made would wait for it.)
+  bd.xmin = std::min(bd.xmin, _mm_cvtsd_f64(x));
+  bd.xmin = std::min(bd.xmin, _mm_cvtsd_f64(_mm_unpackhi_pd(x, x)));
+  bd.xmax = std::max(bd.xmax, _mm_cvtsd_f64(b));
+  bd.xmax = std::max(bd.xmax, c_left);
+  return true;
+#else
+  (void)p, (void)gv, (void)dt, (void)E, (void)last, (void)hC, (void)hhQ, (void)c_left, (void)visc, (void)rmax, (void)bd;
+  return false;
+#endif
 }
 
 // c_E on lane t of T: the local extrema of the grid velocity gv over the nn nodes, above

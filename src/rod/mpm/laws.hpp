@@ -16,6 +16,8 @@ namespace smawave::mpm {
 
 // Hooke's law, inlined: the whole elastic scene never touches the model or an integrator.
 struct HookeLaw {
+  // The kernel's stress pass may take two particles at once (Kernel::hooke_pair): sigma += E e dt.
+  static constexpr bool linear_elastic = true;
   double E;
   std::vector<double>& sigma;
   void operator()(std::size_t p, double eps_dot, double dt, int /*lane*/) noexcept { sigma[p] += E * eps_dot * dt; }
