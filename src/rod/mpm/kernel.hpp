@@ -494,9 +494,8 @@ class Kernel {
   template <bool Corners, bool Hg, class Law>
   void stress_block(int t, std::size_t blk, const double* gv, double dt, Law& law, Bounds& bd);
   void mark_extrema(int t, int T, const double* gv, std::size_t nn);
-  // Hooke's law (Law::linear_elastic) with tracked domains and no hourglass shifts: particles p
-  // and p + 1 of stress_block() at once (kernel_passes.hpp); false (nothing written) if a corner
-  // lies outside the grid or SSE2 is missing.
+  // Hooke's law (Law::linear_elastic), tracked domains, no hourglass shifts: stress_block() on p and
+  // p + 1 at once (kernel_passes.hpp); false (nothing written) if a corner is off the grid or no SSE2.
   [[gnu::always_inline]] inline bool hooke_pair(std::size_t p, const double* gv, double dt, double E, double last,
                                                 double hC, double hhQ, double& c_left, double& visc, double& rmax,
                                                 Bounds& bd) noexcept;
@@ -519,10 +518,8 @@ class Kernel {
   void corner_shifts(int t, int T);
 
   // A corner c moved with the hat-interpolated grid velocity gv; a corner outside the grid (an
-  // unstable run, caught at the next step) holds still. `last`: the grid's last cell + 1 as a
-  // double (cell_bound()). (The cell index through a signed integer: double <-> std::size_t is a
-  // dozen instructions each way on x86-64 before AVX-512, one for std::int64_t; the same values in
-  // [0, last). docs/perf/mpm.md, session 10.)
+  // unstable run, caught at the next step) holds still. `last`: cell_bound(). (The cell index is
+  // an std::int64_t: double <-> std::size_t costs a dozen instructions each way before AVX-512.)
   [[gnu::always_inline]] double move_corner(double c, const double* gv, double dt, double last) const noexcept {
     const double s = c * G_.inv_h;
     if (!(s >= 0.0 && s < last)) [[unlikely]]
