@@ -429,16 +429,12 @@ class Kernel {
   }
   // Shapes that evaluate two particles at once (Gimp::eval_pair: the same values as eval()).
   static constexpr bool has_pair = requires(const double* x, double* w, int* i) { Shape::eval_pair(x, x, 0.0, w, w, i); };
-  // The weights of particles p and p + 1 (has_pair).
-  [[gnu::always_inline]] void weights_pair(std::size_t p) noexcept {
-    if constexpr (has_pair) Shape::eval_pair(&P_.x[p], &P_.l[p], G_.inv_h, &w_[p * K], &g_[p * K], &i0_[p]);
-  }
   // The weights of the particles [lo, hi) about to be scattered, at p (in order): with a pair
   // shape the two of p and p + 1 when p is the first of a pair.
   [[gnu::always_inline]] void weights_at(std::size_t p, std::size_t lo, std::size_t hi) noexcept {
     if constexpr (has_pair) {
       if (((p - lo) & 1) == 0) {
-        if (p + 1 < hi) weights_pair(p);
+        if (p + 1 < hi) Shape::eval_pair(&P_.x[p], &P_.l[p], G_.inv_h, &w_[p * K], &g_[p * K], &i0_[p]);
         else weights(p);
       }
     } else {
