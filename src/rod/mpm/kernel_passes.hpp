@@ -367,12 +367,35 @@ template <class Shape>
 void Kernel<Shape>::mark_extrema(int t, int T, const double* gv, std::size_t nn) {
   const auto [a, b] = nodes(t, T, nn);
   double dmax = 0.0;
-  for (std::size_t i = std::max<std::size_t>(a, 1); i < b; ++i) dmax = std::max(dmax, std::abs(gv[i] - gv[i - 1]));
+  std::size_t i = std::max<std::size_t>(a, 1);
+  // Two nodes at a time in SSE2 registers, the same values (a maximum is exact in any order;
+  // minpd / maxpd are std::min / std::max with the arguments so ordered).
+#if defined(__SSE2__)
+  const __m128d sign = _mm_set1_pd(-0.0);
+  __m128d m2 = _mm_setzero_pd();
+  for (; i + 1 < b; i += 2)
+    m2 = _mm_max_pd(_mm_andnot_pd(sign, _mm_sub_pd(_mm_loadu_pd(gv + i), _mm_loadu_pd(gv + i - 1))), m2);
+  dmax = std::max(_mm_cvtsd_f64(m2), _mm_cvtsd_f64(_mm_unpackhi_pd(m2, m2)));
+#endif
+  for (; i < b; ++i) dmax = std::max(dmax, std::abs(gv[i] - gv[i - 1]));
   team_.lane(t).dmax = dmax;
   sync(T);
   for (int l = 0; l < T; ++l) dmax = std::max(dmax, team_.lane(l).dmax);
   const double tol = 1e-3 * dmax;
-  for (std::size_t i = std::max<std::size_t>(a, 1); i < std::min(b, nn - 1); ++i) {
+  const std::size_t end = std::min(b, nn - 1);
+  i = std::max<std::size_t>(a, 1);
+#if defined(__SSE2__)
+  const __m128d tv = _mm_set1_pd(tol), zero = _mm_setzero_pd();
+  for (; i + 1 < end; i += 2) {
+    const __m128d v0 = _mm_loadu_pd(gv + i);
+    const __m128d u = _mm_sub_pd(v0, _mm_loadu_pd(gv + i - 1)), v = _mm_sub_pd(_mm_loadu_pd(gv + i + 1), v0);
+    const __m128d lo = _mm_min_pd(_mm_andnot_pd(sign, v), _mm_andnot_pd(sign, u));  // std::min(|u|, |v|)
+    const int m = _mm_movemask_pd(_mm_and_pd(_mm_cmplt_pd(_mm_mul_pd(u, v), zero), _mm_cmpgt_pd(lo, tv)));
+    extremum_[i] = static_cast<unsigned char>(m & 1);
+    extremum_[i + 1] = static_cast<unsigned char>(m >> 1);
+  }
+#endif
+  for (; i < end; ++i) {
     const double u = gv[i] - gv[i - 1], v = gv[i + 1] - gv[i];
     extremum_[i] = (u * v < 0.0) & (std::min(std::abs(u), std::abs(v)) > tol);
   }
