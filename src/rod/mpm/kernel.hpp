@@ -56,11 +56,12 @@ struct Particles {
 
 struct Grid {
   double h = 0.0, inv_h = 0.0;
-  std::vector<double> m, p, f, v, vL;
-  std::size_t size() const noexcept { return m.size(); }
+  // mp: mass and momentum of node i at 2 i and 2 i + 1 (P2G adds both in one 16-byte operation).
+  std::vector<double> mp, f, v, vL;
+  std::size_t size() const noexcept { return f.size(); }
+  double m(std::size_t i) const noexcept { return mp[2 * i]; }
   void resize(std::size_t n) {
-    m.resize(n, 0.0);
-    p.resize(n, 0.0);
+    mp.resize(2 * n, 0.0);
     f.resize(n, 0.0);
     v.resize(n, 0.0);
     vL.resize(n, 0.0);
@@ -255,7 +256,7 @@ class Kernel {
     const auto [a, b] = Team::range(t, T, nn - node_lo_);
     return {node_lo_ + a, node_lo_ + b};
   }
-  void apply_deferred(int T) { team_.apply_deferred(T, G_.m.data(), G_.p.data(), G_.f.data()); }
+  void apply_deferred(int T) { team_.apply_deferred(T, G_.mp.data(), G_.f.data()); }
 
   // Node 0 fixed and, with a velocity end, the end nodes at `target` (m/s) on the grid velocity v.
   void fix_ends(double* v, const EndLoad& load, double target) {
@@ -266,10 +267,9 @@ class Kernel {
   // v_i = p_i / m_i on lane t's nodes of [0, nn).
   void node_velocities(int t, int T, std::size_t nn, double* v) const noexcept {
     const auto [a, b] = nodes(t, T, nn);
-    const double* gm = G_.m.data();
-    const double* gp = G_.p.data();
+    const double* mp = G_.mp.data();
     const double m_tiny = 1e-12 * P_.m[0];
-    for (std::size_t i = a; i < b; ++i) v[i] = gm[i] > m_tiny ? gp[i] / gm[i] : 0.0;
+    for (std::size_t i = a; i < b; ++i) v[i] = mp[2 * i] > m_tiny ? mp[2 * i + 1] / mp[2 * i] : 0.0;
   }
 
   // The passes of one step on lane t of T (all lanes run this; lane 0 does the grid's serial
@@ -336,8 +336,7 @@ class Kernel {
   void particles_to_grid(int t, int T, std::size_t nn, bool usf) {
     {
       const auto [a, b] = nodes(t, T, nn);
-      std::fill(G_.m.begin() + a, G_.m.begin() + b, 0.0);
-      std::fill(G_.p.begin() + a, G_.p.begin() + b, 0.0);
+      std::fill(G_.mp.begin() + 2 * a, G_.mp.begin() + 2 * b, 0.0);
       std::fill(G_.f.begin() + a, G_.f.begin() + b, 0.0);
     }
     if (T == 1) {
@@ -369,19 +368,19 @@ class Kernel {
     sync(T);
     {
       const auto [a, b] = nodes(t, T, nn);
-      const double* gm = G_.m.data();
+      const double* mp = G_.mp.data();
       const double* gf = G_.f.data();
       const double* gv = G_.v.data();
       double* gvL = G_.vL.data();
       const double m_tiny = 1e-12 * P_.m[0];
-      for (std::size_t i = a; i < b; ++i) gvL[i] = gm[i] > m_tiny ? gv[i] + dt * gf[i] / gm[i] : 0.0;
+      for (std::size_t i = a; i < b; ++i) gvL[i] = mp[2 * i] > m_tiny ? gv[i] + dt * gf[i] / mp[2 * i] : 0.0;
     }
     sync(T);
     if (t == 0) end_work(dt, load, rep);
     // (The work of the end does not read p.)
     if (remap) {
       const auto [a, b] = nodes(t, T, nn);
-      std::fill(G_.p.begin() + a, G_.p.begin() + b, 0.0);
+      for (std::size_t i = a; i < b; ++i) G_.mp[2 * i + 1] = 0.0;
     }
     sync(T);
   }
@@ -549,7 +548,7 @@ class Kernel {
     const std::size_t nn = active_nodes();
     for (std::size_t i = end_node(); i < nn; ++i) {
       const double dv = target - gv[i];
-      if (work) *work += G_.m[i] * dv * 0.5 * (G_.v[i] + target);
+      if (work) *work += G_.m(i) * dv * 0.5 * (G_.v[i] + target);
       gv[i] = target;
     }
   }

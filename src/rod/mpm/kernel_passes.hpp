@@ -13,8 +13,7 @@ void Kernel<Shape>::scatter(int t) {
   const auto [lo, hi] = chunk(t);
   const std::size_t below = Weights ? 0 : team_.begin_scatter(t);
   std::vector<Deferred>& list = team_.lane(t).list;
-  double* gm = G_.m.data();
-  double* gp = G_.p.data();
+  double* gm = G_.mp.data();  // node j's mass at gm[2 j], its momentum at gm[2 j + 1] (Grid)
   double* gf = G_.f.data();
   constexpr Deferred::Kind kind = What == Scatter::mass_momentum ? Deferred::Kind::mass_momentum
                                   : What == Scatter::force        ? Deferred::Kind::force
@@ -28,8 +27,14 @@ void Kernel<Shape>::scatter(int t) {
     if (Weights || j0 >= below) [[likely]] {
       for (int k = 0; k < K; ++k) {
         if constexpr (What != Scatter::force) {
-          gm[j0 + k] += mp * w[k];
-          gp[j0 + k] += mv * w[k];
+#if defined(__SSE2__)
+          // m += mp w, p += mv w in one 16-byte operation (the same two products and sums).
+          double* c = gm + 2 * (j0 + k);
+          _mm_storeu_pd(c, _mm_add_pd(_mm_loadu_pd(c), _mm_mul_pd(_mm_set_pd(mv, mp), _mm_set1_pd(w[k]))));
+#else
+          gm[2 * (j0 + k)] += mp * w[k];
+          gm[2 * (j0 + k) + 1] += mv * w[k];
+#endif
         }
         if constexpr (What != Scatter::mass_momentum) gf[j0 + k] += vs * g[k];
       }
@@ -43,8 +48,8 @@ void Kernel<Shape>::scatter(int t) {
           list.push_back({j, dm, dp, df, kind});
         } else {
           if constexpr (What != Scatter::force) {
-            gm[j] += dm;
-            gp[j] += dp;
+            gm[2 * j] += dm;
+            gm[2 * j + 1] += dp;
           }
           if constexpr (What != Scatter::mass_momentum) gf[j] += df;
         }
@@ -54,7 +59,7 @@ void Kernel<Shape>::scatter(int t) {
       if (extra_[p] != 0.0) {
         const std::size_t j = j0 + 1;
         if (!Weights && j < below) list.push_back({j, mp * extra_[p], 0.0, 0.0, Deferred::Kind::mass});
-        else gm[j] += mp * extra_[p];
+        else gm[2 * j] += mp * extra_[p];
       }
     }
   }
@@ -70,7 +75,7 @@ void Kernel<Shape>::grid_to_particles(int t, double dt, bool remap) {
   Lane& L = team_.lane(t);
   L.list.clear();
   const std::size_t below = Single ? 0 : L.below;
-  double* gp = G_.p.data();
+  double* gp = G_.mp.data() + 1;  // node j's momentum at gp[2 j]
   const double* gv = G_.v.data();
   const double* gvL = G_.vL.data();
   // Lane 0 starts from the first particle's position of the start of the step, as one pass.
@@ -92,11 +97,11 @@ void Kernel<Shape>::grid_to_particles(int t, double dt, bool remap) {
       const double mv = P_.m[p] * vp;
       const std::size_t j0 = static_cast<std::size_t>(i0);
       if (Single || j0 >= below) [[likely]] {
-        for (int k = 0; k < K; ++k) gp[j0 + k] += mv * w[k];
+        for (int k = 0; k < K; ++k) gp[2 * (j0 + k)] += mv * w[k];
       } else {
         for (int k = 0; k < K; ++k) {
           if (j0 + k < below) L.list.push_back({j0 + k, 0.0, mv * w[k], 0.0, Deferred::Kind::momentum});
-          else gp[j0 + k] += mv * w[k];
+          else gp[2 * (j0 + k)] += mv * w[k];
         }
       }
     }

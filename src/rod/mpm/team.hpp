@@ -160,16 +160,19 @@ class Team {
     return L.below;
   }
   // Lane 0, after a scatter: the lists of lanes 1.. in lane order.
-  void apply_deferred(int T, double* gm, double* gp, double* gf) {
+  // (gmp: mass and momentum of node i at 2 i, 2 i + 1.)
+  void apply_deferred(int T, double* gmp, double* gf) {
     using K = Deferred::Kind;
+    double* gm = gmp;
+    double* gp = gmp + 1;
     for (int l = 1; l < T; ++l) {
       for (const Deferred& d : lane(l).list) {
         switch (d.kind) {
-          case K::mass_momentum: gm[d.node] += d.m; gp[d.node] += d.p; break;
-          case K::mass_momentum_force: gm[d.node] += d.m; gp[d.node] += d.p; gf[d.node] += d.f; break;
-          case K::mass: gm[d.node] += d.m; break;
+          case K::mass_momentum: gm[2 * d.node] += d.m; gp[2 * d.node] += d.p; break;
+          case K::mass_momentum_force: gm[2 * d.node] += d.m; gp[2 * d.node] += d.p; gf[d.node] += d.f; break;
+          case K::mass: gm[2 * d.node] += d.m; break;
           case K::force: gf[d.node] += d.f; break;
-          case K::momentum: gp[d.node] += d.p; break;
+          case K::momentum: gp[2 * d.node] += d.p; break;
         }
       }
       lane(l).list.clear();
