@@ -179,6 +179,7 @@ class Kernel {
     StepReport rep;
     set_window();
     team_.run(T, [&](int lane, int lanes) { passes(lane, lanes, nn, dt, load, law, rep); });
+    team_.rebalance(T);
     if constexpr (Shape::domains)
       if (order_ != Update::musl) move_corners(G_.v.data(), dt);
     active_updates_ += static_cast<double>(P_.size() - lo_);
@@ -248,12 +249,12 @@ class Kernel {
   // The particles of lane t of this step's lanes: a contiguous chunk.
   // (The particles at rest below lo_ are skipped: set_skip_rest().)
   std::pair<std::size_t, std::size_t> chunk(int t) const noexcept {
-    const auto [a, b] = Team::range(t, team_.in_use(), P_.size() - lo_);
+    const auto [a, b] = team_.share_range(t, team_.in_use(), P_.size() - lo_);
     return {lo_ + a, lo_ + b};
   }
   // The nodes [node_lo_, nn) of lane t of T: the grid loops' share.
   std::pair<std::size_t, std::size_t> nodes(int t, int T, std::size_t nn) const noexcept {
-    const auto [a, b] = Team::range(t, T, nn - node_lo_);
+    const auto [a, b] = team_.share_range(t, T, nn - node_lo_);
     return {node_lo_ + a, node_lo_ + b};
   }
   void apply_deferred(int T) { team_.apply_deferred(T, G_.mp.data(), G_.f.data()); }
@@ -297,10 +298,13 @@ class Kernel {
     // G2P's positions are dead, except with a velocity end, whose constraint of the re-mapped
     // velocities reads the end position and the extent in between.
     const bool positions = !Shape::domains || load.velocity;
-    if (T == 1)
+    if (T == 1) {
       g2p_dispatch<true>(t, dt, remap, positions);
-    else
+    } else {
+      const double c0 = ticks();
       g2p_dispatch<false>(t, dt, remap, positions);
+      team_.lane(t).busy += ticks() - c0;
+    }
     sync(T);
     double* gv = G_.v.data();
     after_g2p(t, T, nn, load, positions, remap, rep);
@@ -333,27 +337,7 @@ class Kernel {
 
   // P2G: the grid cleared, the weights, the scatter of mass, momentum (and the internal force,
   // except USF), the grid velocity.
-  void particles_to_grid(int t, int T, std::size_t nn, bool usf) {
-    {
-      const auto [a, b] = nodes(t, T, nn);
-      std::fill(G_.mp.begin() + 2 * a, G_.mp.begin() + 2 * b, 0.0);
-      std::fill(G_.f.begin() + a, G_.f.begin() + b, 0.0);
-    }
-    if (T == 1) {
-      if (usf) scatter<Scatter::mass_momentum, true>(t);
-      else scatter<Scatter::mass_momentum_force, true>(t);
-    } else {
-      p2g_weights(t);
-      sync(T);
-      if (usf) scatter<Scatter::mass_momentum>(t);
-      else scatter<Scatter::mass_momentum_force>(t);
-      sync(T);
-      if (t == 0) apply_deferred(T);
-      sync(T);
-    }
-    node_velocities(t, T, nn, G_.v.data());
-    sync(T);
-  }
+  void particles_to_grid(int t, int T, std::size_t nn, bool usf);
 
   // The fixed end and a velocity end on v (USF: done before its stress pass), the external force
   // of a traction end, the updated grid velocity v^L, the work of the end; p cleared for G2P's

@@ -5,6 +5,37 @@
 
 namespace smawave::mpm {
 
+// P2G on lane t of T (kernel.hpp).
+template <class Shape>
+void Kernel<Shape>::particles_to_grid(int t, int T, std::size_t nn, bool usf) {
+  {
+    const auto [a, b] = nodes(t, T, nn);
+    std::fill(G_.mp.begin() + 2 * a, G_.mp.begin() + 2 * b, 0.0);
+    std::fill(G_.f.begin() + a, G_.f.begin() + b, 0.0);
+  }
+  if (T == 1) {
+    if (usf) scatter<Scatter::mass_momentum, true>(t);
+    else scatter<Scatter::mass_momentum_force, true>(t);
+  } else {
+    const double c0 = ticks();
+    p2g_weights(t);
+    Lane& L = team_.lane(t);
+    L.busy += ticks() - c0;
+    sync(T);
+    const double c1 = ticks();
+    if (usf) scatter<Scatter::mass_momentum>(t);
+    else scatter<Scatter::mass_momentum_force>(t);
+    L.busy += ticks() - c1;
+    const auto [lo, hi] = chunk(t);
+    L.items = hi - lo;
+    sync(T);
+    if (t == 0) apply_deferred(T);
+    sync(T);
+  }
+  node_velocities(t, T, nn, G_.v.data());
+  sync(T);
+}
+
 // P2G, part 2 (and USF's force) on lane t: its shares to the nodes below its own wait in its
 // list (team.hpp). Weights: part 1 in the same pass, on the only lane (no lists).
 template <class Shape>

@@ -3,7 +3,8 @@
 //
 // Every pass of a step runs on T lanes (the caller's thread and T - 1 workers of the run; T = 1
 // runs on the caller's alone). The result does not depend on T, bit for bit:
-// - P2G, G2P's re-map and USF's force split the particles into T contiguous chunks. Lane t adds
+// - P2G, G2P's re-map and USF's force split the particles into T contiguous chunks, sized by the
+//   lanes' measured speeds (rebalance(); the grid loops' nodes likewise). Lane t adds
 //   its particles' shares to the nodes no lower lane touches; its shares to lower nodes wait in
 //   its list (Deferred), which lane 0 adds after the lower lanes' sums, in lane order
 //   (apply_deferred): each node's sum is in particle order, as on one thread.
@@ -61,6 +62,8 @@ struct alignas(64) Lane {
   double vmax = 0.0, xmin = 0.0, xmax = 0.0, dmax = 0.0, smax = 0.0;
   double cpu = 0.0;  // s, thread CPU time of lanes 1.. (lane 0 is the caller's thread)
   std::size_t own_begin = 0, own_next = 0, own_end = 0;  // the lane's own units of the stress pass, the next to try
+  double busy = 0.0;  // ticks in the chunked particle passes (P2G, G2P) of the step (rebalance())
+  std::size_t items = 0;  // particles of its chunk in the step
   std::exception_ptr error;
 };
 
@@ -121,6 +124,44 @@ class Team {
   static std::pair<std::size_t, std::size_t> range(int t, int T, std::size_t N) noexcept {
     const std::size_t tt = static_cast<std::size_t>(t), TT = static_cast<std::size_t>(T);
     return {N * tt / TT, N * (tt + 1) / TT};
+  }
+  // The same cut by the lanes' shares (rebalance()): equal at first.
+  std::pair<std::size_t, std::size_t> share_range(int t, int T, std::size_t N) const noexcept {
+    if (T != share_lanes_) return range(t, T, N);
+    auto cut = [&](int k) {
+      return k >= T ? N : std::min(N, static_cast<std::size_t>(static_cast<double>(N) * cum_[static_cast<std::size_t>(k)]));
+    };
+    return {cut(t), cut(t + 1)};
+  }
+  // After a step on T lanes: the shares of the particles (and nodes) of the next steps follow the
+  // lanes' speeds in the chunked passes (particles per busy tick), smoothed. The two cores of this
+  // machine run alike at some hours; at others one is ~20 % slower (two one-thread runs side by
+  // side: 1.30 and 1.58 s), and equal shares left the other waiting at every barrier
+  // (docs/perf/mpm.md, session 10). The result does not depend on the shares.
+  void rebalance(int T) {
+    if (T < 2) return;
+    if (share_lanes_ != T) {
+      share_.assign(static_cast<std::size_t>(T), 1.0 / T);
+      share_lanes_ = T;
+    } else {
+      double sum = 0.0;
+      std::vector<double> speed(static_cast<std::size_t>(T), 0.0);
+      for (int l = 0; l < T; ++l) {
+        const Lane& L = lane(l);
+        if (!(L.busy > 0.0) || L.items == 0) return;  // nothing measured: keep the shares
+        speed[static_cast<std::size_t>(l)] = static_cast<double>(L.items) / L.busy;
+        sum += speed[static_cast<std::size_t>(l)];
+      }
+      for (int l = 0; l < T; ++l) {
+        double& sh = share_[static_cast<std::size_t>(l)];
+        sh = std::clamp(0.5 * sh + 0.5 * speed[static_cast<std::size_t>(l)] / sum, 0.25 / T, 4.0 / T);
+      }
+    }
+    cum_.assign(static_cast<std::size_t>(T) + 1, 0.0);
+    double total = 0.0;
+    for (double sh : share_) total += sh;
+    for (int l = 0; l < T; ++l) cum_[static_cast<std::size_t>(l) + 1] = cum_[static_cast<std::size_t>(l)] + share_[static_cast<std::size_t>(l)] / total;
+    for (int l = 0; l < T; ++l) lane(l).busy = 0.0;
   }
   // Every lane waits for the others (a no-op on one thread). A counter and a generation: the
   // last lane to arrive starts the next generation; the others spin on it for a while (a step's
@@ -281,6 +322,8 @@ class Team {
   std::vector<std::atomic<unsigned char>> taken_;  // per unit of the stress pass (plan_units)
   std::size_t align_ = 1, nb_ = 0, first_ = 0, nu_ = 0;
   int T_ = 1;
+  std::vector<double> share_, cum_;  // the lanes' shares and their running sums (rebalance())
+  int share_lanes_ = 0;
   int threads_ = 1, in_use_ = 1;
   std::vector<Lane> lanes_ = std::vector<Lane>(1);
   std::atomic<bool> failed_{false};
