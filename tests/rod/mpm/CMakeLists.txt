@@ -7,3 +7,4 @@ smawave_add_test(test_mpm_hourglass SOURCES test_mpm_hourglass.cpp LABELS verifi
 smawave_add_test(test_mpm_threads SOURCES test_mpm_threads.cpp LABELS verification LIBS smawave_io)
 smawave_add_test(test_mpm_rest SOURCES test_mpm_rest.cpp LABELS verification LIBS smawave_io)
 smawave_add_test(test_mpm_viscosity SOURCES test_mpm_viscosity.cpp LABELS verification LIBS smawave_io)
+smawave_add_test(test_mpm_team SOURCES test_mpm_team.cpp LABELS unit LIBS smawave_core Threads::Threads)
