@@ -473,6 +473,18 @@ class Kernel {
   template <bool Corners, bool Hg, class Law>
   void stress_block(int t, std::size_t blk, const double* gv, double dt, Law& law, Bounds& bd);
   void mark_extrema(int t, int T, const double* gv, std::size_t nn);
+  // The linear viscosity coefficient of a particle whose first node is i0 (resting: its weight of
+  // martensite at rest; ext: extremum_.data()): c_L plus the larger of c_E (next to an extremum of
+  // the grid velocity) and c_X resting, so that the stable step bounds the extra term by max(c_E, c_X).
+  [[gnu::always_inline]] double linear_viscosity(const unsigned char* ext, int i0, double resting) const noexcept {
+    double extra = resting * cX_;
+    if (cE_ > extra) {
+      unsigned char any = 0;
+      for (int k = 0; k < K; ++k) any |= ext[static_cast<std::size_t>(i0 + k)];
+      if (any) extra = cE_;
+    }
+    return cL_ + extra;
+  }
   // Hooke's law (Law::linear_elastic), tracked domains, no hourglass shifts: stress_block() on p and
   // p + 1 at once (kernel_passes.hpp); false (nothing written) if a corner is off the grid or no SSE2.
   [[gnu::always_inline]] inline bool hooke_pair(std::size_t p, const double* gv, double dt, double E, double last,

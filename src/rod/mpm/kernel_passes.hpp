@@ -293,15 +293,7 @@ void Kernel<Shape>::stress_block(int t, std::size_t blk, const double* gv, doubl
     if (visc_) {
       // q = rho h (c_L C + c_Q h |d|) d: resists extension and compression alike (the fronts
       // of this rod are tension fronts), power q d V.
-      // The extra linear term: the larger of c_E (next to an extremum) and c_X (martensite at
-      // rest), so that the stable step bounds it by max(c_E, c_X).
-      double extra = resting * cX_;
-      if (cE_ > extra) {
-        unsigned char any = 0;
-        for (int k = 0; k < K; ++k) any |= ext[static_cast<std::size_t>(i0 + k)];
-        if (any) extra = cE_;
-      }
-      const double cl = cL_ + extra;
+      const double cl = linear_viscosity(ext, i0, resting);
       const double qV = P_.m[p] * (cl * hC + hhQ * std::abs(d)) * d;
       P_.q[p] = qV;
       visc += qV * d * dt;
@@ -352,21 +344,13 @@ inline bool Kernel<Shape>::hooke_pair(std::size_t p, const double* gv, double dt
   _mm_storeu_pd(&P_.sigma[p], _mm_add_pd(_mm_loadu_pd(&P_.sigma[p]), _mm_mul_pd(_mm_mul_pd(_mm_set1_pd(E), e), dtv)));
   _mm_storeu_pd(&P_.eps[p], _mm_add_pd(_mm_loadu_pd(&P_.eps[p]), _mm_mul_pd(e, dtv)));
   if (visc_) {
-    // The extra linear term c_E next to an extremum (c_X: no martensite under Hooke's law).
-    double cl[2];  // (into the register from the two values: a 16-byte load of two 8-byte stores would stall)
-    for (int q = 0; q < 2; ++q) {
-      const int i0 = q == 0 ? ia : ib;
-      double extra = 0.0 * cX_;
-      if (cE_ > extra) {
-        unsigned char any = 0;
-        for (int k = 0; k < K; ++k) any |= extremum_[static_cast<std::size_t>(i0 + k)];
-        if (any) extra = cE_;
-      }
-      cl[q] = cL_ + extra;
-    }
+    // (No martensite under Hooke's law: c_X's weight is 0. The register from the two values: a
+    // 16-byte load of two 8-byte stores would stall.)
+    const unsigned char* ext = extremum_.data();
+    const __m128d cl = _mm_set_pd(linear_viscosity(ext, ib, 0.0), linear_viscosity(ext, ia, 0.0));
     const __m128d ad = _mm_andnot_pd(sign, d);
     const __m128d qV = _mm_mul_pd(
-        _mm_mul_pd(_mm_loadu_pd(&P_.m[p]), _mm_add_pd(_mm_mul_pd(_mm_set_pd(cl[1], cl[0]), _mm_set1_pd(hC)), _mm_mul_pd(_mm_set1_pd(hhQ), ad))), d);
+        _mm_mul_pd(_mm_loadu_pd(&P_.m[p]), _mm_add_pd(_mm_mul_pd(cl, _mm_set1_pd(hC)), _mm_mul_pd(_mm_set1_pd(hhQ), ad))), d);
     _mm_storeu_pd(&P_.q[p], qV);
     const __m128d w = _mm_mul_pd(_mm_mul_pd(qV, d), dtv);
     visc += _mm_cvtsd_f64(w);

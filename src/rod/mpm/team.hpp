@@ -36,15 +36,8 @@ namespace smawave::mpm {
 // Particles per block of the stress pass (the unit of its sums and of its work sharing).
 inline constexpr std::size_t kBlock = 128;
 
-// A share of a scatter to a node below the lane's own (applied by lane 0 in lane order).
-struct Deferred {
-  enum class Kind : unsigned char { mass_momentum, mass_momentum_force, mass, force, momentum };
-  std::size_t node;
-  double m, p, f;
-  Kind kind;
-};
-
-// A cheap monotone tick count for the stress pass's cost split (the time stamp counter on x86).
+// A cheap monotone tick count for the stress pass's cost balance and the lanes' speeds (the time
+// stamp counter on x86).
 inline double ticks() noexcept {
 #if defined(__x86_64__) || defined(__i386__)
   return static_cast<double>(__rdtsc());
@@ -52,6 +45,14 @@ inline double ticks() noexcept {
   return 1e9 * wall_seconds();
 #endif
 }
+
+// A share of a scatter to a node below the lane's own (applied by lane 0 in lane order).
+struct Deferred {
+  enum class Kind : unsigned char { mass_momentum, mass_momentum_force, mass, force, momentum };
+  std::size_t node;
+  double m, p, f;
+  Kind kind;
+};
 
 // Per thread of a step: its deferred shares, the nodes below its own, its partial extrema, its
 // blocks of the stress pass, its CPU time and its failure. A cache line of its own.
@@ -144,17 +145,15 @@ class Team {
       share_.assign(static_cast<std::size_t>(T), 1.0 / T);
       share_lanes_ = T;
     } else {
+      auto speed = [&](int l) { return static_cast<double>(lane(l).items) / lane(l).busy; };
       double sum = 0.0;
-      std::vector<double> speed(static_cast<std::size_t>(T), 0.0);
       for (int l = 0; l < T; ++l) {
-        const Lane& L = lane(l);
-        if (!(L.busy > 0.0) || L.items == 0) return;  // nothing measured: keep the shares
-        speed[static_cast<std::size_t>(l)] = static_cast<double>(L.items) / L.busy;
-        sum += speed[static_cast<std::size_t>(l)];
+        if (!(lane(l).busy > 0.0) || lane(l).items == 0) return;  // nothing measured: keep the shares
+        sum += speed(l);
       }
       for (int l = 0; l < T; ++l) {
         double& sh = share_[static_cast<std::size_t>(l)];
-        sh = std::clamp(0.5 * sh + 0.5 * speed[static_cast<std::size_t>(l)] / sum, 0.25 / T, 4.0 / T);
+        sh = std::clamp(0.5 * sh + 0.5 * speed(l) / sum, 0.25 / T, 4.0 / T);
       }
     }
     cum_.assign(static_cast<std::size_t>(T) + 1, 0.0);
@@ -166,8 +165,8 @@ class Team {
   // Every lane waits for the others (a no-op on one thread). A counter and a generation: the
   // last lane to arrive starts the next generation; the others spin on it for a while (a step's
   // passes are microseconds apart), then sleep on it (C++20 atomic wait: a futex), so that an
-  // oversubscribed machine does not burn the time slices the late lane needs. 0.07-0.19 us per
-  // barrier of two threads on the 2-core machine, against 1.3 us for `omp barrier` (libgomp),
+  // oversubscribed machine does not burn the time slices the late lane needs. 0.06-0.46 us per
+  // barrier of two threads on the 2-core machine (BM_team_barrier), against 1.3 us for libgomp's,
   // of which a step has a dozen (docs/perf/mpm.md, session 10).
   void sync(int T) noexcept {
     if (T <= 1) return;
