@@ -457,9 +457,10 @@ class Kernel {
   }
 
   // G2P on lane t (kernel_passes.hpp).
-  // Single: one lane (no lists).
+  // Single: one lane (no lists). Not inlined: inlined into passes() the two-thread elastic rod of
+  // 16000 particles took 178-213 ms instead of 166-200 (alternated runs, docs/perf/mpm.md session 11).
   template <bool Positions, bool Pic, bool Single>
-  void grid_to_particles(int t, double dt, bool remap);
+  [[gnu::noinline]] void grid_to_particles(int t, double dt, bool remap);
 
   // The smallest centre and largest right edge of a lane's particles in the stress pass.
   struct Bounds {
