@@ -178,6 +178,8 @@ class Kernel {
     if constexpr (requires { law.block_group(); }) block_group_ = static_cast<std::size_t>(law.block_group());
     StepReport rep;
     set_window();
+    vend_lo_ = end_node();
+    vend_hi_ = nn;
     team_.run(T, [&](int lane, int lanes) { passes(lane, lanes, nn, dt, load, law, rep); });
     team_.rebalance(T);
     if constexpr (Shape::domains)
@@ -278,7 +280,7 @@ class Kernel {
   template <class Law>
   void passes(int t, int T, std::size_t nn, double dt, const EndLoad& load, Law& law, StepReport& rep) {
     const bool usf = order_ == Update::usf;
-    particles_to_grid(t, T, nn, usf);
+    particles_to_grid(t, T, nn, usf, load);
     if (usf) {
       if (t == 0) fix_ends(G_.v.data(), load, load.v_start);
       sync(T);
@@ -307,7 +309,7 @@ class Kernel {
     }
     sync(T);
     double* gv = G_.v.data();
-    after_g2p(t, T, nn, load, positions, remap, rep);
+    after_g2p(t, T, nn, dt, load, usf, positions, remap, rep);
     // The domain corners move with the re-mapped velocities (for MUSL those of the strain rate),
     // not with v^L: at a node that the end of the rod has only just reached (mass ~ its overlap
     // squared, force ~ its overlap) v^L is large, and the end corner would take its share of it.
@@ -337,64 +339,23 @@ class Kernel {
 
   // P2G: the grid cleared, the weights, the scatter of mass, momentum (and the internal force,
   // except USF), the grid velocity.
-  void particles_to_grid(int t, int T, std::size_t nn, bool usf);
+  // The orders but USF end with the external force (the node velocities follow in grid_update()).
+  void particles_to_grid(int t, int T, std::size_t nn, bool usf, const EndLoad& load);
 
-  // The fixed end and a velocity end on v (USF: done before its stress pass), the external force
-  // of a traction end, the updated grid velocity v^L, the work of the end; p cleared for G2P's
-  // re-map.
-  void grid_update(int t, int T, std::size_t nn, double dt, const EndLoad& load, bool usf, bool remap, StepReport& rep) {
-    if (t == 0) {
-      if (usf) apply_deferred(T);  // USF's force
-      else fix_ends(G_.v.data(), load, load.v_start);
-      ext_lo_ = ext_hi_ = 0;
-      if (!load.velocity) add_traction(load.force);
-    }
-    sync(T);
-    {
-      const auto [a, b] = nodes(t, T, nn);
-      const double* mp = G_.mp.data();
-      const double* gf = G_.f.data();
-      const double* gv = G_.v.data();
-      double* gvL = G_.vL.data();
-      const double m_tiny = 1e-12 * P_.m[0];
-      for (std::size_t i = a; i < b; ++i) gvL[i] = mp[2 * i] > m_tiny ? gv[i] + dt * gf[i] / mp[2 * i] : 0.0;
-    }
-    sync(T);
-    if (t == 0) end_work(dt, load, rep);
-    // (The work of the end does not read p.)
-    if (remap) {
-      const auto [a, b] = nodes(t, T, nn);
-      for (std::size_t i = a; i < b; ++i) G_.mp[2 * i + 1] = 0.0;
-    }
-    sync(T);
-  }
-
-  // After G2P: the lanes' extrema joined, the re-mapped grid velocity (fixed end, velocity end).
-  void after_g2p(int t, int T, std::size_t nn, const EndLoad& load, bool positions, bool remap, StepReport& rep) {
-    double* gv = G_.v.data();
-    if (t == 0) {
-      double vmax = team_.lane(0).vmax, xmin = team_.lane(0).xmin, xmax = team_.lane(0).xmax;
-      for (int l = 1; l < T; ++l) {
-        const Lane& L = team_.lane(l);
-        vmax = std::max(vmax, L.vmax);
-        xmin = std::min(xmin, L.xmin);
-        xmax = std::max(xmax, L.xmax);
-      }
-      rep.v_max = vmax;
-      if (positions) {
-        x_min_ = xmin;
-        x_max_ = xmax;
-      }
-      if (remap) apply_deferred(T);
-    }
-    if (remap) {
-      sync(T);
-      node_velocities(t, T, nn, gv);
-      sync(T);
-      if (t == 0) fix_ends(gv, load, load.v_end);
-    }
-    sync(T);
-  }
+  // The grid update on lane t (kernel_grid.hpp): the nodes' velocities, the fixed end and a
+  // velocity end, the updated velocity v^L, the momenta cleared for G2P's re-map; the external
+  // force (USF: here; the others: at the end of P2G) and the work of the end (USF: here; the
+  // others: after G2P, end_work()).
+  void grid_update(int t, int T, std::size_t nn, double dt, const EndLoad& load, bool usf, bool remap, StepReport& rep);
+  // After G2P (kernel_grid.hpp): the lanes' extrema joined, the work of the end, the re-mapped grid
+  // velocity (fixed end, velocity end).
+  void after_g2p(int t, int T, std::size_t nn, double dt, const EndLoad& load, bool usf, bool positions, bool remap,
+                 StepReport& rep);
+  // On lane t's nodes [a, b) of T lanes: node 0 fixed (lane 0) and, with a velocity end, the nodes
+  // [e0, na) at `target` (lane 0 also below its nodes, the last lane also above): fix_ends() split
+  // over the lanes, each node by one lane.
+  void fix_own(int t, int T, std::size_t a, std::size_t b, std::size_t e0, std::size_t na, double* v,
+               const EndLoad& load, double target) const noexcept;
 
   // The weights and gradients of particle p at its position of the start of the step; its first node.
   [[gnu::always_inline]] int weights(std::size_t p) noexcept {
@@ -443,7 +404,10 @@ class Kernel {
   template <Scatter What, bool Weights = false>
   void scatter(int t);
 
-  // After v^L: node 0 fixed, a velocity end's constraint, and the work of the end in the step.
+  // The work of the end in the step, after G2P, from the grid of the update (the orders but USF;
+  // kernel_grid.hpp).
+  void end_work_after(double dt, const EndLoad& load, StepReport& rep) const noexcept;
+  // After v^L: node 0 fixed, a velocity end's constraint, and the work of the end in the step (USF).
   void end_work(double dt, const EndLoad& load, StepReport& rep) {
     const double* gv = G_.v.data();
     double* gvL = G_.vL.data();
@@ -473,6 +437,8 @@ class Kernel {
   void stress_prepare(int t, int T, const double* gv, double dt, std::size_t nb);
   template <bool Corners, bool Hg, class Law>
   void stress_block(int t, std::size_t blk, const double* gv, double dt, Law& law, Bounds& bd);
+  // c_E on lane t of T: the largest velocity jump of its nodes, then (after every lane's) their extrema.
+  void jump_max(int t, int T, const double* gv, std::size_t nn);
   void mark_extrema(int t, int T, const double* gv, std::size_t nn);
   // The linear viscosity coefficient of a particle whose first node is i0 (resting: its weight of
   // martensite at rest; ext: extremum_.data()): c_L plus the larger of c_E (next to an extremum of
@@ -507,6 +473,7 @@ class Kernel {
   // points (the domains and the strains stay consistent) and the stress power they take is counted
   // as dissipated with the viscosity's. The odd-even mode decays by 1 - (8/3) hg E_t / E per step.
   static constexpr double kHourglassTolerance = 5e-3, kZigzagLimit = 4.0;
+  void stress_max(int t);  // the largest |stress| of lane t's particles (before corner_shifts())
   void corner_shifts(int t, int T);
 
   // A corner c moved with the hat-interpolated grid velocity gv; a corner outside the grid (an
@@ -578,6 +545,7 @@ class Kernel {
   std::vector<double> layer_share_;
   std::size_t layer_first_ = 0;
   std::size_t ext_lo_ = 0, ext_hi_ = 0;
+  std::size_t vend_lo_ = 0, vend_hi_ = 0;  // a velocity end's nodes [end_node(), active_nodes()) at the step's start
   std::vector<double> ext_ = std::vector<double>(8, 0.0);  // external nodal forces [lo, hi)
   // Particles at rest (set_skip_rest()): [0, rest_end_) have never moved; the passes take
   // [lo_, n) and the grid loops [node_lo_, nn).
@@ -592,3 +560,4 @@ class Kernel {
 }  // namespace smawave::mpm
 
 #include "kernel_passes.hpp"
+#include "kernel_grid.hpp"

@@ -7,7 +7,7 @@ namespace smawave::mpm {
 
 // P2G on lane t of T (kernel.hpp).
 template <class Shape>
-void Kernel<Shape>::particles_to_grid(int t, int T, std::size_t nn, bool usf) {
+void Kernel<Shape>::particles_to_grid(int t, int T, std::size_t nn, bool usf, const EndLoad& load) {
   {
     const auto [a, b] = nodes(t, T, nn);
     std::fill(G_.mp.begin() + 2 * a, G_.mp.begin() + 2 * b, 0.0);
@@ -30,9 +30,18 @@ void Kernel<Shape>::particles_to_grid(int t, int T, std::size_t nn, bool usf) {
     L.items = hi - lo;
     sync(T);
     if (t == 0) apply_deferred(T);
-    sync(T);
   }
-  node_velocities(t, T, nn, G_.v.data());
+  if (usf) {
+    sync(T);
+    node_velocities(t, T, nn, G_.v.data());
+    sync(T);
+    return;
+  }
+  // The external force on the nodes' sums (grid_update() reads it with their velocities).
+  if (t == 0) {
+    ext_lo_ = ext_hi_ = 0;
+    if (!load.velocity) add_traction(load.force);
+  }
   sync(T);
 }
 
@@ -226,6 +235,11 @@ void Kernel<Shape>::stress_prepare(int t, int T, const double* gv, double /*dt*/
     team_.plan_units(T, block_cost_, block_group_, lo_ / kBlock);
     if constexpr (Corners && Hg) shift_.resize(n + 1);
   }
+  // The lanes' largest stress (the shifts' tolerance) and velocity jump (the extrema's), one
+  // barrier, then the shifts and the extrema.
+  if constexpr (Corners && Hg) stress_max(t);
+  if (cE_ > 0.0) jump_max(t, T, gv, nn);
+  if ((Corners && Hg) || cE_ > 0.0) sync(T);
   if constexpr (Corners && Hg) corner_shifts(t, T);
   if (cE_ > 0.0) mark_extrema(t, T, gv, nn);
   sync(T);
@@ -381,10 +395,10 @@ inline bool Kernel<Shape>::hooke_pair(std::size_t p, const double* gv, double dt
 #endif
 }
 
-// c_E on lane t of T: the local extrema of the grid velocity gv over the nn nodes, above
-// round-off of the largest velocity jump (lane 0 has sized extremum_ before).
+// c_E marks the local extrema of the grid velocity gv over the nn nodes, above round-off of the
+// largest velocity jump. Part 1 on lane t of T: the largest jump of the lane's nodes.
 template <class Shape>
-void Kernel<Shape>::mark_extrema(int t, int T, const double* gv, std::size_t nn) {
+void Kernel<Shape>::jump_max(int t, int T, const double* gv, std::size_t nn) {
   const auto [a, b] = nodes(t, T, nn);
   double dmax = 0.0;
   std::size_t i = std::max<std::size_t>(a, 1);
@@ -399,12 +413,20 @@ void Kernel<Shape>::mark_extrema(int t, int T, const double* gv, std::size_t nn)
 #endif
   for (; i < b; ++i) dmax = std::max(dmax, std::abs(gv[i] - gv[i - 1]));
   team_.lane(t).dmax = dmax;
-  sync(T);
+}
+
+// Part 2, after every lane's part 1: the extrema of the lane's nodes (lane 0 has sized
+// extremum_ before the barrier between).
+template <class Shape>
+void Kernel<Shape>::mark_extrema(int t, int T, const double* gv, std::size_t nn) {
+  const auto [a, b] = nodes(t, T, nn);
+  double dmax = 0.0;
   for (int l = 0; l < T; ++l) dmax = std::max(dmax, team_.lane(l).dmax);
   const double tol = 1e-3 * dmax;
   const std::size_t end = std::min(b, nn - 1);
-  i = std::max<std::size_t>(a, 1);
+  std::size_t i = std::max<std::size_t>(a, 1);
 #if defined(__SSE2__)
+  const __m128d sign = _mm_set1_pd(-0.0);
   const __m128d tv = _mm_set1_pd(tol), zero = _mm_setzero_pd();
   for (; i + 1 < end; i += 2) {
     const __m128d v0 = _mm_loadu_pd(gv + i);
@@ -425,19 +447,26 @@ void Kernel<Shape>::mark_extrema(int t, int T, const double* gv, std::size_t nn)
   }
 }
 
-// On lane t of T (lane 0 has sized shift_ before the pass's first barrier): the largest stress
-// of the lane's particles, then, after every lane's, the shifts of the lane's corners.
+// The hourglass shifts on lane t of T: the largest stress of the lane's particles (stress_max()),
+// then, after every lane's and a barrier, the shifts of the lane's corners (corner_shifts(); lane 0
+// has sized shift_ before the barrier).
+template <class Shape>
+void Kernel<Shape>::stress_max(int t) {
+  // (Below lo_ every stress is 0 and every shift stays 0.)
+  const auto [c_lo, c_hi] = chunk(t);
+  const double* s = P_.sigma.data();
+  double smax = 0.0;
+  for (std::size_t p = c_lo; p < c_hi; ++p) smax = std::max(smax, std::abs(s[p]));
+  team_.lane(t).smax = smax;
+}
+
 template <class Shape>
 void Kernel<Shape>::corner_shifts(int t, int T) {
   const std::size_t n = P_.size();
-  // (Below lo_ every stress is 0 and every shift stays 0.)
   const auto [c_lo, c_hi] = chunk(t);
   const double* s = P_.sigma.data();
   const double E = P_.m[0] * inv_V0_[0] * C_ * C_;
   double smax = 0.0;
-  for (std::size_t p = c_lo; p < c_hi; ++p) smax = std::max(smax, std::abs(s[p]));
-  team_.lane(t).smax = smax;
-  sync(T);
   for (int l = 0; l < T; ++l) smax = std::max(smax, team_.lane(l).smax);
   const double tol = kHourglassTolerance * smax;
   for (std::size_t c = c_lo; c < c_hi; ++c) {
