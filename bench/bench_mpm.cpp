@@ -95,8 +95,8 @@ void BM_team_barrier(benchmark::State& st) {
   double wall = 0.0, rounds = 0.0;
   for (auto _ : st) {
     const double w0 = wall_seconds();
-    team.run(2, [&](int, int T) {
-      for (int i = 0; i < kRounds; ++i) team.sync(T);
+    team.run(2, [&](int t, int T) {
+      for (int i = 0; i < kRounds; ++i) team.sync(t, T);
     });
     wall += wall_seconds() - w0;
     rounds += kRounds;

@@ -247,7 +247,7 @@ class Kernel {
                             std::to_string(x_max_) + "): the run is unstable");
   }
 
-  void sync(int T) noexcept { team_.sync(T); }
+  void sync(int t, int T) noexcept { team_.sync(t, T); }
   // The particles of lane t of this step's lanes: a contiguous chunk.
   // (The particles at rest below lo_ are skipped: set_skip_rest().)
   std::pair<std::size_t, std::size_t> chunk(int t) const noexcept {
@@ -283,12 +283,12 @@ class Kernel {
     particles_to_grid(t, T, nn, usf, load);
     if (usf) {
       if (t == 0) fix_ends(G_.v.data(), load, load.v_start);
-      sync(T);
+      sync(t, T);
       // USF: the stress first, from the velocities of the start of the step; then its force.
       stress_pass<false, false>(t, T, G_.v.data(), dt, law);
       if (team_.failed()) return;
       scatter<Scatter::force>(t);
-      sync(T);
+      sync(t, T);
     }
     const bool musl = order_ == Update::musl;
     // The updated momenta are re-mapped for MUSL's strain rate and, with tracked domains, for
@@ -307,7 +307,7 @@ class Kernel {
       g2p_dispatch<false>(t, dt, remap, positions);
       team_.lane(t).busy += ticks() - c0;
     }
-    sync(T);
+    sync(t, T);
     double* gv = G_.v.data();
     after_g2p(t, T, nn, dt, load, usf, positions, remap, rep);
     // The domain corners move with the re-mapped velocities (for MUSL those of the strain rate),

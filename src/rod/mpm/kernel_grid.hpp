@@ -38,14 +38,14 @@ void Kernel<Shape>::grid_update(int t, int T, std::size_t nn, double dt, const E
       ext_lo_ = ext_hi_ = 0;
       if (!load.velocity) add_traction(load.force);
     }
-    sync(T);
+    sync(t, T);
     for (std::size_t i = a; i < b; ++i) gvL[i] = mp[2 * i] > m_tiny ? gv[i] + dt * gf[i] / mp[2 * i] : 0.0;
-    sync(T);
+    sync(t, T);
     if (t == 0) end_work(dt, load, rep);
     // (The work of the end does not read p.)
     if (remap)
       for (std::size_t i = a; i < b; ++i) mp[2 * i + 1] = 0.0;
-    sync(T);
+    sync(t, T);
     return;
   }
   // v_i = p_i / m_i, the ends, v^L_i = v_i + dt f_i / m_i, the ends, p_i = 0 for the re-map.
@@ -55,7 +55,7 @@ void Kernel<Shape>::grid_update(int t, int T, std::size_t nn, double dt, const E
   fix_own(t, T, a, b, vend_lo_, vend_hi_, gvL, load, load.v_end);
   if (remap)
     for (std::size_t i = a; i < b; ++i) mp[2 * i + 1] = 0.0;
-  sync(T);
+  sync(t, T);
 }
 
 // The work of the end (end_work(), the orders but USF), after G2P: the grid's mass, force and v
@@ -101,14 +101,14 @@ void Kernel<Shape>::after_g2p(int t, int T, std::size_t nn, double dt, const End
     if (remap) apply_deferred(T);
   }
   if (remap) {
-    sync(T);
+    sync(t, T);
     // The end nodes from G2P's positions and extent.
     const std::size_t e0 = end_node(), na = active_nodes();
     const auto [a, b] = nodes(t, T, nn);
     node_velocities(t, T, nn, gv);
     fix_own(t, T, a, b, e0, na, gv, load, load.v_end);
   }
-  sync(T);
+  sync(t, T);
 }
 
 }  // namespace smawave::mpm

@@ -21,20 +21,20 @@ void Kernel<Shape>::particles_to_grid(int t, int T, std::size_t nn, bool usf, co
     p2g_weights(t);
     Lane& L = team_.lane(t);
     L.busy += ticks() - c0;
-    sync(T);
+    sync(t, T);
     const double c1 = ticks();
     if (usf) scatter<Scatter::mass_momentum>(t);
     else scatter<Scatter::mass_momentum_force>(t);
     L.busy += ticks() - c1;
     const auto [lo, hi] = chunk(t);
     L.items = hi - lo;
-    sync(T);
+    sync(t, T);
     if (t == 0) apply_deferred(T);
   }
   if (usf) {
-    sync(T);
+    sync(t, T);
     node_velocities(t, T, nn, G_.v.data());
-    sync(T);
+    sync(t, T);
     return;
   }
   // The external force on the nodes' sums (grid_update() reads it with their velocities).
@@ -42,7 +42,7 @@ void Kernel<Shape>::particles_to_grid(int t, int T, std::size_t nn, bool usf, co
     ext_lo_ = ext_hi_ = 0;
     if (!load.velocity) add_traction(load.force);
   }
-  sync(T);
+  sync(t, T);
 }
 
 // P2G, part 2 (and USF's force) on lane t: its shares to the nodes below its own wait in its
@@ -195,7 +195,7 @@ void Kernel<Shape>::stress_pass(int t, int T, const double* gv, double dt, Law& 
   });
   team_.lane(t).xmin = bd.xmin;
   team_.lane(t).xmax = bd.xmax;
-  sync(T);
+  sync(t, T);
   if (t == 0 && !team_.failed()) {
     for (std::size_t blk = 0; blk < nb; ++blk) visc_work_ += block_visc_[blk];
     // (The blocks below lo_ have never been in a pass: their rates are 0.)
@@ -215,7 +215,7 @@ void Kernel<Shape>::stress_pass(int t, int T, const double* gv, double dt, Law& 
       if constexpr (requires { law.finish(dt); }) law.finish(dt);
     });
   }
-  if (wait) sync(T);
+  if (wait) sync(t, T);
 }
 
 // Before the stress pass's blocks: c_E's extrema, the hourglass shifts, the block split, and
@@ -239,10 +239,10 @@ void Kernel<Shape>::stress_prepare(int t, int T, const double* gv, double /*dt*/
   // barrier, then the shifts and the extrema.
   if constexpr (Corners && Hg) stress_max(t);
   if (cE_ > 0.0) jump_max(t, T, gv, nn);
-  if ((Corners && Hg) || cE_ > 0.0) sync(T);
+  if ((Corners && Hg) || cE_ > 0.0) sync(t, T);
   if constexpr (Corners && Hg) corner_shifts(t, T);
   if (cE_ > 0.0) mark_extrema(t, T, gv, nn);
-  sync(T);
+  sync(t, T);
 }
 
 // Corner c moved with gv (and its hourglass shift), from its position of the start of the step

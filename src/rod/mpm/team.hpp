@@ -23,7 +23,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <exception>
+#include <memory>
 #include <thread>
 #include <type_traits>
 #include <utility>
@@ -62,7 +64,6 @@ struct alignas(64) Lane {
   std::size_t top = 0;    // highest node + 1 of the lane's particles
   double vmax = 0.0, xmin = 0.0, xmax = 0.0, dmax = 0.0, smax = 0.0;
   double cpu = 0.0;  // s, thread CPU time of lanes 1.. (lane 0 is the caller's thread)
-  std::size_t own_begin = 0, own_next = 0, own_end = 0;  // the lane's own units of the stress pass, the next to try
   double busy = 0.0;  // ticks in the chunked particle passes (P2G, G2P) of the step (rebalance())
   std::size_t items = 0;  // particles of its chunk in the step
   std::exception_ptr error;
@@ -83,6 +84,8 @@ class Team {
     stop_workers();
     threads_ = std::max(1, threads);
     lanes_.assign(static_cast<std::size_t>(threads_), Lane{});
+    spans_ = std::make_unique<Span[]>(static_cast<std::size_t>(threads_));
+    epochs_ = std::make_unique<Epoch[]>(static_cast<std::size_t>(threads_));
     stop_ = false;
     const unsigned now = go_.load(std::memory_order_relaxed);
     for (int l = 1; l < threads_; ++l) workers_.emplace_back([this, l, now] { work(l, now); });
@@ -112,10 +115,12 @@ class Team {
       job_ = [](void* b, int t, int lanes) { (*static_cast<std::remove_reference_t<Body>*>(b))(t, lanes); };
       job_body_ = &body;
       job_lanes_ = T;
+      // Lane 0 is in every job: its epoch is the largest.
+      job_epoch_ = epochs_[0].v.load(std::memory_order_relaxed);
       go_.fetch_add(1, std::memory_order_release);
       go_.notify_all();
       guarded(0, [&] { body(0, T); });
-      sync(T);  // every lane's job done (the workers' writes visible here)
+      sync(0, T);  // every lane's job done (the workers' writes visible here)
     }
     for (int l = 0; l < T; ++l)
       if (lane(l).error) std::rethrow_exception(lane(l).error);
@@ -162,22 +167,22 @@ class Team {
     for (int l = 0; l < T; ++l) cum_[static_cast<std::size_t>(l) + 1] = cum_[static_cast<std::size_t>(l)] + share_[static_cast<std::size_t>(l)] / total;
     for (int l = 0; l < T; ++l) lane(l).busy = 0.0;
   }
-  // Every lane waits for the others (a no-op on one thread). A counter and a generation: the
-  // last lane to arrive starts the next generation; the others spin on it for a while (a step's
-  // passes are microseconds apart), then sleep on it (C++20 atomic wait: a futex), so that an
-  // oversubscribed machine does not burn the time slices the late lane needs. 0.06-0.46 us per
-  // barrier of two threads on the 2-core machine (BM_team_barrier), against 1.3 us for libgomp's,
-  // of which a step has a dozen (docs/perf/mpm.md, session 10).
-  void sync(int T) noexcept {
+  // Lane t waits for the other lanes of T (a no-op on one thread). Each lane counts its barriers
+  // in an epoch on a cache line of its own: it moves its epoch on, then waits until every other
+  // lane's has come as far, spinning for a while (a step's passes are microseconds apart), then
+  // asleep (C++20 atomic wait: a futex), so that an oversubscribed machine does not burn the time
+  // slices the late lane needs. Each lane writes only its own line and reads the others', one
+  // transfer each way between two cores; a shared counter and generation (session 10) took four,
+  // each 0.1-0.5 us on this machine when its cores meet slowly (docs/perf/mpm.md, session 11).
+  // (A lane that sat out a job takes the job's starting epoch when it joins one: run().)
+  void sync(int t, int T) noexcept {
     if (T <= 1) return;
-    const unsigned g = gen_.load(std::memory_order_acquire);
-    if (count_.fetch_add(1, std::memory_order_acq_rel) == T - 1) {
-      count_.store(0, std::memory_order_relaxed);
-      gen_.store(g + 1, std::memory_order_release);
-      gen_.notify_all();
-      return;
-    }
-    wait_change(gen_, g);
+    std::atomic<unsigned>& mine = epochs_[static_cast<std::size_t>(t)].v;
+    const unsigned e = mine.load(std::memory_order_relaxed) + 1;
+    mine.store(e, std::memory_order_release);
+    mine.notify_all();
+    for (int l = 0; l < T; ++l)
+      if (l != t) wait_reach(epochs_[static_cast<std::size_t>(l)].v, e);
   }
   bool failed() const noexcept { return failed_.load(std::memory_order_relaxed); }
   // Runs f on lane t; an exception is kept for run() and stops every lane at its next check.
@@ -223,13 +228,17 @@ class Team {
   // (first is a multiple of it; a batch group is a unit). Lane t owns a contiguous run of units,
   // the runs cut where the blocks' costs (the smoothed ticks per block of the last passes) sum to
   // equal shares; it takes its own units from the bottom up, then, when it has none left, the
-  // other lanes' from their top down, each unit once (a flag per unit): a lane's blocks stay on
-  // its core from step to step (their particles' and points' data in its cache) and the error of
-  // the estimate evens out at the end. (Session 9 dealt the units dearest first to whichever lane
-  // was free: every step moved most blocks' data between the cores, and the elastic rod ran no
-  // faster on two threads than on one; docs/perf/mpm.md, session 10.) A unit's blocks go in a
-  // row, in order. The result does not depend on who takes what (every sum of the pass is per
-  // block).
+  // other lanes' from their top down, each unit once: a lane's blocks stay on its core from step
+  // to step (their particles' and points' data in its cache) and the error of the estimate evens
+  // out at the end. (Session 9 dealt the units dearest first to whichever lane was free: every
+  // step moved most blocks' data between the cores, and the elastic rod ran no faster on two
+  // threads than on one; docs/perf/mpm.md, session 10.) A unit's blocks go in a row, in order.
+  // The units not yet taken of lane t are the span [next, end) in one atomic word on the lane's
+  // own cache line: the owner moves next up, a thief moves end down, so a unit is taken once and
+  // the owner's takes stay on its core. (A flag per unit, all in one line, moved that line between
+  // the cores at every take: ~0.3 us each when the cores meet slowly, a block of the elastic rod
+  // being ~2.5 us; docs/perf/mpm.md, session 11.) The result does not depend on who takes what
+  // (every sum of the pass is per block).
   void plan_units(int T, const std::vector<double>& cost, std::size_t align = 1, std::size_t first = 0) {
     if (T == 1) return;
     const std::size_t nb = cost.size();
@@ -237,15 +246,12 @@ class Team {
     nb_ = nb;
     first_ = first;
     const std::size_t nu = first < nb ? (nb - first + align_ - 1) / align_ : 0;
-    if (taken_.size() < nu) taken_ = std::vector<std::atomic<unsigned char>>(nu + nu / 4 + 8);
-    for (std::size_t u = 0; u < nu; ++u) taken_[u].store(0, std::memory_order_relaxed);
-    nu_ = nu;
     double total = 0.0;
     for (std::size_t b = first; b < nb; ++b) total += cost[b];
     std::size_t u = 0;
     double sum = 0.0;
     for (int l = 0; l < T; ++l) {
-      lane(l).own_begin = lane(l).own_next = u;
+      const std::size_t begin = u;
       const double goal = total * static_cast<double>(l + 1) / static_cast<double>(T);
       while (u < nu && (l + 1 == T || sum < goal)) {
         const std::size_t b = first + u * align_;
@@ -256,23 +262,22 @@ class Team {
         sum += c;
         ++u;
       }
-      lane(l).own_end = u;
+      // (Published to the other lanes by the barrier before the pass.)
+      spans_[static_cast<std::size_t>(l)].v.store(pack(begin, u), std::memory_order_relaxed);
     }
     T_ = T;
   }
   // Lane t's next unit (its own, then another lane's), as blocks [begin, end); empty when none is left.
   std::pair<std::size_t, std::size_t> next_unit(int t) noexcept {
-    Lane& L = lane(t);
-    while (L.own_next < L.own_end) {
-      const std::size_t u = L.own_next++;
-      if (take(u)) return blocks(u);
-    }
+    std::atomic<std::uint64_t>& own = spans_[static_cast<std::size_t>(t)].v;
+    std::uint64_t w = own.load(std::memory_order_relaxed);
+    while (next_of(w) < end_of(w))
+      if (own.compare_exchange_weak(w, pack(next_of(w) + 1, end_of(w)), std::memory_order_relaxed)) return blocks(next_of(w));
     for (int k = 1; k < T_; ++k) {
-      const Lane& V = lane((t + k) % T_);
-      for (std::size_t u = V.own_end; u-- > V.own_begin;) {
-        // (A look first: the flag's line stays shared until a unit is free.)
-        if (!taken_[u].load(std::memory_order_relaxed) && take(u)) return blocks(u);
-      }
+      std::atomic<std::uint64_t>& v = spans_[static_cast<std::size_t>((t + k) % T_)].v;
+      w = v.load(std::memory_order_relaxed);
+      while (next_of(w) < end_of(w))
+        if (v.compare_exchange_weak(w, pack(next_of(w), end_of(w) - 1), std::memory_order_relaxed)) return blocks(end_of(w) - 1);
     }
     return {0, 0};
   }
@@ -286,10 +291,12 @@ class Team {
       if (stop_.load(std::memory_order_acquire)) return;
       const int T = job_lanes_;
       if (l >= T) continue;
+      // (Nobody waits on this lane's epoch between jobs; it only moves forward.)
+      epochs_[static_cast<std::size_t>(l)].v.store(job_epoch_, std::memory_order_relaxed);
       const double c0 = thread_cpu_seconds();
       guarded(l, [&] { job_(job_body_, l, T); });
       lane(l).cpu += thread_cpu_seconds() - c0;
-      sync(T);
+      sync(l, T);
     }
   }
   void stop_workers() {
@@ -307,27 +314,51 @@ class Team {
     }
     while (a.load(std::memory_order_acquire) == old) a.wait(old, std::memory_order_acquire);
   }
+  // Until a has reached e (wrapping: the difference as signed), spinning kSpins times, then asleep.
+  static void wait_reach(const std::atomic<unsigned>& a, unsigned e) noexcept {
+    auto reached = [&](unsigned v) { return static_cast<int>(v - e) >= 0; };
+    unsigned v = a.load(std::memory_order_acquire);
+    for (int i = 0; i < kSpins && !reached(v); ++i) {
+      pause();
+      v = a.load(std::memory_order_acquire);
+    }
+    while (!reached(v)) {
+      a.wait(v, std::memory_order_acquire);
+      v = a.load(std::memory_order_acquire);
+    }
+  }
   static constexpr int kSpins = 4000;
   static void pause() noexcept {
 #if defined(__x86_64__) || defined(__i386__)
     __builtin_ia32_pause();
 #endif
   }
-  bool take(std::size_t u) noexcept { return taken_[u].exchange(1, std::memory_order_relaxed) == 0; }
+  // A lane's span of units [next, end): next in the high half of the word, end in the low.
+  static std::uint64_t pack(std::size_t next, std::size_t end) noexcept {
+    return (static_cast<std::uint64_t>(next) << 32) | static_cast<std::uint64_t>(end);
+  }
+  static std::size_t next_of(std::uint64_t w) noexcept { return static_cast<std::size_t>(w >> 32); }
+  static std::size_t end_of(std::uint64_t w) noexcept { return static_cast<std::size_t>(w & 0xffffffffu); }
   std::pair<std::size_t, std::size_t> blocks(std::size_t u) const noexcept {
     const std::size_t b = first_ + u * align_;
     return {b, std::min(nb_, b + align_)};
   }
-  std::vector<std::atomic<unsigned char>> taken_;  // per unit of the stress pass (plan_units)
-  std::size_t align_ = 1, nb_ = 0, first_ = 0, nu_ = 0;
+  struct alignas(64) Span {
+    std::atomic<std::uint64_t> v{0};
+  };
+  std::unique_ptr<Span[]> spans_ = std::make_unique<Span[]>(1);  // per lane (plan_units)
+  std::size_t align_ = 1, nb_ = 0, first_ = 0;
   int T_ = 1;
   std::vector<double> share_, cum_;  // the lanes' shares and their running sums (rebalance())
   int share_lanes_ = 0;
   int threads_ = 1, in_use_ = 1;
   std::vector<Lane> lanes_ = std::vector<Lane>(1);
   std::atomic<bool> failed_{false};
-  alignas(64) std::atomic<int> count_{0};     // lanes arrived at the barrier (sync)
-  alignas(64) std::atomic<unsigned> gen_{0};  // the barrier's generation
+  struct alignas(64) Epoch {
+    std::atomic<unsigned> v{0};
+  };
+  std::unique_ptr<Epoch[]> epochs_ = std::make_unique<Epoch[]>(1);  // per lane: its barriers so far (sync)
+  unsigned job_epoch_ = 0;  // lane 0's epoch at the start of the current job
   // The workers and the current job (run()): set before go_ moves on, read after.
   std::vector<std::thread> workers_;
   alignas(64) std::atomic<unsigned> go_{0};

@@ -72,7 +72,7 @@ BOOST_AUTO_TEST_CASE(every_unit_is_taken_once_however_the_lanes_steal) {
         team.plan_units(T, cost, align, 4);
         std::vector<std::atomic<int>> hits(44);
         team.run(T, [&](int t, int lanes) {
-          team.sync(lanes);
+          team.sync(t, lanes);
           for (;;) {
             const auto [b0, b1] = team.next_unit(t);
             if (b0 >= b1) break;
@@ -97,14 +97,14 @@ BOOST_AUTO_TEST_CASE(the_barrier_lets_no_lane_run_ahead) {
     const int kRounds = T == 2 ? 20000 : 500;
     for (int job = 0; job < 3; ++job) {
       arrived.store(0);
-      team.run(T, [&](int, int lanes) {
+      team.run(T, [&](int t, int lanes) {
         for (int r = 0; r < kRounds; ++r) {
           arrived.fetch_add(1);
-          team.sync(lanes);
+          team.sync(t, lanes);
           // Every lane has arrived at round r; none can be past round r + 1 yet.
           const int n = arrived.load();
           if (n < (r + 1) * lanes || n > (r + 2) * lanes) ahead.store(true);
-          team.sync(lanes);
+          team.sync(t, lanes);
         }
       });
       BOOST_TEST(arrived.load() == kRounds * T);
@@ -113,12 +113,37 @@ BOOST_AUTO_TEST_CASE(the_barrier_lets_no_lane_run_ahead) {
   }
 }
 
+// Each lane counts its barriers: a lane that sat out jobs of fewer lanes (or a job with another
+// number of barriers) joins the next one at its start, and no lane runs ahead of it.
+BOOST_AUTO_TEST_CASE(a_lane_that_sat_out_jobs_joins_the_next) {
+  Team team;
+  team.set_threads(3);
+  std::atomic<int> arrived{0};
+  std::atomic<bool> ahead{false};
+  for (int job = 0; job < 12; ++job) {
+    const int T = job % 3 == 2 ? 3 : 2;
+    const int rounds = 1 + job % 4;
+    arrived.store(0);
+    team.run(T, [&](int t, int lanes) {
+      for (int r = 0; r < rounds; ++r) {
+        arrived.fetch_add(1);
+        team.sync(t, lanes);
+        const int n = arrived.load();
+        if (n < (r + 1) * lanes || n > (r + 2) * lanes) ahead.store(true);
+        team.sync(t, lanes);
+      }
+    });
+    BOOST_TEST(arrived.load() == rounds * T);
+  }
+  BOOST_TEST(!ahead.load());
+}
+
 BOOST_AUTO_TEST_CASE(a_lanes_exception_comes_back_from_run) {
   Team team;
   team.set_threads(2);
   BOOST_CHECK_THROW(team.run(2,
                              [&](int t, int lanes) {
-                               team.sync(lanes);
+                               team.sync(t, lanes);
                                if (t == 1) throw std::runtime_error("lane 1");
                              }),
                     std::runtime_error);
