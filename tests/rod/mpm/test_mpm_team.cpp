@@ -87,29 +87,31 @@ BOOST_AUTO_TEST_CASE(every_unit_is_taken_once_however_the_lanes_steal) {
   }
 }
 
+// One job of T lanes, `rounds` rounds of two barriers each: true if every lane arrived every round
+// and no lane was ever past the round after the one all had reached.
+static bool lockstep_job(Team& team, int T, int rounds) {
+  std::atomic<int> arrived{0};
+  std::atomic<bool> ahead{false};
+  team.run(T, [&](int t, int lanes) {
+    for (int r = 0; r < rounds; ++r) {
+      arrived.fetch_add(1);
+      team.sync(t, lanes);
+      // Every lane has arrived at round r; none can be past round r + 1 yet.
+      const int n = arrived.load();
+      if (n < (r + 1) * lanes || n > (r + 2) * lanes) ahead.store(true);
+      team.sync(t, lanes);
+    }
+  });
+  return arrived.load() == rounds * T && !ahead.load();
+}
+
 BOOST_AUTO_TEST_CASE(the_barrier_lets_no_lane_run_ahead) {
   for (int T : {2, 3}) {
     Team team;
     team.set_threads(T);
-    std::atomic<int> arrived{0};
-    std::atomic<bool> ahead{false};
     // (Three threads on a 2-core machine: a barrier waits for a time slice, ~50 us.)
     const int kRounds = T == 2 ? 20000 : 500;
-    for (int job = 0; job < 3; ++job) {
-      arrived.store(0);
-      team.run(T, [&](int t, int lanes) {
-        for (int r = 0; r < kRounds; ++r) {
-          arrived.fetch_add(1);
-          team.sync(t, lanes);
-          // Every lane has arrived at round r; none can be past round r + 1 yet.
-          const int n = arrived.load();
-          if (n < (r + 1) * lanes || n > (r + 2) * lanes) ahead.store(true);
-          team.sync(t, lanes);
-        }
-      });
-      BOOST_TEST(arrived.load() == kRounds * T);
-    }
-    BOOST_TEST(!ahead.load());
+    for (int job = 0; job < 3; ++job) BOOST_TEST(lockstep_job(team, T, kRounds));
   }
 }
 
@@ -118,24 +120,7 @@ BOOST_AUTO_TEST_CASE(the_barrier_lets_no_lane_run_ahead) {
 BOOST_AUTO_TEST_CASE(a_lane_that_sat_out_jobs_joins_the_next) {
   Team team;
   team.set_threads(3);
-  std::atomic<int> arrived{0};
-  std::atomic<bool> ahead{false};
-  for (int job = 0; job < 12; ++job) {
-    const int T = job % 3 == 2 ? 3 : 2;
-    const int rounds = 1 + job % 4;
-    arrived.store(0);
-    team.run(T, [&](int t, int lanes) {
-      for (int r = 0; r < rounds; ++r) {
-        arrived.fetch_add(1);
-        team.sync(t, lanes);
-        const int n = arrived.load();
-        if (n < (r + 1) * lanes || n > (r + 2) * lanes) ahead.store(true);
-        team.sync(t, lanes);
-      }
-    });
-    BOOST_TEST(arrived.load() == rounds * T);
-  }
-  BOOST_TEST(!ahead.load());
+  for (int job = 0; job < 12; ++job) BOOST_TEST(lockstep_job(team, job % 3 == 2 ? 3 : 2, 1 + job % 4));
 }
 
 BOOST_AUTO_TEST_CASE(a_lanes_exception_comes_back_from_run) {
