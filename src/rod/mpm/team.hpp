@@ -171,9 +171,10 @@ class Team {
   // in an epoch on a cache line of its own: it moves its epoch on, then waits until every other
   // lane's has come as far, spinning for a while (a step's passes are microseconds apart), then
   // asleep (C++20 atomic wait: a futex), so that an oversubscribed machine does not burn the time
-  // slices the late lane needs. Each lane writes only its own line and reads the others', one
-  // transfer each way between two cores; a shared counter and generation (session 10) took four,
-  // each 0.1-0.5 us on this machine when its cores meet slowly (docs/perf/mpm.md, session 11).
+  // slices the late lane needs. Each lane writes only its own line and reads the others' (session
+  // 10's barrier had every lane write a shared counter). In a tight loop 0.07-0.48 us per barrier
+  // of two threads on this machine (BM_team_barrier); inside a step, when its cores meet slowly,
+  // the waiting lane leaves ~1.2 us after the last one arrives (docs/perf/mpm.md, session 11).
   // (A lane that sat out a job takes the job's starting epoch when it joins one: run().)
   void sync(int t, int T) noexcept {
     if (T <= 1) return;
