@@ -261,18 +261,19 @@ class Kernel {
   }
   void apply_deferred(int T) { team_.apply_deferred(T, G_.mp.data(), G_.f.data()); }
 
-  // Node 0 fixed and, with a velocity end, the end nodes at `target` (m/s) on the grid velocity v.
-  void fix_ends(double* v, const EndLoad& load, double target) {
-    v[0] = 0.0;
-    if (load.velocity) constrain_end(v, target, nullptr);
+  // A node lighter than this carries no velocity (kg).
+  double m_tiny() const noexcept { return 1e-12 * P_.m[0]; }
+  // The grid velocity v = p / m and the updated v^L = v + dt f / m of a node of mass m (0 below
+  // tiny): one expression each, which end_work() recomputes bit for bit.
+  static double node_v(double m, double p, double tiny) noexcept { return m > tiny ? p / m : 0.0; }
+  static double node_vL(double m, double v, double f, double dt, double tiny) noexcept {
+    return m > tiny ? v + dt * f / m : 0.0;
   }
-
-  // v_i = p_i / m_i on lane t's nodes of [0, nn).
-  void node_velocities(int t, int T, std::size_t nn, double* v) const noexcept {
-    const auto [a, b] = nodes(t, T, nn);
+  // v_i = p_i / m_i on the nodes [a, b).
+  void node_velocities(std::size_t a, std::size_t b, double* v) const noexcept {
     const double* mp = G_.mp.data();
-    const double m_tiny = 1e-12 * P_.m[0];
-    for (std::size_t i = a; i < b; ++i) v[i] = mp[2 * i] > m_tiny ? mp[2 * i + 1] / mp[2 * i] : 0.0;
+    const double tiny = m_tiny();
+    for (std::size_t i = a; i < b; ++i) v[i] = node_v(mp[2 * i], mp[2 * i + 1], tiny);
   }
 
   // The passes of one step on lane t of T (all lanes run this; lane 0 does the grid's serial
@@ -282,8 +283,6 @@ class Kernel {
     const bool usf = order_ == Update::usf;
     particles_to_grid(t, T, nn, usf, load);
     if (usf) {
-      if (t == 0) fix_ends(G_.v.data(), load, load.v_start);
-      sync(t, T);
       // USF: the stress first, from the velocities of the start of the step; then its force.
       stress_pass<false, false>(t, T, G_.v.data(), dt, law);
       if (team_.failed()) return;
@@ -294,7 +293,7 @@ class Kernel {
     // The updated momenta are re-mapped for MUSL's strain rate and, with tracked domains, for
     // the corner velocities of every update order.
     const bool remap = musl || Shape::domains;
-    grid_update(t, T, nn, dt, load, usf, remap, rep);
+    grid_update(t, T, nn, dt, load, usf, remap);
     // G2P: FLIP velocity, positions with the grid velocity, and the re-map in the same pass.
     // With tracked domains the corners re-derive every centre and the extents after G2P, so
     // G2P's positions are dead, except with a velocity end, whose constraint of the re-mapped
@@ -309,7 +308,7 @@ class Kernel {
     }
     sync(t, T);
     double* gv = G_.v.data();
-    after_g2p(t, T, nn, dt, load, usf, positions, remap, rep);
+    after_g2p(t, T, nn, dt, load, positions, remap, rep);
     // The domain corners move with the re-mapped velocities (for MUSL those of the strain rate),
     // not with v^L: at a node that the end of the rod has only just reached (mass ~ its overlap
     // squared, force ~ its overlap) v^L is large, and the end corner would take its share of it.
@@ -338,22 +337,21 @@ class Kernel {
   }
 
   // P2G: the grid cleared, the weights, the scatter of mass, momentum (and the internal force,
-  // except USF), the grid velocity.
-  // The orders but USF end with the external force (the node velocities follow in grid_update()).
+  // except USF); USF then the grid velocity with its end conditions (its stress pass reads them),
+  // the other orders the external force (their velocities follow in grid_update()).
   void particles_to_grid(int t, int T, std::size_t nn, bool usf, const EndLoad& load);
 
-  // The grid update on lane t (kernel_grid.hpp): the nodes' velocities, the fixed end and a
-  // velocity end, the updated velocity v^L, the momenta cleared for G2P's re-map; the external
-  // force (USF: here; the others: at the end of P2G) and the work of the end (USF: here; the
-  // others: after G2P, end_work()).
-  void grid_update(int t, int T, std::size_t nn, double dt, const EndLoad& load, bool usf, bool remap, StepReport& rep);
+  // The grid update on lane t (kernel_grid.hpp): the nodes' velocities and their end conditions
+  // (USF: in P2G), the updated velocity v^L and its end conditions, the momenta cleared for G2P's
+  // re-map; USF first its force's deferred shares and the external force.
+  void grid_update(int t, int T, std::size_t nn, double dt, const EndLoad& load, bool usf, bool remap);
   // After G2P (kernel_grid.hpp): the lanes' extrema joined, the work of the end, the re-mapped grid
   // velocity (fixed end, velocity end).
-  void after_g2p(int t, int T, std::size_t nn, double dt, const EndLoad& load, bool usf, bool positions, bool remap,
+  void after_g2p(int t, int T, std::size_t nn, double dt, const EndLoad& load, bool positions, bool remap,
                  StepReport& rep);
-  // On lane t's nodes [a, b) of T lanes: node 0 fixed (lane 0) and, with a velocity end, the nodes
-  // [e0, na) at `target` (lane 0 also below its nodes, the last lane also above): fix_ends() split
-  // over the lanes, each node by one lane.
+  // On lane t's nodes [a, b) of T lanes: node 0 fixed (lane 0) and, with a velocity end (a rigid
+  // platen), the nodes [e0, na) from the end node on at `target` (lane 0 also below its nodes, the
+  // last lane also above): each node by one lane.
   void fix_own(int t, int T, std::size_t a, std::size_t b, std::size_t e0, std::size_t na, double* v,
                const EndLoad& load, double target) const noexcept;
 
@@ -404,21 +402,8 @@ class Kernel {
   template <Scatter What, bool Weights = false>
   void scatter(int t);
 
-  // The work of the end in the step, after G2P, from the grid of the update (the orders but USF;
-  // kernel_grid.hpp).
-  void end_work_after(double dt, const EndLoad& load, StepReport& rep) const noexcept;
-  // After v^L: node 0 fixed, a velocity end's constraint, and the work of the end in the step (USF).
-  void end_work(double dt, const EndLoad& load, StepReport& rep) {
-    const double* gv = G_.v.data();
-    double* gvL = G_.vL.data();
-    gvL[0] = 0.0;
-    if (load.velocity) {
-      constrain_end(gvL, load.v_end, &rep.work);
-    } else {
-      for (std::size_t i = ext_lo_; i < ext_hi_; ++i)
-        rep.work += dt * ext_[i - ext_lo_] * 0.5 * (gv[i] + gvL[i]);
-    }
-  }
+  // The work of the end in the step, after G2P, from the grid of the update (kernel_grid.hpp).
+  void end_work(double dt, const EndLoad& load, StepReport& rep) const noexcept;
 
   // G2P on lane t (kernel_passes.hpp).
   // Single: one lane (no lists). Not inlined: inlined into passes() the two-thread elastic rod of
@@ -503,19 +488,8 @@ class Kernel {
     P_.V[p] = area_ * (b - a);
   }
 
+  // The external force of a traction F (N) on the grid's forces, and its nodes [ext_lo_, ext_hi_).
   void add_traction(double F);
-
-  // Velocity end: the end node and every node beyond it move with the prescribed velocity
-  // (a rigid platen). With `work`, accumulates the reaction's work sum_i (m_i dv_i) v_mid,i (J;
-  // the reaction force on node i is m_i dv_i / dt).
-  void constrain_end(double* gv, double target, double* work) {
-    const std::size_t nn = active_nodes();
-    for (std::size_t i = end_node(); i < nn; ++i) {
-      const double dv = target - gv[i];
-      if (work) *work += G_.m(i) * dv * 0.5 * (G_.v[i] + target);
-      gv[i] = target;
-    }
-  }
 
   Particles& P_;
   Grid& G_;
@@ -545,7 +519,7 @@ class Kernel {
   std::vector<double> layer_share_;
   std::size_t layer_first_ = 0;
   std::size_t ext_lo_ = 0, ext_hi_ = 0;
-  std::size_t vend_lo_ = 0, vend_hi_ = 0;  // a velocity end's nodes [end_node(), active_nodes()) at the step's start
+  std::size_t vend_lo_ = 0, vend_hi_ = 0;  // a velocity end's nodes [end_node(), active_nodes()) of the update
   std::vector<double> ext_ = std::vector<double>(8, 0.0);  // external nodal forces [lo, hi)
   // Particles at rest (set_skip_rest()): [0, rest_end_) have never moved; the passes take
   // [lo_, n) and the grid loops [node_lo_, nn).

@@ -6,7 +6,7 @@
 // Every node's values depend on that node alone, so one lane computes a node's velocity, its
 // end conditions, its v^L and its cleared momentum in one loop, without a barrier between; the
 // work of the end (a sum over nodes, in node order) is taken by lane 0 after G2P, from the same
-// numbers. The orders but USF run 11 barriers per step instead of 16 (docs/perf/mpm.md,
+// numbers. MUSL runs 11 barriers per step instead of 16, USF 15 instead of 18 (docs/perf/mpm.md,
 // session 11); the results are the same bit for bit.
 
 namespace smawave::mpm {
@@ -22,57 +22,48 @@ void Kernel<Shape>::fix_own(int t, int T, std::size_t a, std::size_t b, std::siz
 }
 
 template <class Shape>
-void Kernel<Shape>::grid_update(int t, int T, std::size_t nn, double dt, const EndLoad& load, bool usf, bool remap,
-                                StepReport& rep) {
+void Kernel<Shape>::grid_update(int t, int T, std::size_t nn, double dt, const EndLoad& load, bool usf, bool remap) {
   const auto [a, b] = nodes(t, T, nn);
   double* mp = G_.mp.data();
   const double* gf = G_.f.data();
   double* gv = G_.v.data();
   double* gvL = G_.vL.data();
-  const double m_tiny = 1e-12 * P_.m[0];
   if (usf) {
-    // USF: the velocities and their end conditions were set before its stress pass; its force
-    // follows it.
+    // USF: the velocities and their end conditions were set in P2G, before its stress pass; the
+    // force of that pass, then the external force.
     if (t == 0) {
       apply_deferred(T);
-      ext_lo_ = ext_hi_ = 0;
       if (!load.velocity) add_traction(load.force);
     }
     sync(t, T);
-    for (std::size_t i = a; i < b; ++i) gvL[i] = mp[2 * i] > m_tiny ? gv[i] + dt * gf[i] / mp[2 * i] : 0.0;
-    sync(t, T);
-    if (t == 0) end_work(dt, load, rep);
-    // (The work of the end does not read p.)
-    if (remap)
-      for (std::size_t i = a; i < b; ++i) mp[2 * i + 1] = 0.0;
-    sync(t, T);
-    return;
+  } else {
+    node_velocities(a, b, gv);
+    fix_own(t, T, a, b, vend_lo_, vend_hi_, gv, load, load.v_start);
   }
-  // v_i = p_i / m_i, the ends, v^L_i = v_i + dt f_i / m_i, the ends, p_i = 0 for the re-map.
-  for (std::size_t i = a; i < b; ++i) gv[i] = mp[2 * i] > m_tiny ? mp[2 * i + 1] / mp[2 * i] : 0.0;
-  fix_own(t, T, a, b, vend_lo_, vend_hi_, gv, load, load.v_start);
-  for (std::size_t i = a; i < b; ++i) gvL[i] = mp[2 * i] > m_tiny ? gv[i] + dt * gf[i] / mp[2 * i] : 0.0;
+  // v^L_i = v_i + dt f_i / m_i, the ends, p_i = 0 for the re-map.
+  const double tiny = m_tiny();
+  for (std::size_t i = a; i < b; ++i) gvL[i] = node_vL(mp[2 * i], gv[i], gf[i], dt, tiny);
   fix_own(t, T, a, b, vend_lo_, vend_hi_, gvL, load, load.v_end);
   if (remap)
     for (std::size_t i = a; i < b; ++i) mp[2 * i + 1] = 0.0;
   sync(t, T);
 }
 
-// The work of the end (end_work(), the orders but USF), after G2P: the grid's mass, force and v
-// are those of the update still, and the end nodes' v^L before their constraint is recomputed by
-// the same expression.
+// The work of the end in the step, after G2P: the grid's mass, force and v are those of the update
+// still. A velocity end: the reaction's work sum_i (m_i dv_i) v_mid,i (J; the reaction force on
+// node i is m_i dv_i / dt), dv_i from the end nodes' v^L before their constraint, recomputed by the
+// same expression. A traction: sum_i dt F_i (v_i + v^L_i) / 2.
 template <class Shape>
-void Kernel<Shape>::end_work_after(double dt, const EndLoad& load, StepReport& rep) const noexcept {
+void Kernel<Shape>::end_work(double dt, const EndLoad& load, StepReport& rep) const noexcept {
   const double* gv = G_.v.data();
   const double* gvL = G_.vL.data();
   if (load.velocity) {
     const double* mp = G_.mp.data();
     const double* gf = G_.f.data();
-    const double m_tiny = 1e-12 * P_.m[0];
+    const double tiny = m_tiny();
     const double target = load.v_end;
     for (std::size_t i = vend_lo_; i < vend_hi_; ++i) {
-      const double vL = mp[2 * i] > m_tiny ? gv[i] + dt * gf[i] / mp[2 * i] : 0.0;
-      const double dv = target - vL;
+      const double dv = target - node_vL(mp[2 * i], gv[i], gf[i], dt, tiny);
       rep.work += G_.m(i) * dv * 0.5 * (gv[i] + target);
     }
   } else {
@@ -81,11 +72,11 @@ void Kernel<Shape>::end_work_after(double dt, const EndLoad& load, StepReport& r
 }
 
 template <class Shape>
-void Kernel<Shape>::after_g2p(int t, int T, std::size_t nn, double dt, const EndLoad& load, bool usf, bool positions,
-                              bool remap, StepReport& rep) {
+void Kernel<Shape>::after_g2p(int t, int T, std::size_t nn, double dt, const EndLoad& load, bool positions, bool remap,
+                              StepReport& rep) {
   double* gv = G_.v.data();
   if (t == 0) {
-    if (!usf) end_work_after(dt, load, rep);
+    end_work(dt, load, rep);
     double vmax = team_.lane(0).vmax, xmin = team_.lane(0).xmin, xmax = team_.lane(0).xmax;
     for (int l = 1; l < T; ++l) {
       const Lane& L = team_.lane(l);
@@ -105,7 +96,7 @@ void Kernel<Shape>::after_g2p(int t, int T, std::size_t nn, double dt, const End
     // The end nodes from G2P's positions and extent.
     const std::size_t e0 = end_node(), na = active_nodes();
     const auto [a, b] = nodes(t, T, nn);
-    node_velocities(t, T, nn, gv);
+    node_velocities(a, b, gv);
     fix_own(t, T, a, b, e0, na, gv, load, load.v_end);
   }
   sync(t, T);

@@ -33,14 +33,12 @@ void Kernel<Shape>::particles_to_grid(int t, int T, std::size_t nn, bool usf, co
   }
   if (usf) {
     sync(t, T);
-    node_velocities(t, T, nn, G_.v.data());
-    sync(t, T);
-    return;
-  }
-  // The external force on the nodes' sums (grid_update() reads it with their velocities).
-  if (t == 0) {
-    ext_lo_ = ext_hi_ = 0;
-    if (!load.velocity) add_traction(load.force);
+    const auto [a, b] = nodes(t, T, nn);
+    node_velocities(a, b, G_.v.data());
+    fix_own(t, T, a, b, vend_lo_, vend_hi_, G_.v.data(), load, load.v_start);
+  } else if (t == 0 && !load.velocity) {
+    // The external force on the nodes' sums (grid_update() reads it with their velocities).
+    add_traction(load.force);
   }
   sync(t, T);
 }
@@ -511,6 +509,7 @@ void Kernel<Shape>::move_corners(const double* gv, double dt) {
 
 template <class Shape>
 void Kernel<Shape>::add_traction(double F) {
+  ext_lo_ = ext_hi_ = 0;
   if (F == 0.0) return;
   if (traction_ == TractionMode::boundary_node) {
     ext_lo_ = end_node();

@@ -307,26 +307,26 @@ class Team {
     for (std::thread& w : workers_) w.join();
     workers_.clear();
   }
-  // Until a differs from `old`: spinning kSpins times, then asleep (a futex).
-  static void wait_change(const std::atomic<unsigned>& a, unsigned old) noexcept {
-    for (int i = 0; i < kSpins; ++i) {
-      if (a.load(std::memory_order_acquire) != old) return;
-      pause();
-    }
-    while (a.load(std::memory_order_acquire) == old) a.wait(old, std::memory_order_acquire);
-  }
-  // Until a has reached e (wrapping: the difference as signed), spinning kSpins times, then asleep.
-  static void wait_reach(const std::atomic<unsigned>& a, unsigned e) noexcept {
-    auto reached = [&](unsigned v) { return static_cast<int>(v - e) >= 0; };
+  // Until done(a's value): spinning kSpins times, then asleep (a futex).
+  template <class Done>
+  static void wait_until(const std::atomic<unsigned>& a, Done&& done) noexcept {
     unsigned v = a.load(std::memory_order_acquire);
-    for (int i = 0; i < kSpins && !reached(v); ++i) {
+    for (int i = 0; i < kSpins && !done(v); ++i) {
       pause();
       v = a.load(std::memory_order_acquire);
     }
-    while (!reached(v)) {
+    while (!done(v)) {
       a.wait(v, std::memory_order_acquire);
       v = a.load(std::memory_order_acquire);
     }
+  }
+  // Until a differs from `old`.
+  static void wait_change(const std::atomic<unsigned>& a, unsigned old) noexcept {
+    wait_until(a, [old](unsigned v) { return v != old; });
+  }
+  // Until a has reached e (wrapping: the difference as signed).
+  static void wait_reach(const std::atomic<unsigned>& a, unsigned e) noexcept {
+    wait_until(a, [e](unsigned v) { return static_cast<int>(v - e) >= 0; });
   }
   static constexpr int kSpins = 4000;
   static void pause() noexcept {
